@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(ulr VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the renderer and the synthetic capture are numeric hot loops.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(ULR_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(ULR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+# Every dependency is a Debian 12 package (config/packages.txt); nothing is downloaded.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(pugixml REQUIRED)
+find_package(OpenImageIO REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(glm REQUIRED)
+find_package(glfw3 3.3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(EGL REQUIRED IMPORTED_TARGET egl)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+find_package(Threads REQUIRED)
+
+if(ULR_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+# Module order (docs/architecture.md): io <- render <- pipeline. Links enforce it.
+add_subdirectory(io)
+add_subdirectory(render)
+add_subdirectory(pipeline)
+if(ULR_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,20 @@
+# ulr_io: file formats and plain data (bundle, COLMAP models, meshes, images).
+# Links neither render nor pipeline (docs/architecture.md).
+file(GLOB ULR_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER ULR_IO_SOURCES EXCLUDE REGEX "_test\\.cpp$")
+add_library(ulr_io STATIC ${ULR_IO_SOURCES})
+target_include_directories(ulr_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(ulr_io
+  PUBLIC Eigen3::Eigen
+  PRIVATE nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
+target_compile_definitions(ulr_io PUBLIC ULR_VERSION="${PROJECT_VERSION}")
+
+if(ULR_BUILD_TESTS)
+  file(GLOB ULR_IO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+  if(ULR_IO_TESTS)
+    add_executable(ulr_io_test ${ULR_IO_TESTS})
+    target_link_libraries(ulr_io_test PRIVATE ulr_io nlohmann_json::nlohmann_json
+                          OpenImageIO::OpenImageIO GTest::gtest_main)
+    gtest_discover_tests(ulr_io_test DISCOVERY_TIMEOUT 60)
+  endif()
+endif()

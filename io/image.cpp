@@ -1,0 +1,120 @@
+#include "io/image.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cctype>
+#include <string>
+#include <cmath>
+#include <memory>
+#include <system_error>
+#include <unistd.h>
+
+#include "io/error.h"
+
+namespace ulr {
+namespace {
+
+std::unique_ptr<OIIO::ImageInput> OpenInput(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) ThrowIn(path, "image file does not exist");
+  auto input = OIIO::ImageInput::open(path.string());
+  if (!input) ThrowIn(path, StrCat("cannot read image: ", OIIO::geterror()));
+  return input;
+}
+
+std::filesystem::path TemporarySibling(const std::filesystem::path& path) {
+  // Keeps the extension so OpenImageIO picks the right writer.
+  return path.parent_path() /
+         StrCat(".", path.stem().string(), ".partial-", ::getpid(), path.extension().string());
+}
+
+}  // namespace
+
+ImageInfo ReadImageInfo(const std::filesystem::path& path) {
+  auto input = OpenInput(path);
+  const OIIO::ImageSpec& spec = input->spec();
+  ImageInfo info{spec.width, spec.height, spec.nchannels};
+  input->close();
+  return info;
+}
+
+Image ReadImage(const std::filesystem::path& path) {
+  auto input = OpenInput(path);
+  const OIIO::ImageSpec& spec = input->spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) {
+    ThrowIn(path, "image has no pixels");
+  }
+  Image image(spec.width, spec.height, spec.nchannels);
+  if (!input->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.data.data())) {
+    ThrowIn(path, StrCat("cannot decode image: ", input->geterror()));
+  }
+  input->close();
+  return image;
+}
+
+void WriteImage(const std::filesystem::path& path, const Image& image, PixelDepth depth) {
+  if (image.empty() || image.width <= 0 || image.height <= 0 ||
+      image.data.size() != static_cast<size_t>(image.width) * image.height * image.channels) {
+    ThrowIn(path, "refusing to write an empty or inconsistent image");
+  }
+  const std::filesystem::path partial = TemporarySibling(path);
+  auto output = OIIO::ImageOutput::create(path.string());
+  if (!output) ThrowIn(path, StrCat("no image writer for this extension: ", OIIO::geterror()));
+
+  OIIO::TypeDesc type = OIIO::TypeDesc::UINT8;
+  std::vector<uint8_t> bytes8;
+  std::vector<uint16_t> bytes16;
+  const void* pixels = image.data.data();
+  if (depth == PixelDepth::kUint8) {
+    bytes8.resize(image.data.size());
+    std::transform(image.data.begin(), image.data.end(), bytes8.begin(), QuantizeUnorm8);
+    pixels = bytes8.data();
+  } else if (depth == PixelDepth::kUint16) {
+    type = OIIO::TypeDesc::UINT16;
+    bytes16.resize(image.data.size());
+    std::transform(image.data.begin(), image.data.end(), bytes16.begin(), [](float v) {
+      if (!(v > 0.0f)) return uint16_t{0};
+      return static_cast<uint16_t>(std::lround(std::min(v, 1.0f) * 65535.0f));
+    });
+    pixels = bytes16.data();
+  } else {
+    type = OIIO::TypeDesc::FLOAT;
+  }
+
+  OIIO::ImageSpec spec(image.width, image.height, image.channels, type);
+  std::string extension = path.extension().string();
+  for (char& ch : extension) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (extension == ".jpg" || extension == ".jpeg") spec.attribute("Compression", "jpeg:95");
+  if (!output->open(partial.string(), spec) || !output->write_image(type, pixels) ||
+      !output->close()) {
+    std::error_code ignored;
+    std::filesystem::remove(partial, ignored);
+    ThrowIn(path, StrCat("cannot write image: ", output->geterror()));
+  }
+  std::error_code ec;
+  std::filesystem::rename(partial, path, ec);
+  if (ec) {
+    std::filesystem::remove(partial, ec);
+    ThrowIn(path, "cannot move the written image into place");
+  }
+}
+
+float SrgbToLinear(float encoded) {
+  if (encoded <= 0.04045f) return encoded / 12.92f;
+  return std::pow((encoded + 0.055f) / 1.055f, 2.4f);
+}
+
+float LinearToSrgb(float linear) {
+  if (!(linear > 0.0f)) return 0.0f;  // also maps NaN to black
+  if (linear <= 0.0031308f) return 12.92f * linear;
+  return 1.055f * std::pow(linear, 1.0f / 2.4f) - 0.055f;
+}
+
+uint8_t QuantizeUnorm8(float value) {
+  if (!(value > 0.0f)) return 0;
+  if (value >= 1.0f) return 255;
+  return static_cast<uint8_t>(std::lround(value * 255.0f));
+}
+
+}  // namespace ulr

@@ -1,0 +1,59 @@
+// Images in memory and on disk (through OpenImageIO).
+//
+// An Image holds interleaved float channels exactly as stored in the file, scaled to
+// [0, 1] for integer formats; no colour conversion happens on read or write. Colour
+// space is the caller's business: SrgbToLinear / LinearToSrgb convert explicitly.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+namespace ulr {
+
+struct Image {
+  int width = 0;
+  int height = 0;
+  int channels = 0;
+  std::vector<float> data;  // row-major, top row first, `channels` floats per pixel
+
+  Image() = default;
+  Image(int w, int h, int c, float fill = 0.0f)
+      : width(w), height(h), channels(c), data(static_cast<size_t>(w) * h * c, fill) {}
+
+  float& at(int x, int y, int c) { return data[(static_cast<size_t>(y) * width + x) * channels + c]; }
+  float at(int x, int y, int c) const {
+    return data[(static_cast<size_t>(y) * width + x) * channels + c];
+  }
+  bool empty() const { return data.empty(); }
+};
+
+struct ImageInfo {
+  int width = 0;
+  int height = 0;
+  int channels = 0;
+};
+
+// Reads the header only: size and channel count. Throws ulr::Error naming the file.
+ImageInfo ReadImageInfo(const std::filesystem::path& path);
+
+// Reads the whole image. Throws ulr::Error naming the file when it is missing,
+// unreadable or truncated.
+Image ReadImage(const std::filesystem::path& path);
+
+enum class PixelDepth { kUint8, kUint16, kFloat32 };
+
+// Writes PNG/JPEG/TIFF/EXR by extension. Integer depths round to nearest after
+// clamping to [0, 1], done here (not by the library) so output bytes are
+// reproducible. Written to a temporary file and renamed: never half-written.
+void WriteImage(const std::filesystem::path& path, const Image& image,
+                PixelDepth depth = PixelDepth::kUint8);
+
+// The sRGB transfer functions (IEC 61966-2-1), per channel.
+float SrgbToLinear(float encoded);
+float LinearToSrgb(float linear);
+
+// Quantizes [0, 1] to 8 bits, rounding to nearest; NaN maps to 0.
+uint8_t QuantizeUnorm8(float value);
+
+}  // namespace ulr

@@ -1,0 +1,133 @@
+// The `ulr` command: one thin parse-then-call function per subcommand. Library errors
+// arrive as ulr::Error and are reported once, here.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <iostream>
+
+#include "io/error.h"
+#include "pipeline/bundle_info.h"
+#include "pipeline/preview.h"
+#include "pipeline/progress.h"
+#include "pipeline/synth.h"
+
+namespace {
+
+using ulr::StrCat;
+
+void AddSynthCommand(CLI::App& app, ulr::SynthOptions& o) {
+  CLI::App* cmd = app.add_subcommand(
+      "synth", "Synthesize a captured scene with exact ground truth: photos, cameras, mesh, "
+               "the ground-truth lumigraph bundle and held-out test views.");
+  cmd->add_option("output", o.output, "Output directory (must not exist, unless --force)")
+      ->required();
+  cmd->add_option("--preset", o.preset,
+                  "Capture preset: paper (132 photos, 1024x768, the seed paper's rings), ci (66, "
+                  "320x240), sparse (12, 256x192), tiny (9, 128x96)")
+      ->capture_default_str();
+  cmd->add_option("--object", o.object, "Object: jug (glossy bronze, handle, concave) or stone (matte)")
+      ->capture_default_str();
+  cmd->add_option("--mode", o.mode,
+                  "orbit: camera moves, lights fixed (a true light field); turntable: object "
+                  "turns, lights stay with the camera")
+      ->capture_default_str();
+  cmd->add_option("--seed", o.seed, "Seed for texture, test views, noise, exposure")
+      ->capture_default_str();
+  cmd->add_option("--width", o.width, "Photo width in pixels (0: preset's)")->capture_default_str();
+  cmd->add_option("--height", o.height, "Photo height in pixels (0: keep the preset's aspect)")
+      ->capture_default_str();
+  cmd->add_option("--supersampling", o.supersampling,
+                  "Anti-aliasing samples per pixel along each axis (0: preset's)")
+      ->capture_default_str();
+  cmd->add_option("--test-views", o.test_views, "Held-out test views (-1: preset's)")
+      ->capture_default_str();
+  cmd->add_option("--distortion", o.distortion,
+                  "Lens distortion applied to the photos: none, simple_radial, radial, opencv, "
+                  "full_opencv (COLMAP models)")
+      ->capture_default_str();
+  cmd->add_option("--distortion-strength", o.distortion_strength,
+                  "Scale of the lens's built-in coefficients (k1 = -0.08 at 1)")
+      ->capture_default_str();
+  cmd->add_option("--noise", o.noise, "Sensor noise sigma in linear units (0: none)")
+      ->capture_default_str();
+  cmd->add_option("--exposure-jitter", o.exposure_jitter,
+                  "Per-photo exposure change, standard deviation in EV (0: none)")
+      ->capture_default_str();
+  cmd->add_option("--background", o.background, "black, white or cluttered")->capture_default_str();
+  cmd->add_option("--format", o.image_format, "Photo file format: png or jpg")->capture_default_str();
+  cmd->add_flag("--force", o.force, "Replace an existing output of `ulr synth`");
+}
+
+struct InfoArgs {
+  std::filesystem::path bundle;
+  bool json = false;
+};
+
+void AddInfoCommand(CLI::App& app, InfoArgs& a) {
+  CLI::App* cmd = app.add_subcommand(
+      "info", "Validate a lumigraph bundle and print its views, image sizes, mesh, bounds and "
+              "the GPU memory its views need at 512/1024/2048 px.");
+  cmd->add_option("bundle", a.bundle, "Bundle directory")->required();
+  cmd->add_flag("--json", a.json, "Print JSON instead of text");
+}
+
+void AddPreviewCommand(CLI::App& app, ulr::PreviewOptions& o) {
+  CLI::App* cmd = app.add_subcommand(
+      "preview", "Write a turntable of preview images of a bundle: its mesh, textured from the "
+                 "nearest source photo (a check that cameras, mesh and photos agree).");
+  cmd->add_option("bundle", o.bundle, "Bundle directory")->required();
+  cmd->add_option("output", o.output, "Output directory for the frames (must not exist, unless --force)")
+      ->required();
+  cmd->add_option("--frames", o.frames, "Frames in the turntable")->capture_default_str();
+  cmd->add_option("--width", o.width, "Frame width in pixels")->capture_default_str();
+  cmd->add_option("--height", o.height, "Frame height in pixels")->capture_default_str();
+  cmd->add_option("--elevation", o.elevation_deg, "Orbit elevation in degrees")->capture_default_str();
+  cmd->add_flag("--force", o.force, "Replace an existing preview directory");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "ulr: photographs of an object -> an unstructured lumigraph, rendered so gloss and metal "
+      "look as they did in the room."};
+  app.require_subcommand(1);
+  app.fallthrough();  // -q works after the subcommand too
+  app.set_version_flag("--version", std::string("ulr ") + ULR_VERSION);
+  bool quiet = false;
+  app.add_flag("-q,--quiet", quiet, "No progress on stderr");
+
+  ulr::SynthOptions synth;
+  InfoArgs info;
+  ulr::PreviewOptions preview;
+  AddSynthCommand(app, synth);
+  AddInfoCommand(app, info);
+  AddPreviewCommand(app, preview);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);  // 0 for --help, 2 for usage errors
+  }
+  ulr::Progress::SetQuiet(quiet);
+
+  try {
+    if (app.got_subcommand("synth")) {
+      const ulr::SynthSummary s = ulr::RunSynth(synth);
+      std::cout << "wrote " << s.output.string() << ": " << s.photos << " photos and "
+                << s.test_views << " test views at " << s.width << "x" << s.height << " in "
+                << s.seconds << " s (" << s.gl_description << ")\n";
+    } else if (app.got_subcommand("info")) {
+      const ulr::BundleInfo i = ulr::InspectBundle(info.bundle);
+      std::cout << (info.json ? ulr::BundleInfoJson(i) + "\n" : ulr::FormatBundleInfo(i));
+    } else if (app.got_subcommand("preview")) {
+      const ulr::PreviewSummary s = ulr::RunPreview(preview);
+      std::cout << "wrote " << s.frames << " frames to " << s.output.string() << " ("
+                << s.ms_per_frame << " ms per frame; " << s.gl_description << ")\n";
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "ulr: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

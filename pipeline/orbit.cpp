@@ -1,0 +1,29 @@
+#include "pipeline/orbit.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace ulr {
+
+double FramingFocal(int width, int height, double distance_in_radii) {
+  const double half_angle = std::asin(1.0 / distance_in_radii) * 1.12;
+  return 0.5 * std::min(width, height) / std::tan(half_angle);
+}
+
+OrbitCamera MakeOrbitCamera(const SceneFrame& scene, double azimuth_deg, double elevation_deg,
+                            int width, int height) {
+  // A right-handed horizon basis (east, north, up) around the scene's up axis.
+  const Eigen::Vector3d up = scene.up.normalized();
+  const Eigen::Vector3d east = up.unitOrthogonal();
+  const Eigen::Vector3d north = up.cross(east);
+  const double az = azimuth_deg * std::numbers::pi / 180.0;
+  const double el = elevation_deg * std::numbers::pi / 180.0;
+  const Eigen::Vector3d direction =
+      std::cos(el) * (std::cos(az) * east + std::sin(az) * north) + std::sin(el) * up;
+  const Eigen::Vector3d eye = scene.center + kOrbitDistanceInRadii * scene.radius * direction;
+  const double f = FramingFocal(width, height, kOrbitDistanceInRadii);
+  return {{width, height, f, f, 0.5 * width, 0.5 * height}, LookAt(eye, scene.center, up)};
+}
+
+}  // namespace ulr

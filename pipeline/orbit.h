@@ -1,0 +1,27 @@
+// Viewer cameras on an orbit around a bundle's scene: what previews and turntables use.
+#pragma once
+
+#include "io/bundle.h"
+#include "io/pinhole_camera.h"
+#include "io/rigid3.h"
+
+namespace ulr {
+
+// Ratio of camera distance to scene radius: the object fills most of the frame.
+inline constexpr double kOrbitDistanceInRadii = 3.0;
+
+struct OrbitCamera {
+  PinholeCamera camera;
+  Rigid3 cam_from_local;
+};
+
+// A camera at `azimuth_deg` around the scene's up axis and `elevation_deg` above its
+// horizon, looking at the centre, framing the bounding sphere with a 12% margin along
+// the short side of a `width` x `height` image.
+OrbitCamera MakeOrbitCamera(const SceneFrame& scene, double azimuth_deg, double elevation_deg,
+                            int width, int height);
+
+// Focal length (pixels) that frames a sphere seen from `distance_in_radii` radii away.
+double FramingFocal(int width, int height, double distance_in_radii);
+
+}  // namespace ulr

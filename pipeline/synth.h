@@ -1,0 +1,60 @@
+// `ulr synth`: a synthetic captured scene with exact ground truth.
+//
+// Output directory layout (docs/user-guide.md, "ulr synth"):
+//   scene.json            what was made, how, and where every file is
+//   photos/               the photos as the camera took them (lens distortion, noise, exposure)
+//   photo_masks/          object masks of the photos
+//   colmap_gt/            ground-truth cameras of the photos, COLMAP text (with distortion)
+//   mesh_gt.ply           the ground-truth mesh (object frame)
+//   bundle/               the ground-truth lumigraph bundle (undistorted; test views held out)
+//   test/                 held-out test views off the capture pattern: images/, masks/, colmap/
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace ulr {
+
+struct SynthOptions {
+  std::filesystem::path output;      // directory to create (refused if it exists, unless force)
+  std::string preset = "ci";         // capture preset: paper, ci, sparse, tiny
+  std::string object = "jug";        // jug (glossy bronze, handle, concavities) or stone (matte)
+  std::string mode = "orbit";        // orbit: camera moves, lights fixed (a true light field);
+                                     // turntable: object turns, lights stay with the camera
+  uint64_t seed = 1;                 // everything random (texture, test views, noise) follows it
+  int width = 0;                     // photo width; 0 = preset's
+  int height = 0;                    // photo height; 0 = preset's aspect applied to width
+  int supersampling = 0;             // samples per pixel per axis; 0 = preset's
+  int test_views = -1;               // held-out test views; -1 = preset's
+  std::string distortion = "none";   // lens: none, simple_radial, radial, opencv, full_opencv
+  double distortion_strength = 1.0;  // scales the lens's built-in coefficients
+  double noise = 0.002;              // sensor noise sigma, linear units (0 = none)
+  double exposure_jitter = 0.0;      // per-photo exposure change, standard deviation in EV
+  std::string background = "black";  // black, white or cluttered
+  std::string image_format = "png";  // png (lossless) or jpg (quality 95)
+  bool force = false;                // replace an existing output of `ulr synth`
+  // Tests only: draw unlit white dots of this radius at these object-frame points on a
+  // black object instead of its material, to locate known 3-D points in the photos.
+  std::vector<Eigen::Vector3d> fiducials;
+  double fiducial_radius = 0.02;
+
+  void Check() const;  // throws ulr::Error naming the bad option
+};
+
+struct SynthSummary {
+  std::filesystem::path output;
+  int photos = 0;
+  int test_views = 0;
+  int width = 0;
+  int height = 0;
+  std::string gl_description;
+  double seconds = 0.0;
+};
+
+SynthSummary RunSynth(const SynthOptions& options);
+
+}  // namespace ulr

@@ -1,0 +1,27 @@
+# ulr_render: GL contexts (EGL headless, GLFW window), owned GL objects, renderers and
+# their shaders. Uses io; never pipeline (docs/architecture.md).
+file(GLOB ULR_SHADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/shaders/*)
+set(ULR_SHADER_CPP ${CMAKE_CURRENT_BINARY_DIR}/shader_library.cpp)
+string(REPLACE ";" "|" ULR_SHADER_LIST "${ULR_SHADERS}")  # a shell would split on ';' 
+add_custom_command(
+  OUTPUT ${ULR_SHADER_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${ULR_SHADER_CPP} "-DSHADERS=${ULR_SHADER_LIST}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_shaders.cmake
+  DEPENDS ${ULR_SHADERS} ${CMAKE_CURRENT_SOURCE_DIR}/embed_shaders.cmake
+  COMMENT "Embedding shaders"
+  VERBATIM)
+
+file(GLOB ULR_RENDER_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/gl/*.cpp)
+list(FILTER ULR_RENDER_SOURCES EXCLUDE REGEX "_test\\.cpp$")
+add_library(ulr_render STATIC ${ULR_RENDER_SOURCES} ${ULR_SHADER_CPP})
+target_link_libraries(ulr_render PUBLIC ulr_io PRIVATE PkgConfig::EPOXY glfw glm::glm)
+
+if(ULR_BUILD_TESTS)
+  file(GLOB ULR_RENDER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+  if(ULR_RENDER_TESTS)
+    add_executable(ulr_render_test ${ULR_RENDER_TESTS})
+    target_link_libraries(ulr_render_test PRIVATE ulr_render PkgConfig::EPOXY GTest::gtest_main)
+    gtest_discover_tests(ulr_render_test DISCOVERY_TIMEOUT 60)
+  endif()
+endif()
