@@ -1,6 +1,7 @@
 #include "pipeline/synth.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -184,19 +185,30 @@ struct DevelopedShot {
   Image mask;   // 0/1
 };
 
+// Takes the shot at a capture station: places camera, lamps and room for the capture
+// mode, renders through a lens and develops the result.
 class ShotDeveloper {
  public:
-  ShotDeveloper(SyntheticSceneRenderer& renderer, const SyntheticShot& base)
-      : renderer_(renderer), base_(base) {}
+  ShotDeveloper(SyntheticSceneRenderer& renderer, const SyntheticShot& base,
+                const ObjectFrame& frame, std::string mode, std::vector<PointLight> room_lights)
+      : renderer_(renderer),
+        base_(base),
+        frame_(frame),
+        mode_(std::move(mode)),
+        room_lights_(std::move(room_lights)) {}
 
-  DevelopedShot Develop(const LensResampler& lens, const Rigid3& cam_from_object,
-                        const std::vector<PointLight>& lights, const Eigen::Matrix3d& room_from_object,
+  Rigid3 CamFromObject(const CaptureStation& station) const {
+    return LookAt(StationEye(station, frame_), frame_.center, Vector3d::UnitZ());
+  }
+
+  DevelopedShot Develop(const LensResampler& lens, const CaptureStation& station,
                         const SensorResponse& sensor) {
+    const Rigid3 room_from_object = RoomFromObject(mode_, station, frame_);
     SyntheticShot shot = base_;
     shot.camera = lens.render_camera;
-    shot.cam_from_object = cam_from_object;
-    shot.lights = lights;
-    shot.room_from_object = room_from_object;
+    shot.cam_from_object = CamFromObject(station);
+    shot.lights = LightsInObjectFrame(room_lights_, room_from_object);
+    shot.room_from_object = room_from_object.rotation;
     const Image radiance = ResampleToPhoto(renderer_.Render(shot), lens);
     return {DevelopPhoto(radiance, sensor), CoverageMask(radiance)};
   }
@@ -204,7 +216,32 @@ class ShotDeveloper {
  private:
   SyntheticSceneRenderer& renderer_;
   SyntheticShot base_;
+  ObjectFrame frame_;
+  std::string mode_;
+  std::vector<PointLight> room_lights_;
 };
+
+ColmapImage MakeColmapImage(size_t index, const std::string& file_name, const Rigid3& cam_from_object) {
+  ColmapImage image;
+  image.image_id = static_cast<uint32_t>(index + 1);
+  image.camera_id = 1;
+  image.name = file_name;
+  image.cam_from_world_rotation = Eigen::Quaterniond(cam_from_object.rotation);
+  image.cam_from_world_translation = cam_from_object.translation;
+  return image;
+}
+
+json StationJson(const std::string& name, const std::string& file, const std::string& mask,
+                 const CaptureStation& s, const Rigid3& cam_from_object) {
+  json j = {{"name", name},
+            {"file", file},
+            {"mask", mask},
+            {"azimuth_deg", s.azimuth_deg},
+            {"elevation_deg", s.elevation_deg},
+            {"distance_scale", s.distance_scale}};
+  j.update(PoseJson(cam_from_object));
+  return j;
+}
 
 }  // namespace
 
@@ -241,6 +278,7 @@ void SynthOptions::Check() const {
 }
 
 SynthSummary RunSynth(const SynthOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
   options.Check();
   const CapturePreset& preset = FindCapturePreset(options.preset);
   const int width = options.width > 0 ? options.width : preset.width;
@@ -255,7 +293,7 @@ SynthSummary RunSynth(const SynthOptions& options) {
   AtomicDirectory out(options.output, {options.force, {"scene.json"}});
   const fs::path root = out.staging();
   for (const char* dir : {"photos", "photo_masks", "colmap_gt", "bundle/images", "bundle/masks",
-                          "bundle/heldout", "test/images", "test/masks", "test/colmap"}) {
+                          "test/images", "test/masks", "test/colmap"}) {
     fs::create_directories(root / dir);
   }
 
@@ -292,9 +330,9 @@ SynthSummary RunSynth(const SynthOptions& options) {
   base.ambient = Vector3d::Constant(0.03);
   base.fiducials = options.fiducials;
   base.fiducial_radius = options.fiducial_radius;
-  ShotDeveloper developer(renderer, base);
   const std::vector<PointLight> room_lights =
       options.fiducials.empty() ? MakeRoomLights(frame) : std::vector<PointLight>{};
+  ShotDeveloper developer(renderer, base, frame, options.mode, room_lights);
   const Vector3d up = Vector3d::UnitZ();
   setup.Advance();
 
@@ -316,90 +354,61 @@ SynthSummary RunSynth(const SynthOptions& options) {
   for (size_t i = 0; i < stations.size(); ++i) {
     const CaptureStation& s = stations[i];
     const std::string name = NumberedName("photo_", i);
-    const Rigid3 cam_from_object = LookAt(StationEye(s, frame), frame.center, up);
-    const Rigid3 room_from_object = RoomFromObject(options.mode, s, frame);
-    const std::vector<PointLight> lights = LightsInObjectFrame(room_lights, room_from_object);
-    const Eigen::Matrix3d& room = room_from_object.rotation;
     const double exposure = std::exp2(options.exposure_jitter * exposure_ev(exposure_rng));
     const SensorResponse sensor{exposure, options.noise, MixSeed(options.seed, 3, i)};
-
-    const DevelopedShot shot = developer.Develop(photo_lens, cam_from_object, lights, room, sensor);
+    const DevelopedShot shot = developer.Develop(photo_lens, s, sensor);
+    const fs::path image = fs::path("images") / (name + ".png");
+    const fs::path mask = fs::path("masks") / (name + ".png");
     WriteImage(root / "photos" / (name + ext), shot.photo);
     WriteImage(root / "photo_masks" / (name + ".png"), shot.mask);
     if (distorted) {
       // The bundle holds what a perfect undistortion would give: the same shot through
       // an ideal pinhole lens, same exposure and noise level (noise drawn anew).
       const SensorResponse bundle_sensor{exposure, options.noise, MixSeed(options.seed, 4, i)};
-      const DevelopedShot ideal =
-          developer.Develop(pinhole_lens, cam_from_object, lights, room, bundle_sensor);
-      WriteImage(root / "bundle/images" / (name + ".png"), ideal.photo);
-      WriteImage(root / "bundle/masks" / (name + ".png"), ideal.mask);
-    } else if (ext == ".png") {
-      LinkOrCopy(root / "photos" / (name + ext), root / "bundle/images" / (name + ".png"));
-      LinkOrCopy(root / "photo_masks" / (name + ".png"), root / "bundle/masks" / (name + ".png"));
+      const DevelopedShot ideal = developer.Develop(pinhole_lens, s, bundle_sensor);
+      WriteImage(root / "bundle" / image, ideal.photo);
+      WriteImage(root / "bundle" / mask, ideal.mask);
     } else {
-      WriteImage(root / "bundle/images" / (name + ".png"), shot.photo);
-      LinkOrCopy(root / "photo_masks" / (name + ".png"), root / "bundle/masks" / (name + ".png"));
+      if (ext == ".png") {
+        LinkOrCopy(root / "photos" / (name + ext), root / "bundle" / image);
+      } else {
+        WriteImage(root / "bundle" / image, shot.photo);  // the bundle stays lossless
+      }
+      LinkOrCopy(root / "photo_masks" / (name + ".png"), root / "bundle" / mask);
     }
-    bundle.views.push_back({name, fs::path("images") / (name + ".png"),
-                            fs::path("masks") / (name + ".png"), pinhole, cam_from_object});
-
-    ColmapImage image;
-    image.image_id = static_cast<uint32_t>(i + 1);
-    image.camera_id = 1;
-    image.name = name + ext;
-    image.cam_from_world_rotation = Eigen::Quaterniond(cam_from_object.rotation);
-    image.cam_from_world_translation = cam_from_object.translation;
-    photos_model.images[image.image_id] = image;
-
-    json p = {{"name", name},
-              {"file", "photos/" + name + ext},
-              {"mask", "photo_masks/" + name + ".png"},
-              {"ring", s.ring},
-              {"azimuth_deg", s.azimuth_deg},
-              {"elevation_deg", s.elevation_deg},
-              {"exposure", exposure}};
-    p.update(PoseJson(cam_from_object));
+    const Rigid3 cam_from_object = developer.CamFromObject(s);
+    bundle.views.push_back({name, image, mask, pinhole, cam_from_object});
+    photos_model.images[static_cast<uint32_t>(i + 1)] = MakeColmapImage(i, name + ext, cam_from_object);
+    json p = StationJson(name, "photos/" + name + ext, "photo_masks/" + name + ".png", s,
+                         cam_from_object);
+    p["ring"] = s.ring;
+    p["exposure"] = exposure;
     p["turntable_deg"] = options.mode == "turntable" ? s.azimuth_deg : 0.0;
     photos_json.push_back(p);
     photo_progress.Advance();
   }
 
   // Test views: an ideal pinhole camera, noise-free, nominal exposure: the reference
-  // a perfect lumigraph would reproduce.
+  // a perfect lumigraph would reproduce. The bundle holds them as held-out views.
   Progress test_progress("synth: test views", tests.size());
+  fs::create_directories(root / "bundle/heldout/masks");
   for (size_t i = 0; i < tests.size(); ++i) {
     const CaptureStation& s = tests[i];
     const std::string name = NumberedName("test_", i);
-    const Rigid3 cam_from_object = LookAt(StationEye(s, frame), frame.center, up);
-    const Rigid3 room_from_object = RoomFromObject(options.mode, s, frame);
-    const std::vector<PointLight> lights = LightsInObjectFrame(room_lights, room_from_object);
-    const Eigen::Matrix3d& room = room_from_object.rotation;
-    const DevelopedShot shot =
-        developer.Develop(pinhole_lens, cam_from_object, lights, room, SensorResponse{});
-    WriteImage(root / "test/images" / (name + ".png"), shot.photo);
-    WriteImage(root / "test/masks" / (name + ".png"), shot.mask);
-    fs::create_directories(root / "bundle/heldout/masks");
-    LinkOrCopy(root / "test/images" / (name + ".png"), root / "bundle/heldout" / (name + ".png"));
-    LinkOrCopy(root / "test/masks" / (name + ".png"), root / "bundle/heldout/masks" / (name + ".png"));
-    bundle.heldout_views.push_back({name, fs::path("heldout") / (name + ".png"),
-                                    fs::path("heldout/masks") / (name + ".png"), pinhole,
-                                    cam_from_object});
-    ColmapImage image;
-    image.image_id = static_cast<uint32_t>(i + 1);
-    image.camera_id = 1;
-    image.name = name + ".png";
-    image.cam_from_world_rotation = Eigen::Quaterniond(cam_from_object.rotation);
-    image.cam_from_world_translation = cam_from_object.translation;
-    test_model.images[image.image_id] = image;
-    json t = {{"name", name},
-              {"file", "test/images/" + name + ".png"},
-              {"mask", "test/masks/" + name + ".png"},
-              {"azimuth_deg", s.azimuth_deg},
-              {"elevation_deg", s.elevation_deg},
-              {"distance_scale", s.distance_scale}};
-    t.update(PoseJson(cam_from_object));
-    tests_json.push_back(t);
+    const DevelopedShot shot = developer.Develop(pinhole_lens, s, SensorResponse{});
+    const fs::path image = fs::path("test/images") / (name + ".png");
+    const fs::path mask = fs::path("test/masks") / (name + ".png");
+    WriteImage(root / image, shot.photo);
+    WriteImage(root / mask, shot.mask);
+    const fs::path heldout_image = fs::path("heldout") / (name + ".png");
+    const fs::path heldout_mask = fs::path("heldout/masks") / (name + ".png");
+    LinkOrCopy(root / image, root / "bundle" / heldout_image);
+    LinkOrCopy(root / mask, root / "bundle" / heldout_mask);
+    const Rigid3 cam_from_object = developer.CamFromObject(s);
+    bundle.heldout_views.push_back({name, heldout_image, heldout_mask, pinhole, cam_from_object});
+    test_model.images[static_cast<uint32_t>(i + 1)] = MakeColmapImage(i, name + ".png", cam_from_object);
+    tests_json.push_back(StationJson(name, image.generic_string(), mask.generic_string(), s,
+                                     cam_from_object));
     test_progress.Advance();
   }
 
@@ -475,7 +484,8 @@ SynthSummary RunSynth(const SynthOptions& options) {
   summary.width = width;
   summary.height = height;
   summary.gl_description = context.Description();
-  summary.seconds = setup.ElapsedSeconds();
+  summary.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.Commit();
   return summary;
 }
