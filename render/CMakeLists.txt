@@ -19,9 +19,19 @@ target_link_libraries(ulr_render PUBLIC ulr_io PRIVATE PkgConfig::EPOXY glfw glm
 
 if(ULR_BUILD_TESTS)
   file(GLOB ULR_RENDER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-  if(ULR_RENDER_TESTS)
-    add_executable(ulr_render_test ${ULR_RENDER_TESTS})
-    target_link_libraries(ulr_render_test PRIVATE ulr_render PkgConfig::EPOXY GTest::gtest_main)
-    gtest_discover_tests(ulr_render_test DISCOVERY_TIMEOUT 60)
+  list(FILTER ULR_RENDER_TESTS EXCLUDE REGEX "_xvfb_test\\.cpp$")
+  add_executable(ulr_render_test ${ULR_RENDER_TESTS})
+  target_link_libraries(ulr_render_test PRIVATE ulr_render PkgConfig::EPOXY GTest::gtest_main)
+  gtest_discover_tests(ulr_render_test DISCOVERY_TIMEOUT 60)
+
+  # Window tests need a display: ctest starts a virtual one with xvfb-run.
+  add_executable(ulr_window_test window_context_xvfb_test.cpp)
+  target_link_libraries(ulr_window_test PRIVATE ulr_render PkgConfig::EPOXY GTest::gtest_main)
+  find_program(XVFB_RUN xvfb-run)
+  if(XVFB_RUN)
+    add_test(NAME WindowContext.UnderXvfb
+             COMMAND ${XVFB_RUN} -a -s "-screen 0 640x480x24" $<TARGET_FILE:ulr_window_test>)
+  else()
+    message(WARNING "xvfb-run not found (package xvfb): the window test will not run")
   endif()
 endif()

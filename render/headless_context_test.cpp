@@ -8,6 +8,7 @@
 #include "io/error.h"
 #include "render/offscreen_target.h"
 #include "render/projection.h"
+#include "render/window_context.h"
 
 namespace ulr {
 namespace {
@@ -70,6 +71,23 @@ TEST(Projection, PixelCentresMapToFramebufferCentres) {
   const Eigen::Vector4d f = clip_from_cam * Eigen::Vector4d(0, 0, 10.0, 1);
   EXPECT_NEAR(n.z() / n.w(), -1.0, 1e-12);
   EXPECT_NEAR(f.z() / f.w(), 1.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace ulr
+
+namespace ulr {
+namespace {
+
+TEST(WindowContext, WithoutADisplayIsAClearError) {
+  ::unsetenv("DISPLAY");
+  ::unsetenv("WAYLAND_DISPLAY");
+  try {
+    WindowContext window({64, 48, "ulr", false, false});
+    FAIL() << "a window opened with no display";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("ulr render"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
