@@ -13,6 +13,8 @@
 namespace ulr {
 namespace fs = std::filesystem;
 using nlohmann::json;
+// Written in a fixed, human order (format and version first), read in any order.
+using OrderedJson = nlohmann::ordered_json;
 
 namespace {
 
@@ -149,24 +151,23 @@ BundleView ParseView(const JsonReader& in, const json& j, const std::string& fie
   return view;
 }
 
-json ViewToJson(const BundleView& view) {
+OrderedJson ViewToJson(const BundleView& view) {
   const Eigen::Matrix3d& r = view.cam_from_local.rotation;
   const Eigen::Vector3d& t = view.cam_from_local.translation;
-  json j = {{"name", view.name},
-            {"image", view.image.generic_string()},
-            {"width", view.camera.width},
-            {"height", view.camera.height},
-            {"fx", view.camera.fx},
-            {"fy", view.camera.fy},
-            {"cx", view.camera.cx},
-            {"cy", view.camera.cy},
-            {"R", {{r(0, 0), r(0, 1), r(0, 2)}, {r(1, 0), r(1, 1), r(1, 2)}, {r(2, 0), r(2, 1), r(2, 2)}}},
-            {"t", {t.x(), t.y(), t.z()}}};
+  OrderedJson j = {{"name", view.name}, {"image", view.image.generic_string()}};
   if (!view.mask.empty()) j["mask"] = view.mask.generic_string();
+  j["width"] = view.camera.width;
+  j["height"] = view.camera.height;
+  j["fx"] = view.camera.fx;
+  j["fy"] = view.camera.fy;
+  j["cx"] = view.camera.cx;
+  j["cy"] = view.camera.cy;
+  j["R"] = {{r(0, 0), r(0, 1), r(0, 2)}, {r(1, 0), r(1, 1), r(1, 2)}, {r(2, 0), r(2, 1), r(2, 2)}};
+  j["t"] = {t.x(), t.y(), t.z()};
   return j;
 }
 
-json Vector3ToJson(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+OrderedJson Vector3ToJson(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 void CheckScene(const SceneFrame& scene, const fs::path& file) {
   if (!scene.center.allFinite()) ThrowIn(file, "scene.center", "not finite");
@@ -297,7 +298,7 @@ void WriteBundle(const Bundle& bundle, const fs::path& directory) {
   CheckAllViews(bundle, directory, file);
   CheckMesh(bundle.mesh, directory / bundle.mesh_file);
 
-  json root;
+  OrderedJson root;
   root["format"] = kFormatName;
   root["version"] = kBundleFormatVersion;
   root["origin"] = Vector3ToJson(bundle.origin);
@@ -305,16 +306,16 @@ void WriteBundle(const Bundle& bundle, const fs::path& directory) {
                    {"radius", bundle.scene.radius},
                    {"up", Vector3ToJson(bundle.scene.up)}};
   root["mesh"] = bundle.mesh_file.generic_string();
-  root["views"] = json::array();
+  root["views"] = OrderedJson::array();
   for (const BundleView& v : bundle.views) root["views"].push_back(ViewToJson(v));
-  root["heldout_views"] = json::array();
+  root["heldout_views"] = OrderedJson::array();
   for (const BundleView& v : bundle.heldout_views) root["heldout_views"].push_back(ViewToJson(v));
-  json provenance = {{"command", bundle.provenance.command},
+  OrderedJson provenance = {{"command", bundle.provenance.command},
                      {"ulr_version", bundle.provenance.ulr_version},
                      {"inputs", bundle.provenance.inputs},
                      {"versions", bundle.provenance.versions}};
   if (!bundle.provenance.options_json.empty()) {
-    provenance["options"] = json::parse(bundle.provenance.options_json);
+    provenance["options"] = OrderedJson::parse(bundle.provenance.options_json);
   }
   root["provenance"] = provenance;
 

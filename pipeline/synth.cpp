@@ -28,7 +28,8 @@
 namespace ulr {
 namespace fs = std::filesystem;
 using Eigen::Vector3d;
-using nlohmann::json;
+// ordered: scene.json reads top-down in a human order.
+using json = nlohmann::ordered_json;
 
 namespace {
 
@@ -420,6 +421,8 @@ SynthSummary RunSynth(const SynthOptions& options) {
   bundle.provenance.command = "ulr synth";
   bundle.provenance.ulr_version = ULR_VERSION;
   bundle.provenance.options_json = options_json.dump();
+  // The photos are rendered: the GL driver is the "camera" that made them.
+  bundle.provenance.versions = {{"opengl", context.Description()}};
   WriteBundle(bundle, root / "bundle");
 
   json lights_json = json::array();
@@ -436,6 +439,7 @@ SynthSummary RunSynth(const SynthOptions& options) {
       {"format", "ulr-synthetic-scene"},
       {"version", 1},
       {"ulr_version", ULR_VERSION},
+      {"opengl", context.Description()},
       {"options", options_json},
       {"object",
        {{"name", options.object},

@@ -1,6 +1,7 @@
 #include "render/synthetic_scene_renderer.h"
 
 #include <cmath>
+#include <map>
 #include <numbers>
 
 #include "io/error.h"
@@ -46,7 +47,9 @@ struct SyntheticSceneRenderer::Gpu {
   gl::Program program;
   GpuMesh object;
   GpuMesh backdrop;
-  std::unique_ptr<OffscreenTarget> target;
+  // One target per size: a photo through a lens and its ideal pinhole twin alternate
+  // between two sizes, and re-creating targets every shot grew the driver's heap.
+  std::map<std::pair<int, int>, std::unique_ptr<OffscreenTarget>> targets;
 };
 
 SyntheticSceneRenderer::SyntheticSceneRenderer(const TriangleMesh& object,
@@ -56,7 +59,7 @@ SyntheticSceneRenderer::SyntheticSceneRenderer(const TriangleMesh& object,
       gl::LinkProgram({{GL_VERTEX_SHADER, "synth_surface.vert", ShaderSource("synth_surface.vert")},
                        {GL_FRAGMENT_SHADER, "synth_surface.frag",
                         ShaderSource("synth_surface.frag")}}),
-      GpuMesh(object), GpuMesh(MakeBackdropSphere(backdrop_radius)), nullptr});
+      GpuMesh(object), GpuMesh(MakeBackdropSphere(backdrop_radius)), {}});
 }
 
 SyntheticSceneRenderer::~SyntheticSceneRenderer() = default;
@@ -64,11 +67,9 @@ SyntheticSceneRenderer::~SyntheticSceneRenderer() = default;
 Image SyntheticSceneRenderer::Render(const SyntheticShot& shot) {
   if (shot.lights.size() > 8) throw Error("synthetic scene: at most 8 lights");
   if (shot.fiducials.size() > 16) throw Error("synthetic scene: at most 16 fiducials");
-  if (!gpu_->target || gpu_->target->width() != shot.camera.width ||
-      gpu_->target->height() != shot.camera.height) {
-    gpu_->target = std::make_unique<OffscreenTarget>(shot.camera.width, shot.camera.height);
-  }
-  const OffscreenTarget& target = *gpu_->target;
+  std::unique_ptr<OffscreenTarget>& slot = gpu_->targets[{shot.camera.width, shot.camera.height}];
+  if (!slot) slot = std::make_unique<OffscreenTarget>(shot.camera.width, shot.camera.height);
+  const OffscreenTarget& target = *slot;
   target.Bind();
   glClearColor(static_cast<float>(shot.background.x()), static_cast<float>(shot.background.y()),
                static_cast<float>(shot.background.z()), 0.0f);
