@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <numbers>
 
@@ -230,6 +231,9 @@ TEST_F(SynthTest, MeshPointsProjectWhereThePhotosShowThem) {
       ++measured;
     }
   }
+  std::cout << "fiducials: " << measured << " dots measured, worst " << worst
+            << " px from the distorted projection, " << worst_without_distortion
+            << " px from the pinhole one\n";
   EXPECT_GE(measured, 20);
   EXPECT_LT(worst, 0.5) << "a mesh point is drawn " << worst << " px from its projection";
   EXPECT_GT(worst_without_distortion, 1.0) << "the lens distortion did not reach the photos";
