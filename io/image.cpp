@@ -1,5 +1,7 @@
 #include "io/image.h"
 
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
@@ -98,6 +100,20 @@ void WriteImage(const std::filesystem::path& path, const Image& image, PixelDept
     std::filesystem::remove(partial, ec);
     ThrowIn(path, "cannot move the written image into place");
   }
+}
+
+Image ResizeImage(const Image& image, int width, int height) {
+  if (width <= 0 || height <= 0) throw Error("ResizeImage: target size must be positive");
+  if (width == image.width && height == image.height) return image;
+  const OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::FLOAT);
+  const OIIO::ImageBuf source(spec, const_cast<float*>(image.data.data()));
+  const OIIO::ImageBuf resized =
+      OIIO::ImageBufAlgo::resize(source, "", 0.0f, OIIO::ROI(0, width, 0, height, 0, 1, 0, image.channels));
+  if (resized.has_error()) throw Error(StrCat("cannot resize image: ", resized.geterror()));
+  Image out(width, height, image.channels);
+  resized.get_pixels(OIIO::ROI(0, width, 0, height, 0, 1, 0, image.channels), OIIO::TypeDesc::FLOAT,
+                     out.data.data());
+  return out;
 }
 
 float SrgbToLinear(float encoded) {

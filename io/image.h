@@ -49,6 +49,10 @@ enum class PixelDepth { kUint8, kUint16, kFloat32 };
 void WriteImage(const std::filesystem::path& path, const Image& image,
                 PixelDepth depth = PixelDepth::kUint8);
 
+// Resamples to width x height with OpenImageIO's default filter for the scale
+// (a wide windowed filter when shrinking: no aliasing). Channels are kept.
+Image ResizeImage(const Image& image, int width, int height);
+
 // The sRGB transfer functions (IEC 61966-2-1), per channel.
 float SrgbToLinear(float encoded);
 float LinearToSrgb(float linear);

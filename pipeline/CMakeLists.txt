@@ -3,7 +3,9 @@
 file(GLOB ULR_PIPELINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER ULR_PIPELINE_SOURCES EXCLUDE REGEX "(_test|main)\\.cpp$")
 add_library(ulr_pipeline STATIC ${ULR_PIPELINE_SOURCES})
-target_link_libraries(ulr_pipeline PUBLIC ulr_io ulr_render PRIVATE nlohmann_json::nlohmann_json)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+target_link_libraries(ulr_pipeline PUBLIC ulr_io ulr_render PRIVATE nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+target_include_directories(ulr_pipeline PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 add_executable(ulr main.cpp)
 target_link_libraries(ulr PRIVATE ulr_pipeline CLI11::CLI11)

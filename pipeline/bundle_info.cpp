@@ -11,24 +11,6 @@
 
 namespace ulr {
 
-GpuMemoryEstimate EstimateGpuMemory(const Bundle& bundle, int texture_size) {
-  int max_width = 1, max_height = 1;
-  for (const BundleView& v : bundle.views) {
-    const double scale = std::min(1.0, static_cast<double>(texture_size) /
-                                           std::max(v.camera.width, v.camera.height));
-    max_width = std::max(max_width, static_cast<int>(std::lround(v.camera.width * scale)));
-    max_height = std::max(max_height, static_cast<int>(std::lround(v.camera.height * scale)));
-  }
-  const double texels = static_cast<double>(max_width) * max_height * static_cast<double>(bundle.views.size());
-  GpuMemoryEstimate e;
-  e.texture_size = texture_size;
-  e.layer_width = max_width;
-  e.layer_height = max_height;
-  e.color_bytes = texels * 4.0 * 4.0 / 3.0;  // a full mip chain adds a third
-  e.depth_bytes = texels * 4.0;
-  return e;
-}
-
 BundleInfo InspectBundle(const std::filesystem::path& directory) {
   const Bundle bundle = ReadBundle(directory);
   BundleInfo info;
@@ -55,7 +37,7 @@ BundleInfo InspectBundle(const std::filesystem::path& directory) {
   info.origin = bundle.origin;
   info.scene = bundle.scene;
   info.provenance_command = bundle.provenance.command;
-  for (int size : {512, 1024, 2048}) info.gpu_memory.push_back(EstimateGpuMemory(bundle, size));
+  for (int size : {512, 1024, 2048}) info.gpu_memory.push_back(EstimateGpuMemory(bundle.views, size));
   return info;
 }
 

@@ -8,17 +8,9 @@
 #include <Eigen/Core>
 
 #include "io/bundle.h"
+#include "render/lumigraph_renderer.h"
 
 namespace ulr {
-
-struct GpuMemoryEstimate {
-  int texture_size;       // longest side of a view's texture layer, pixels
-  int layer_width;        // the texture array's layer size for this bundle
-  int layer_height;
-  double color_bytes;     // RGBA8 with a full mip chain, all views
-  double depth_bytes;     // 32-bit float depth map per view, no mips
-  double total_bytes() const { return color_bytes + depth_bytes; }
-};
 
 struct BundleInfo {
   std::filesystem::path directory;
@@ -38,11 +30,6 @@ struct BundleInfo {
 
 // Reads (and so validates) the bundle and summarizes it. Throws ulr::Error if invalid.
 BundleInfo InspectBundle(const std::filesystem::path& directory);
-
-// One texture-array layer holds every view: its size is the largest view scaled so
-// its longest side is `texture_size` (never upscaled), with room for the widest and
-// the tallest view.
-GpuMemoryEstimate EstimateGpuMemory(const Bundle& bundle, int texture_size);
 
 std::string FormatBundleInfo(const BundleInfo& info);
 std::string BundleInfoJson(const BundleInfo& info);

@@ -7,6 +7,8 @@
 
 #include "io/error.h"
 #include "pipeline/bundle_info.h"
+#include "pipeline/eval.h"
+#include "pipeline/render_command.h"
 #include "pipeline/preview.h"
 #include "pipeline/progress.h"
 #include "pipeline/synth.h"
@@ -85,6 +87,82 @@ void AddPreviewCommand(CLI::App& app, ulr::PreviewOptions& o) {
   cmd->add_flag("--force", o.force, "Replace an existing preview directory");
 }
 
+// The blending and GPU options `ulr render` and `ulr eval` share; names are parsed
+// into the typed settings after the command line is read.
+struct BlendArgs {
+  std::string mode = "improved";
+  std::string fallback = "nearest";
+  bool no_occlusion = false;
+  void Apply(ulr::BlendSettings& blend) const {
+    blend.mode = ulr::ParseBlendMode(mode);
+    blend.fallback = ulr::ParseFallback(fallback);
+    blend.occlusion = !no_occlusion;
+  }
+};
+
+void AddBlendOptions(CLI::App* cmd, BlendArgs& args, ulr::BlendSettings& blend,
+                     ulr::LumigraphLoadOptions& load) {
+  cmd->add_option("--mode", args.mode,
+                  "Blending: improved (Berrier et al., all views), buehler (k nearest, Buehler et "
+                  "al. 2001), diffuse (view-independent, like an exported texture)")
+      ->capture_default_str();
+  cmd->add_option("--alpha", blend.alpha,
+                  "Exponent of the improved weight, 1..10000; 0 = from the capture's angular density")
+      ->capture_default_str();
+  cmd->add_option("--k", blend.k, "Views per pixel for --mode buehler (1..16)")->capture_default_str();
+  cmd->add_flag("--no-occlusion", args.no_occlusion, "Skip the per-view depth test");
+  cmd->add_option("--depth-tolerance", blend.depth_epsilon,
+                  "Relative depth tolerance of the occlusion test (slope adds to it)")
+      ->capture_default_str();
+  cmd->add_option("--border-fade", blend.border_fade,
+                  "Fade width at each view's image border, fraction of its short side")
+      ->capture_default_str();
+  cmd->add_option("--fallback", args.fallback,
+                  "Where no view has weight: nearest (unoccluded view), mesh (grey proxy), transparent")
+      ->capture_default_str();
+  cmd->add_option("--texture-size", load.texture_size, "Longest side of each view on the GPU, pixels")
+      ->capture_default_str();
+  cmd->add_option("--gpu-memory", load.gpu_memory_mib,
+                  "GPU memory budget for views and depth maps, MiB (texture size shrinks to fit)")
+      ->capture_default_str();
+}
+
+void AddRenderCommand(CLI::App& app, ulr::RenderOptions& o, BlendArgs& blend) {
+  CLI::App* cmd = app.add_subcommand(
+      "render", "Render the lumigraph headless (EGL, no display) into image files; prints ms per frame.");
+  cmd->add_option("bundle", o.bundle, "Bundle directory")->required();
+  cmd->add_option("output", o.output, "Output directory (must not exist, unless --force)")->required();
+  cmd->add_option("--cameras", o.cameras,
+                  "views (the bundle's own), heldout, orbit, or a COLMAP model directory (PINHOLE)")
+      ->capture_default_str();
+  cmd->add_option("--frames", o.frames, "Orbit: frames per turn")->capture_default_str();
+  cmd->add_option("--width", o.width, "Orbit: frame width")->capture_default_str();
+  cmd->add_option("--height", o.height, "Orbit: frame height")->capture_default_str();
+  cmd->add_option("--elevation", o.elevation_deg, "Orbit: elevation in degrees")->capture_default_str();
+  cmd->add_option("--format", o.format, "png (sRGB) or exr (linear float)")->capture_default_str();
+  cmd->add_flag("--force", o.force, "Replace an earlier `ulr render` output");
+  AddBlendOptions(cmd, blend, o.blend, o.load);
+}
+
+struct EvalArgs {
+  ulr::EvalOptions options;
+  BlendArgs blend;
+};
+
+void AddEvalCommand(CLI::App& app, EvalArgs& a) {
+  CLI::App* cmd = app.add_subcommand(
+      "eval", "Render at held-out views and score against reference photos (PSNR, SSIM inside masks).");
+  cmd->add_option("bundle", a.options.bundle, "Bundle directory")->required();
+  cmd->add_option("--reference", a.options.reference,
+                  "Directory with colmap/ (PINHOLE cameras), images/, masks/ (e.g. ulr synth's OUT/test); "
+                  "default: the bundle's held-out views");
+  cmd->add_option("--json", a.options.json, "Also write the scores as JSON to this file");
+  cmd->add_option("--pictures", a.options.pictures,
+                  "Write reference | render | error pictures into this directory");
+  cmd->add_flag("--force", a.options.force, "Replace an earlier pictures directory");
+  AddBlendOptions(cmd, a.blend, a.options.blend, a.options.load);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -103,6 +181,11 @@ int main(int argc, char** argv) {
   AddSynthCommand(app, synth);
   AddInfoCommand(app, info);
   AddPreviewCommand(app, preview);
+  ulr::RenderOptions render;
+  BlendArgs render_blend;
+  AddRenderCommand(app, render, render_blend);
+  EvalArgs eval;
+  AddEvalCommand(app, eval);
 
   try {
     app.parse(argc, argv);
@@ -120,6 +203,16 @@ int main(int argc, char** argv) {
     } else if (app.got_subcommand("info")) {
       const ulr::BundleInfo i = ulr::InspectBundle(info.bundle);
       std::cout << (info.json ? ulr::BundleInfoJson(i) + "\n" : ulr::FormatBundleInfo(i));
+    } else if (app.got_subcommand("render")) {
+      render_blend.Apply(render.blend);
+      const ulr::RenderSummary s = ulr::RunRender(render);
+      std::cout << "wrote " << s.frames << " frames to " << s.output.string() << ": "
+                << s.ms_per_frame << " ms per frame, alpha " << s.alpha << ", textures "
+                << s.texture_size << " px (" << s.gpu_mib << " MiB); " << s.gl_description << "\n";
+    } else if (app.got_subcommand("eval")) {
+      eval.blend.Apply(eval.options.blend);
+      const ulr::EvalReport report = ulr::RunEval(eval.options);
+      std::cout << ulr::FormatEvalReport(report);
     } else if (app.got_subcommand("preview")) {
       const ulr::PreviewSummary s = ulr::RunPreview(preview);
       std::cout << "wrote " << s.frames << " frames to " << s.output.string() << " ("

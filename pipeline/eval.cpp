@@ -1,0 +1,166 @@
+#include "pipeline/eval.h"
+
+#include <chrono>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "io/atomic_directory.h"
+#include "io/bundle.h"
+#include "io/error.h"
+#include "pipeline/progress.h"
+#include "pipeline/render_command.h"
+#include "pipeline/view_cameras.h"
+#include "render/headless_context.h"
+
+namespace ulr {
+namespace fs = std::filesystem;
+namespace {
+
+struct ReferenceView {
+  NamedCamera camera;
+  fs::path image;
+  fs::path mask;  // empty: none
+};
+
+std::vector<ReferenceView> ReferenceViews(const EvalOptions& options, const Bundle& bundle) {
+  std::vector<ReferenceView> views;
+  if (options.reference.empty()) {
+    for (const BundleView& v : bundle.heldout_views) {
+      views.push_back({{v.name, v.camera, v.cam_from_local},
+                       options.bundle / v.image,
+                       v.mask.empty() ? fs::path() : options.bundle / v.mask});
+    }
+    if (views.empty()) {
+      throw Error(StrCat(options.bundle.string(),
+                         ": no held-out views to score; pass --reference DIR"));
+    }
+    return views;
+  }
+  const fs::path model = fs::exists(options.reference / "colmap") ? options.reference / "colmap"
+                                                                   : options.reference;
+  for (const NamedCamera& c : CamerasFromColmap(model, bundle)) {
+    ReferenceView v{c, {}, {}};
+    for (const char* ext : {".png", ".jpg", ".JPG", ".tif", ".exr"}) {
+      const fs::path candidate = options.reference / "images" / (c.name + ext);
+      if (fs::exists(candidate)) v.image = candidate;
+    }
+    if (v.image.empty()) {
+      throw Error(StrCat(options.reference.string(), ": no image for reference view ", c.name,
+                         " in images/"));
+    }
+    const fs::path mask = options.reference / "masks" / (c.name + ".png");
+    if (fs::exists(mask)) v.mask = mask;
+    views.push_back(v);
+  }
+  return views;
+}
+
+}  // namespace
+
+EvalReport RunEval(const EvalOptions& options) {
+  const Bundle bundle = ReadBundle(options.bundle);
+  const std::vector<ReferenceView> references = ReferenceViews(options, bundle);
+  std::unique_ptr<AtomicDirectory> pictures;
+  if (!options.pictures.empty()) {
+    pictures = std::make_unique<AtomicDirectory>(options.pictures,
+                                                 AtomicDirectoryOptions{options.force, {"eval.json"}});
+  }
+  HeadlessContext context;
+  LumigraphRenderer renderer(bundle, options.bundle, options.load);
+
+  EvalReport report;
+  report.mode = BlendModeName(options.blend.mode);
+  report.alpha = options.blend.alpha > 0 ? options.blend.alpha : renderer.auto_alpha();
+  report.occlusion = options.blend.occlusion;
+  report.texture_size = renderer.texture_size();
+  report.gl_description = context.Description();
+  Progress progress("eval: views", references.size());
+  for (const ReferenceView& r : references) {
+    const Image reference = ReadImage(r.image);
+    if (reference.width != r.camera.camera.width || reference.height != r.camera.camera.height) {
+      ThrowIn(r.image, StrCat("is ", reference.width, "x", reference.height, " but its camera is ",
+                              r.camera.camera.width, "x", r.camera.camera.height));
+    }
+    const Image mask = r.mask.empty() ? Image() : ReadImage(r.mask);
+    const auto start = std::chrono::steady_clock::now();
+    const Image rgba = renderer.Render(r.camera.camera, r.camera.cam_from_local, options.blend);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const Image rendered = EncodeSrgb(rgba);
+    report.views.push_back({r.camera.name, ScoreImage(reference, rendered, mask), ms});
+    if (pictures) {
+      const Image heat = ErrorHeatMap(reference, rendered);
+      WriteImage(pictures->staging() / (r.camera.name + ".png"), SideBySide({&reference, &rendered, &heat}));
+    }
+    progress.Advance();
+  }
+  for (const ViewScore& v : report.views) {
+    report.mean_psnr_db += v.scores.psnr_db;
+    report.mean_ssim += v.scores.ssim;
+    report.ms_per_frame += v.ms;
+  }
+  const double n = static_cast<double>(report.views.size());
+  report.mean_psnr_db /= n;
+  report.mean_ssim /= n;
+  report.ms_per_frame /= n;
+  if (pictures) {
+    std::ofstream(pictures->staging() / "eval.json") << EvalReportJson(report) << "\n";
+    pictures->Commit();
+  }
+  if (!options.json.empty()) {
+    const fs::path partial = options.json.string() + ".partial";
+    {
+      std::ofstream out(partial);
+      out << EvalReportJson(report) << "\n";
+      if (!out) ThrowIn(options.json, "cannot write");
+    }
+    fs::rename(partial, options.json);
+  }
+  return report;
+}
+
+std::string EvalReportJson(const EvalReport& report) {
+  nlohmann::ordered_json views = nlohmann::ordered_json::array();
+  for (const ViewScore& v : report.views) {
+    views.push_back({{"name", v.name},
+                     {"psnr_db", v.scores.psnr_db},
+                     {"ssim", v.scores.ssim},
+                     {"mask_fraction", v.scores.mask_fraction},
+                     {"ms", v.ms}});
+  }
+  return nlohmann::ordered_json{{"mode", report.mode},
+                                {"alpha", report.alpha},
+                                {"occlusion", report.occlusion},
+                                {"texture_size", report.texture_size},
+                                {"mean_psnr_db", report.mean_psnr_db},
+                                {"mean_ssim", report.mean_ssim},
+                                {"ms_per_frame", report.ms_per_frame},
+                                {"opengl", report.gl_description},
+                                {"views", views}}
+      .dump(2);
+}
+
+std::string FormatEvalReport(const EvalReport& report) {
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(2);
+  out << "mode " << report.mode << ", alpha " << report.alpha << ", occlusion "
+      << (report.occlusion ? "on" : "off") << ", textures " << report.texture_size << " px\n";
+  for (const ViewScore& v : report.views) {
+    out << "  " << v.name << "  PSNR " << v.scores.psnr_db << " dB  SSIM ";
+    out.precision(4);
+    out << v.scores.ssim;
+    out.precision(2);
+    out << "  " << v.ms << " ms\n";
+  }
+  out << "mean  PSNR " << report.mean_psnr_db << " dB  SSIM ";
+  out.precision(4);
+  out << report.mean_ssim;
+  out.precision(2);
+  out << "  " << report.ms_per_frame << " ms/frame (" << report.views.size() << " views)\n";
+  return out.str();
+}
+
+}  // namespace ulr

@@ -1,0 +1,292 @@
+#include "render/lumigraph_renderer.h"
+
+#include <epoxy/gl.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "io/error.h"
+#include "render/blend_weights.h"
+#include "render/gl/gl_objects.h"
+#include "render/gpu_mesh.h"
+#include "render/offscreen_target.h"
+#include "render/projection.h"
+#include "render/shader_library.h"
+
+namespace ulr {
+namespace {
+
+// Content size of a view's layer: the view scaled so its longest side is at most
+// texture_size, keeping its aspect (never stretched).
+Eigen::Vector2i ContentSize(const PinholeCamera& c, int texture_size) {
+  const double scale = std::min(1.0, static_cast<double>(texture_size) / std::max(c.width, c.height));
+  return {std::max(1, static_cast<int>(std::lround(c.width * scale))),
+          std::max(1, static_cast<int>(std::lround(c.height * scale)))};
+}
+
+int MipLevels(int width, int height) {
+  int levels = 1;
+  for (int s = std::max(width, height); s > 1; s /= 2) ++levels;
+  return levels;
+}
+
+// std430 layout of `View` in lumigraph.frag.
+struct GpuView {
+  float cam_from_local[16];
+  float intrinsics[4];
+  float image[4];
+  float layer[4];
+  float center[4];
+};
+static_assert(sizeof(GpuView) == 128);
+
+Rigid3 Recentred(const Rigid3& cam_from_local, const Eigen::Vector3d& origin) {
+  // x_cam = R (x_gpu + origin) + t  =>  t' = t + R origin
+  return {cam_from_local.rotation, cam_from_local.translation + cam_from_local.rotation * origin};
+}
+
+// Linear-light area resampling of an sRGB image into RGBA8 sRGB bytes, alpha = mask.
+std::vector<uint8_t> LayerBytes(const Image& photo, const Image* mask, Eigen::Vector2i content,
+                                int layer_width, int layer_height) {
+  Image linear(photo.width, photo.height, 4, 1.0f);
+  for (int y = 0; y < photo.height; ++y) {
+    for (int x = 0; x < photo.width; ++x) {
+      for (int c = 0; c < 3; ++c) {
+        linear.at(x, y, c) = SrgbToLinear(photo.at(x, y, std::min(c, photo.channels - 1)));
+      }
+      if (mask != nullptr) linear.at(x, y, 3) = mask->at(x, y, 0) > 0.5f ? 1.0f : 0.0f;
+    }
+  }
+  const Image resized = ResizeImage(linear, content.x(), content.y());
+  std::vector<uint8_t> bytes(static_cast<size_t>(layer_width) * layer_height * 4, 0);
+  for (int y = 0; y < content.y(); ++y) {
+    for (int x = 0; x < content.x(); ++x) {
+      uint8_t* out = &bytes[(static_cast<size_t>(y) * layer_width + x) * 4];
+      for (int c = 0; c < 3; ++c) out[c] = QuantizeUnorm8(LinearToSrgb(resized.at(x, y, c)));
+      out[3] = QuantizeUnorm8(resized.at(x, y, 3));
+    }
+  }
+  return bytes;
+}
+
+TriangleMesh RecentredMesh(const TriangleMesh& mesh, const Eigen::Vector3d& origin) {
+  TriangleMesh out = mesh;
+  for (Eigen::Vector3d& v : out.vertices) v -= origin;
+  if (out.normals.size() != out.vertices.size()) out.normals = VertexNormals(mesh);
+  return out;
+}
+
+GLint Uniform(GLuint program, const char* name) { return glGetUniformLocation(program, name); }
+
+}  // namespace
+
+GpuMemoryEstimate EstimateGpuMemory(const std::vector<BundleView>& views, int texture_size) {
+  int layer_width = 1, layer_height = 1;
+  for (const BundleView& v : views) {
+    const Eigen::Vector2i content = ContentSize(v.camera, texture_size);
+    layer_width = std::max(layer_width, content.x());
+    layer_height = std::max(layer_height, content.y());
+  }
+  const double texels = static_cast<double>(layer_width) * layer_height * static_cast<double>(views.size());
+  return {texture_size, layer_width, layer_height, texels * 4.0 * 4.0 / 3.0, texels * 4.0};
+}
+
+int FitTextureSize(const std::vector<BundleView>& views, int requested, double budget_bytes) {
+  int size = std::max(requested, 16);
+  while (size > 16 && EstimateGpuMemory(views, size).total_bytes() > budget_bytes) {
+    size = static_cast<int>(size * 0.9);
+  }
+  return size;
+}
+
+struct LumigraphRenderer::Gpu {
+  gl::Program blend;
+  gl::Program depth;
+  GpuMesh mesh;
+  gl::Texture colors;
+  gl::Texture depths;
+  gl::Buffer views;
+  int view_count = 0;
+  std::unique_ptr<OffscreenTarget> target;
+};
+
+LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem::path& directory,
+                                     const LumigraphLoadOptions& options)
+    : gpu_origin_(bundle.scene.center), scene_(bundle.scene) {
+  const std::vector<BundleView>& views = bundle.views;
+  if (views.empty()) throw Error("lumigraph: the bundle has no views");
+  GLint max_layers = 0, max_size = 0;
+  glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &max_layers);
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+  if (static_cast<GLint>(views.size()) > max_layers) {
+    throw Error(StrCat("lumigraph: ", views.size(), " views exceed this driver's ", max_layers,
+                       " texture-array layers"));
+  }
+  texture_size_ = FitTextureSize(views, std::min(options.texture_size, static_cast<int>(max_size)),
+                                 options.gpu_memory_mib * 1024.0 * 1024.0);
+  memory_ = EstimateGpuMemory(views, texture_size_);
+  const int lw = memory_.layer_width, lh = memory_.layer_height;
+  const GLsizei count = static_cast<GLsizei>(views.size());
+
+  gpu_ = std::make_unique<Gpu>(Gpu{
+      gl::LinkProgram({{GL_VERTEX_SHADER, "lumigraph.vert", ShaderSource("lumigraph.vert")},
+                       {GL_FRAGMENT_SHADER, "lumigraph.frag", ShaderSource("lumigraph.frag")}}),
+      gl::LinkProgram(
+          {{GL_VERTEX_SHADER, "lumigraph_depth.vert", ShaderSource("lumigraph_depth.vert")},
+           {GL_FRAGMENT_SHADER, "lumigraph_depth.frag", ShaderSource("lumigraph_depth.frag")}}),
+      GpuMesh(RecentredMesh(bundle.mesh, gpu_origin_)), gl::CreateTexture(GL_TEXTURE_2D_ARRAY),
+      gl::CreateTexture(GL_TEXTURE_2D_ARRAY), gl::CreateBuffer(), count, nullptr});
+
+  // Colours: sRGB storage, so sampling decodes to linear and filtering happens in linear.
+  const GLuint colors = gpu_->colors.id();
+  glTextureStorage3D(colors, MipLevels(lw, lh), GL_SRGB8_ALPHA8, lw, lh, count);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  std::vector<GpuView> gpu_views(views.size());
+  std::vector<Eigen::Vector3d> centers;
+  for (size_t i = 0; i < views.size(); ++i) {
+    const BundleView& v = views[i];
+    const Image photo = ReadImage(directory / v.image);
+    Image mask;
+    if (!v.mask.empty()) mask = ReadImage(directory / v.mask);
+    const Eigen::Vector2i content = ContentSize(v.camera, texture_size_);
+    const std::vector<uint8_t> bytes = LayerBytes(photo, mask.empty() ? nullptr : &mask, content, lw, lh);
+    glTextureSubImage3D(colors, 0, 0, 0, static_cast<GLint>(i), lw, lh, 1, GL_RGBA,
+                        GL_UNSIGNED_BYTE, bytes.data());
+
+    const Rigid3 cam_from_gpu = Recentred(v.cam_from_local, gpu_origin_);
+    const Eigen::Matrix4f m = ToFloat(cam_from_gpu.Matrix());
+    GpuView& g = gpu_views[i];
+    std::copy(m.data(), m.data() + 16, g.cam_from_local);
+    const PinholeCamera& c = v.camera;
+    const float sx = static_cast<float>(content.x()) / static_cast<float>(c.width);
+    const float sy = static_cast<float>(content.y()) / static_cast<float>(c.height);
+    g.intrinsics[0] = static_cast<float>(c.fx);
+    g.intrinsics[1] = static_cast<float>(c.fy);
+    g.intrinsics[2] = static_cast<float>(c.cx);
+    g.intrinsics[3] = static_cast<float>(c.cy);
+    g.image[0] = static_cast<float>(c.width);
+    g.image[1] = static_cast<float>(c.height);
+    g.image[2] = 0.0f;
+    g.image[3] = 0.0f;
+    g.layer[0] = sx / static_cast<float>(lw);
+    g.layer[1] = sy / static_cast<float>(lh);
+    g.layer[2] = static_cast<float>(1.0 / (std::min(c.fx, c.fy) * std::min(sx, sy)));
+    g.layer[3] = 0.0f;
+    const Eigen::Vector3d center = CameraCenter(cam_from_gpu);
+    for (int k = 0; k < 3; ++k) g.center[k] = static_cast<float>(center[k]);
+    g.center[3] = 1.0f;
+    centers.push_back(CameraCenter(v.cam_from_local));
+  }
+  glGenerateTextureMipmap(colors);
+  glTextureParameteri(colors, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTextureParameteri(colors, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTextureParameteri(colors, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(colors, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glNamedBufferStorage(gpu_->views.id(), static_cast<GLsizeiptr>(gpu_views.size() * sizeof(GpuView)),
+                       gpu_views.data(), GL_DYNAMIC_STORAGE_BIT);
+  auto_alpha_ = AutoAlpha(centers, bundle.scene.center);
+
+  // Depth maps, one layer per view, at the colour layer's resolution.
+  const GLuint depths = gpu_->depths.id();
+  glTextureStorage3D(depths, 1, GL_R32F, lw, lh, count);
+  glTextureParameteri(depths, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(depths, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTextureParameteri(depths, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(depths, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  gl::Renderbuffer z_buffer = gl::CreateRenderbuffer();
+  glNamedRenderbufferStorage(z_buffer.id(), GL_DEPTH_COMPONENT32F, lw, lh);
+  gl::Framebuffer framebuffer = gl::CreateFramebuffer();
+  glNamedFramebufferRenderbuffer(framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, z_buffer.id());
+  const GLuint program = gpu_->depth.id();
+  glUseProgram(program);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  const double radius = bundle.scene.radius;
+  for (size_t i = 0; i < views.size(); ++i) {
+    glNamedFramebufferTextureLayer(framebuffer.id(), GL_COLOR_ATTACHMENT0, depths, 0, static_cast<GLint>(i));
+    if (glCheckNamedFramebufferStatus(framebuffer.id(), GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+      throw Error("lumigraph: depth-map framebuffer incomplete");
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer.id());
+    const Eigen::Vector2i content = ContentSize(views[i].camera, texture_size_);
+    glViewport(0, 0, lw, lh);
+    const float nothing[4] = {std::numeric_limits<float>::max(), 0, 0, 0};
+    glClearBufferfv(GL_COLOR, 0, nothing);
+    glClearDepth(1.0);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    // The view's camera at layer resolution, drawn into the layer's top-left content.
+    PinholeCamera layer_camera = views[i].camera;
+    const double sx = static_cast<double>(content.x()) / layer_camera.width;
+    const double sy = static_cast<double>(content.y()) / layer_camera.height;
+    layer_camera.fx *= sx;
+    layer_camera.cx *= sx;
+    layer_camera.fy *= sy;
+    layer_camera.cy *= sy;
+    layer_camera.width = lw;
+    layer_camera.height = lh;
+    const Rigid3 cam_from_gpu = Recentred(views[i].cam_from_local, gpu_origin_);
+    const double distance = (CameraCenter(cam_from_gpu)).norm();  // scene centre is the origin
+    const double near = std::max(1e-4 * radius, distance - 4.0 * radius);
+    const double far = distance + 4.0 * radius;
+    const Eigen::Matrix4f clip = ToFloat(ClipFromCamera(layer_camera, near, far) * cam_from_gpu.Matrix());
+    const Eigen::Matrix4f cam = ToFloat(cam_from_gpu.Matrix());
+    glUniformMatrix4fv(Uniform(program, "u_clip_from_local"), 1, GL_FALSE, clip.data());
+    glUniformMatrix4fv(Uniform(program, "u_cam_from_local"), 1, GL_FALSE, cam.data());
+    gpu_->mesh.Draw();
+  }
+  glUseProgram(0);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  gl::CheckErrors("loading the lumigraph");
+}
+
+LumigraphRenderer::~LumigraphRenderer() = default;
+
+Image LumigraphRenderer::Render(const PinholeCamera& camera, const Rigid3& cam_from_local,
+                                const BlendSettings& settings) {
+  if (settings.k < 1 || settings.k > 16) throw Error("lumigraph: k must be 1..16");
+  const double alpha = settings.alpha > 0.0 ? settings.alpha : auto_alpha_;
+  if (!(alpha >= 1.0 && alpha <= 1e4)) throw Error("lumigraph: alpha must be in [1, 10000]");
+  if (!gpu_->target || gpu_->target->width() != camera.width || gpu_->target->height() != camera.height) {
+    gpu_->target = std::make_unique<OffscreenTarget>(camera.width, camera.height);
+  }
+  gpu_->target->Bind();
+  glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_CULL_FACE);
+
+  const Rigid3 cam_from_gpu = Recentred(cam_from_local, gpu_origin_);
+  const double distance = CameraCenter(cam_from_gpu).norm();
+  const double near = std::max(1e-4 * scene_.radius, distance - 4.0 * scene_.radius);
+  const double far = distance + 4.0 * scene_.radius;
+  const GLuint program = gpu_->blend.id();
+  glUseProgram(program);
+  const Eigen::Matrix4f clip = ToFloat(ClipFromCamera(camera, near, far) * cam_from_gpu.Matrix());
+  glUniformMatrix4fv(Uniform(program, "u_clip_from_local"), 1, GL_FALSE, clip.data());
+  const Eigen::Vector3f eye = CameraCenter(cam_from_gpu).cast<float>();
+  glUniform3fv(Uniform(program, "u_eye"), 1, eye.data());
+  glUniform1i(Uniform(program, "u_view_count"), gpu_->view_count);
+  glUniform1i(Uniform(program, "u_mode"), static_cast<int>(settings.mode));
+  glUniform1f(Uniform(program, "u_alpha"), static_cast<float>(alpha));
+  glUniform1i(Uniform(program, "u_k"), settings.k);
+  glUniform1i(Uniform(program, "u_occlusion"), settings.occlusion ? 1 : 0);
+  glUniform1f(Uniform(program, "u_depth_epsilon"), static_cast<float>(settings.depth_epsilon));
+  glUniform1i(Uniform(program, "u_fallback"), static_cast<int>(settings.fallback));
+  glUniform1f(Uniform(program, "u_border_fade"), static_cast<float>(settings.border_fade));
+  glBindTextureUnit(0, gpu_->colors.id());
+  glBindTextureUnit(1, gpu_->depths.id());
+  glUniform1i(Uniform(program, "u_colors"), 0);
+  glUniform1i(Uniform(program, "u_depths"), 1);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, gpu_->views.id());
+  gpu_->mesh.Draw();
+  glUseProgram(0);
+  gl::CheckErrors("rendering the lumigraph");
+  return gpu_->target->ReadRgba();
+}
+
+}  // namespace ulr
