@@ -14,20 +14,20 @@ long double LogImprovedWeightReference(long double h, long double alpha) {
 }
 
 namespace {
-// GLSL has neither log1p nor expm1: the shader uses these, and so do we here. Both are
-// Kahan/Goldberg's tricks: the rounding of 1 + x (or of exp(y)) cancels out, leaving a
-// few ulps of error in single precision.
+// Exactly render/shaders/lumigraph_weights.glsl, operation for operation.
 float Log1pFloat(float x) {
-  const float u = 1.0f + x;
-  if (u == 1.0f) return x;
-  return std::log(u) * (x / (u - 1.0f));
+  if (std::abs(x) < 0.05f) {
+    return x * (1.0f + x * (-1.0f / 2.0f + x * (1.0f / 3.0f + x * (-1.0f / 4.0f + x * (1.0f / 5.0f +
+           x * (-1.0f / 6.0f + x * (1.0f / 7.0f + x * (-1.0f / 8.0f))))))));
+  }
+  return std::log(1.0f + x);
 }
 float Expm1Float(float y) {
-  const float u = std::exp(y);
-  if (u == 1.0f) return y;
-  const float um1 = u - 1.0f;
-  if (um1 == -1.0f) return -1.0f;
-  return um1 * (y / std::log(u));
+  if (std::abs(y) < 0.05f) {
+    return y * (1.0f + y * (1.0f / 2.0f + y * (1.0f / 6.0f + y * (1.0f / 24.0f + y * (1.0f / 120.0f +
+           y * (1.0f / 720.0f + y * (1.0f / 5040.0f)))))));
+  }
+  return std::exp(y) - 1.0f;
 }
 }  // namespace
 

@@ -81,6 +81,10 @@ GLint Uniform(GLuint program, const char* name) { return glGetUniformLocation(pr
 
 }  // namespace
 
+std::string WithWeights(std::string_view fragment_source) {
+  return std::string(ShaderSource("lumigraph_weights.glsl")) + "\n" + std::string(fragment_source);
+}
+
 GpuMemoryEstimate EstimateGpuMemory(const std::vector<BundleView>& views, int texture_size) {
   int layer_width = 1, layer_height = 1;
   for (const BundleView& v : views) {
@@ -129,9 +133,10 @@ LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem
   const int lw = memory_.layer_width, lh = memory_.layer_height;
   const GLsizei count = static_cast<GLsizei>(views.size());
 
+  const std::string blend_source = WithWeights(ShaderSource("lumigraph.frag"));
   gpu_ = std::make_unique<Gpu>(Gpu{
       gl::LinkProgram({{GL_VERTEX_SHADER, "lumigraph.vert", ShaderSource("lumigraph.vert")},
-                       {GL_FRAGMENT_SHADER, "lumigraph.frag", ShaderSource("lumigraph.frag")}}),
+                       {GL_FRAGMENT_SHADER, "lumigraph_weights.glsl + lumigraph.frag", blend_source}}),
       gl::LinkProgram(
           {{GL_VERTEX_SHADER, "lumigraph_depth.vert", ShaderSource("lumigraph_depth.vert")},
            {GL_FRAGMENT_SHADER, "lumigraph_depth.frag", ShaderSource("lumigraph_depth.frag")}}),

@@ -55,6 +55,9 @@ GpuMemoryEstimate EstimateGpuMemory(const std::vector<BundleView>& views, int te
 // The largest texture size <= requested whose estimate fits the budget (at least 16).
 int FitTextureSize(const std::vector<BundleView>& views, int requested, double budget_bytes);
 
+// `fragment_source` with the weight functions (lumigraph_weights.glsl) prepended.
+std::string WithWeights(std::string_view fragment_source);
+
 class LumigraphRenderer {
  public:
   // Needs a current GL 4.5 context for its whole life. Reads every blend-set view's

@@ -39,25 +39,7 @@ out vec4 o_color;  // linear colour; alpha 1 where the proxy is drawn (0: transp
 
 const float kNegativeHuge = -3.0e38;
 
-// Kahan/Goldberg: accurate log(1 + x) and exp(y) - 1 in single precision. Mirrored on
-// the CPU by render/blend_weights.cpp, which bounds this shader's error.
-float Log1p(float x) {
-  float u = 1.0 + x;
-  if (u == 1.0) return x;
-  return log(u) * (x / (u - 1.0));
-}
-float Expm1(float y) {
-  float u = exp(y);
-  if (u == 1.0) return y;
-  float um1 = u - 1.0;
-  if (um1 == -1.0) return -1.0;
-  return um1 * (y / log(u));
-}
-// log w of the improved weight for h = 1 - c in (0, 1).
-float LogImprovedWeight(float h, float alpha) {
-  float a_log_c = alpha * Log1p(-h);
-  return a_log_c - log(-Expm1(a_log_c));
-}
+// Log1p, Expm1 and LogImprovedWeight come from lumigraph_weights.glsl, prepended at link.
 
 struct Sample {
   bool valid;
