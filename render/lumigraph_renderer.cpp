@@ -283,6 +283,7 @@ Image LumigraphRenderer::Render(const PinholeCamera& camera, const Rigid3& cam_f
   glUniform1f(Uniform(program, "u_depth_epsilon"), static_cast<float>(settings.depth_epsilon));
   glUniform1i(Uniform(program, "u_fallback"), static_cast<int>(settings.fallback));
   glUniform1f(Uniform(program, "u_border_fade"), static_cast<float>(settings.border_fade));
+  glUniform1f(Uniform(program, "u_viewer_focal"), static_cast<float>(std::min(camera.fx, camera.fy)));
   glBindTextureUnit(0, gpu_->colors.id());
   glBindTextureUnit(1, gpu_->depths.id());
   glUniform1i(Uniform(program, "u_colors"), 0);

@@ -33,31 +33,29 @@ uniform int u_k;
 uniform bool u_occlusion;
 uniform float u_depth_epsilon;    // relative depth tolerance
 uniform int u_fallback;           // 0 nearest unoccluded view, 1 mesh colour, 2 transparent
-uniform float u_border_fade;      // fade width, fraction of the image's short side
+uniform float u_border_fade;
+uniform float u_viewer_focal;     // the output camera's focal length, pixels      // fade width, fraction of the image's short side
 
 out vec4 o_color;  // linear colour; alpha 1 where the proxy is drawn (0: transparent fallback)
 
 const float kNegativeHuge = -3.0e38;
+// 1 - c below which two directions are the same up to float rounding of normalize()
+// (an angle of 1.4e-5 rad): the view is then used alone (epipole consistency).
+const float kEpipole = 1e-10;
 
 // Log1p, Expm1 and LogImprovedWeight come from lumigraph_weights.glsl, prepended at link.
 
 struct Sample {
   bool valid;
   vec4 color;
-  vec3 to_camera;
+  float h;     // 1 - c against the reference direction, from the half-angle
   float fade;
 };
 
-vec2 LayerUv(View v, vec3 q) {
-  vec3 x = (v.cam_from_local * vec4(q, 1.0)).xyz;
-  return (v.intrinsics.xy * (x.xy / x.z) + v.intrinsics.zw) * v.layer.xy;
-}
-
 // Looks view i up at p: valid when p is in front, inside the image, unmasked and
-// (with occlusion) not behind a closer surface. dpdx, dpdy: p's change across one
-// output pixel. Texture gradients come from them, not from implicit derivatives,
-// which are undefined inside this non-uniform loop.
-Sample LookUp(int i, vec3 p, vec3 n, vec3 dpdx, vec3 dpdy) {
+// (with occlusion) not behind a closer surface. `footprint`: the size of one output
+// pixel at p, in world units across the ray.
+Sample LookUp(int i, vec3 p, vec3 n, vec3 reference, float footprint) {
   Sample s;
   s.valid = false;
   View v = views[i];
@@ -67,19 +65,24 @@ Sample LookUp(int i, vec3 p, vec3 n, vec3 dpdx, vec3 dpdy) {
   vec2 size = v.image.xy;
   if (any(lessThan(pixel, vec2(0.0))) || any(greaterThan(pixel, size))) return s;
   vec2 uv = pixel * v.layer.xy;
-  s.to_camera = normalize(v.center.xyz - p);
-  if (u_occlusion) {
+  vec3 to_camera = normalize(v.center.xyz - p);
+  s.h = 0.5 * dot(to_camera - reference, to_camera - reference);
+  // At the epipole the view looks along the viewer's own ray: what the viewer sees,
+  // it sees. Skipping the test there keeps a source view exact at depth edges.
+  if (u_occlusion && !(u_mode != 2 && s.h <= kEpipole)) {
     float stored = textureLod(u_depths, vec3(uv, float(i)), 0.0).r;
     // A depth texel spans x.z * texel_angle across; on a surface tilted by theta from
     // the ray, depth changes by that times tan(theta) per texel.
-    float cos_theta = max(abs(dot(n, s.to_camera)), 0.05);
+    float cos_theta = max(abs(dot(n, to_camera)), 0.05);
     float tan_theta = sqrt(max(1.0 - cos_theta * cos_theta, 0.0)) / cos_theta;
     float tolerance = x.z * (u_depth_epsilon + 2.0 * v.layer.z * tan_theta);
     if (x.z > stored + tolerance) return s;
   }
-  vec2 duv_dx = LayerUv(v, p + dpdx) - uv;
-  vec2 duv_dy = LayerUv(v, p + dpdy) - uv;
-  s.color = textureGrad(u_colors, vec3(uv, float(i)), duv_dx, duv_dy);
+  // Mip level from the footprint in this view's texels. Not from screen derivatives:
+  // they are undefined in this non-uniform loop and explode at depth edges, where a
+  // 2x2 quad straddles two surfaces.
+  float texels = footprint / (x.z * v.layer.z);
+  s.color = textureLod(u_colors, vec3(uv, float(i)), log2(max(texels, 1.0)));
   if (s.color.a <= 0.0) return s;
   // Fade towards the image border, so views enter and leave without seams.
   vec2 inside = min(pixel, size - pixel);
@@ -92,7 +95,7 @@ Sample LookUp(int i, vec3 p, vec3 n, vec3 dpdx, vec3 dpdy) {
 
 void main() {
   vec3 p = v_position;
-  vec3 dpdx = dFdx(p), dpdy = dFdy(p);  // here, in uniform control flow
+  float footprint = length(u_eye - p) / u_viewer_focal;
   vec3 to_eye = normalize(u_eye - p);
   vec3 n = normalize(v_normal);
   if (dot(n, to_eye) < 0.0) n = -n;
@@ -105,10 +108,9 @@ void main() {
     int count = 0;
     int k = clamp(u_k, 1, 16);
     for (int i = 0; i < u_view_count; ++i) {
-      Sample s = LookUp(i, p, n, dpdx, dpdy);
+      Sample s = LookUp(i, p, n, reference, footprint);
       if (!s.valid) continue;
-      float h = 0.5 * dot(s.to_camera - reference, s.to_camera - reference);
-      float penalty = 2.0 * asin(min(sqrt(0.5 * h), 1.0));  // the angle, stably
+      float penalty = 2.0 * asin(min(sqrt(0.5 * s.h), 1.0));  // the angle, stably
       int j = min(count, k - 1);
       if (count >= k && penalty >= best[k - 1]) continue;
       while (j > 0 && best[j - 1] > penalty) { best[j] = best[j - 1]; --j; }
@@ -124,11 +126,11 @@ void main() {
   float nearest_h = 1e30;
   vec3 nearest_color = vec3(0.0);
   for (int i = 0; i < u_view_count; ++i) {
-    Sample s = LookUp(i, p, n, dpdx, dpdy);
+    Sample s = LookUp(i, p, n, reference, footprint);
     if (!s.valid) continue;
-    float h = 0.5 * dot(s.to_camera - reference, s.to_camera - reference);
+    float h = s.h;
     if (h < nearest_h) { nearest_h = h; nearest_color = s.color.rgb; }
-    if (h <= 0.0) {
+    if (h <= kEpipole) {
       // The epipole: D (or the normal, for diffuse) coincides with this view: use it alone.
       o_color = vec4(s.color.rgb, 1.0);
       return;
