@@ -8,6 +8,7 @@
 
 #include "io/error.h"
 #include "io/image.h"
+#include "io/json_reader.h"
 #include "io/ply.h"
 
 namespace ulr {
@@ -19,75 +20,6 @@ using OrderedJson = nlohmann::ordered_json;
 namespace {
 
 constexpr const char* kFormatName = "ulr-lumigraph-bundle";
-
-// Reading: every accessor names the file and the field it failed on.
-class JsonReader {
- public:
-  explicit JsonReader(fs::path file) : file_(std::move(file)) {}
-
-  const json& Member(const json& object, const std::string& key, const std::string& field) const {
-    if (!object.is_object()) ThrowIn(file_, field, "expected a JSON object");
-    auto it = object.find(key);
-    if (it == object.end()) ThrowIn(file_, Join(field, key), "missing");
-    return *it;
-  }
-  double Number(const json& object, const std::string& key, const std::string& field) const {
-    const json& value = Member(object, key, field);
-    if (!value.is_number()) ThrowIn(file_, Join(field, key), "expected a number");
-    const double number = value.get<double>();
-    if (!std::isfinite(number)) ThrowIn(file_, Join(field, key), "not finite");
-    return number;
-  }
-  int Integer(const json& object, const std::string& key, const std::string& field) const {
-    const json& value = Member(object, key, field);
-    if (!value.is_number_integer()) ThrowIn(file_, Join(field, key), "expected an integer");
-    return value.get<int>();
-  }
-  std::string String(const json& object, const std::string& key, const std::string& field) const {
-    const json& value = Member(object, key, field);
-    if (!value.is_string()) ThrowIn(file_, Join(field, key), "expected a string");
-    return value.get<std::string>();
-  }
-  Eigen::Vector3d Vector3(const json& object, const std::string& key,
-                          const std::string& field) const {
-    const json& value = Member(object, key, field);
-    const std::string where = Join(field, key);
-    if (!value.is_array() || value.size() != 3) ThrowIn(file_, where, "expected 3 numbers");
-    Eigen::Vector3d v;
-    for (int i = 0; i < 3; ++i) v[i] = Element(value, i, where);
-    return v;
-  }
-  Eigen::Matrix3d Matrix3(const json& object, const std::string& key,
-                          const std::string& field) const {
-    const json& value = Member(object, key, field);
-    const std::string where = Join(field, key);
-    if (!value.is_array() || value.size() != 3) {
-      ThrowIn(file_, where, "expected 3 rows of 3 numbers");
-    }
-    Eigen::Matrix3d m;
-    for (int r = 0; r < 3; ++r) {
-      if (!value[r].is_array() || value[r].size() != 3) {
-        ThrowIn(file_, where, "expected 3 rows of 3 numbers");
-      }
-      for (int c = 0; c < 3; ++c) m(r, c) = Element(value[r], c, where);
-    }
-    return m;
-  }
-  const fs::path& file() const { return file_; }
-
-  static std::string Join(const std::string& field, const std::string& key) {
-    return field.empty() ? key : field + "." + key;
-  }
-
- private:
-  double Element(const json& array, int i, const std::string& where) const {
-    if (!array[i].is_number()) ThrowIn(file_, where, "expected numbers");
-    const double v = array[i].get<double>();
-    if (!std::isfinite(v)) ThrowIn(file_, where, "not finite");
-    return v;
-  }
-  fs::path file_;
-};
 
 // Bundle paths stay inside the bundle: relative, no "..".
 fs::path CheckRelativePath(const std::string& text, const fs::path& file,
@@ -146,8 +78,7 @@ BundleView ParseView(const JsonReader& in, const json& j, const std::string& fie
   view.camera.fy = in.Number(j, "fy", field);
   view.camera.cx = in.Number(j, "cx", field);
   view.camera.cy = in.Number(j, "cy", field);
-  view.cam_from_local.rotation = in.Matrix3(j, "R", field);
-  view.cam_from_local.translation = in.Vector3(j, "t", field);
+  view.cam_from_local = ReadPose(in, j, field);
   return view;
 }
 
@@ -201,10 +132,8 @@ void CheckMesh(const TriangleMesh& mesh, const fs::path& mesh_path) {
 
 }  // namespace
 
-void CheckView(const BundleView& view, const fs::path& directory, const fs::path& json_file,
-               const std::string& field) {
-  if (view.name.empty()) ThrowIn(json_file, field + ".name", "empty");
-  const PinholeCamera& c = view.camera;
+void CheckCameraAndPose(const PinholeCamera& c, const Rigid3& cam_from_local,
+                        const fs::path& json_file, const std::string& field) {
   if (c.width <= 0 || c.height <= 0) {
     ThrowIn(json_file, field + ".width", StrCat("image size must be positive (got ", c.width, "x",
                                                 c.height, ")"));
@@ -218,10 +147,17 @@ void CheckView(const BundleView& view, const fs::path& directory, const fs::path
   if (!std::isfinite(c.cx) || !std::isfinite(c.cy)) {
     ThrowIn(json_file, field + ".cx", "principal point is not finite");
   }
-  CheckRotation(view.cam_from_local.rotation, json_file, field + ".R");
-  if (!view.cam_from_local.translation.allFinite()) {
+  CheckRotation(cam_from_local.rotation, json_file, field + ".R");
+  if (!cam_from_local.translation.allFinite()) {
     ThrowIn(json_file, field + ".t", "translation is not finite");
   }
+}
+
+void CheckView(const BundleView& view, const fs::path& directory, const fs::path& json_file,
+               const std::string& field) {
+  if (view.name.empty()) ThrowIn(json_file, field + ".name", "empty");
+  const PinholeCamera& c = view.camera;
+  CheckCameraAndPose(c, view.cam_from_local, json_file, field);
   CheckImageFile(directory, view.image, c.width, c.height, json_file, field + ".image");
   if (!view.mask.empty()) {
     CheckImageFile(directory, view.mask, c.width, c.height, json_file, field + ".mask");

@@ -64,6 +64,11 @@ Bundle ReadBundle(const std::filesystem::path& directory);
 // validated exactly as ReadBundle would, so nothing invalid is ever written.
 void WriteBundle(const Bundle& bundle, const std::filesystem::path& directory);
 
+// Positive size and focal lengths, finite principal point, an orthonormal rotation
+// (det +1) and a finite translation; `field` names the camera in errors.
+void CheckCameraAndPose(const PinholeCamera& camera, const Rigid3& cam_from_local,
+                        const std::filesystem::path& json_file, const std::string& field);
+
 // The checks ReadBundle applies to one view; `field` names it in errors ("views[3]").
 void CheckView(const BundleView& view, const std::filesystem::path& directory,
                const std::filesystem::path& json_file, const std::string& field);

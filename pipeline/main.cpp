@@ -12,6 +12,7 @@
 #include "pipeline/preview.h"
 #include "pipeline/progress.h"
 #include "pipeline/synth.h"
+#include "pipeline/viewer.h"
 
 namespace {
 
@@ -163,6 +164,29 @@ void AddEvalCommand(CLI::App& app, EvalArgs& a) {
   AddBlendOptions(cmd, a.blend, a.options.blend, a.options.load);
 }
 
+struct ViewArgs {
+  ulr::ViewerOptions options;
+  BlendArgs blend;
+};
+
+void AddViewCommand(CLI::App& app, ViewArgs& a) {
+  CLI::App* cmd = app.add_subcommand(
+      "view", "Interactive lumigraph viewer (needs a display). Mouse: left drag orbit, right drag "
+              "pan, wheel zoom. Keys: M mode, O occlusion, +/- alpha, 0 auto alpha, N nearest source "
+              "view, F frusta, S screenshot, R record path, Q quit. Status in the title bar.");
+  cmd->add_option("bundle", a.options.bundle, "Bundle directory")->required();
+  cmd->add_option("--width", a.options.width, "Window width")->capture_default_str();
+  cmd->add_option("--height", a.options.height, "Window height")->capture_default_str();
+  cmd->add_option("--play", a.options.play, "Replay a camera path (.json)");
+  cmd->add_option("--record", a.options.record, "Where R saves the recorded camera path")
+      ->capture_default_str();
+  cmd->add_option("--screenshot", a.options.screenshot, "Where S (and --exit) saves a screenshot");
+  cmd->add_flag("--exit", a.options.exit_after_play,
+                "With --play: quit after the last frame, saving the screenshot");
+  cmd->add_flag("--frusta", a.options.frusta, "Show the source cameras");
+  AddBlendOptions(cmd, a.blend, a.options.blend, a.options.load);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -186,6 +210,8 @@ int main(int argc, char** argv) {
   AddRenderCommand(app, render, render_blend);
   EvalArgs eval;
   AddEvalCommand(app, eval);
+  ViewArgs view;
+  AddViewCommand(app, view);
 
   try {
     app.parse(argc, argv);
@@ -213,6 +239,9 @@ int main(int argc, char** argv) {
       eval.blend.Apply(eval.options.blend);
       const ulr::EvalReport report = ulr::RunEval(eval.options);
       std::cout << ulr::FormatEvalReport(report);
+    } else if (app.got_subcommand("view")) {
+      view.blend.Apply(view.options.blend);
+      ulr::RunViewer(view.options);
     } else if (app.got_subcommand("preview")) {
       const ulr::PreviewSummary s = ulr::RunPreview(preview);
       std::cout << "wrote " << s.frames << " frames to " << s.output.string() << " ("

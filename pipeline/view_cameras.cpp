@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "io/camera_model.h"
+#include "io/camera_path.h"
 #include "io/colmap_model.h"
 #include "io/error.h"
 #include "pipeline/orbit.h"
@@ -53,6 +54,10 @@ std::vector<NamedCamera> SelectCameras(const Bundle& bundle, const std::string& 
       char name[32];
       std::snprintf(name, sizeof name, "frame_%03d", i);
       cameras.push_back({name, orbit.camera, orbit.cam_from_local});
+    }
+  } else if (std::filesystem::path(source).extension() == ".json") {
+    for (const CameraPathFrame& f : ReadCameraPath(source)) {
+      cameras.push_back({f.name, f.camera, f.cam_from_local});
     }
   } else {
     cameras = CamerasFromColmap(source, bundle);

@@ -1,5 +1,6 @@
-// Where to render from: a bundle's own views, its held-out views, an orbit, or the
-// cameras of a COLMAP text/binary model (PINHOLE or SIMPLE_PINHOLE: undistorted).
+// Where to render from: a bundle's own views, its held-out views, an orbit, a camera
+// path file (.json, as `ulr view` records), or the cameras of a COLMAP text/binary
+// model (PINHOLE or SIMPLE_PINHOLE: undistorted).
 #pragma once
 
 #include <filesystem>
@@ -16,7 +17,7 @@ struct NamedCamera {
   Rigid3 cam_from_local;
 };
 
-// `source`: "views", "heldout", "orbit", or a COLMAP model directory. Orbit frames use
+// `source`: "views", "heldout", "orbit", a camera path (.json), or a COLMAP model directory. Orbit frames use
 // `frames`, `width` x `height` and `elevation_deg`. Throws ulr::Error for a model with
 // distorted cameras (they must be undistorted first) or an empty selection.
 std::vector<NamedCamera> SelectCameras(const Bundle& bundle, const std::string& source, int frames,

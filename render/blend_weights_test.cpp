@@ -110,7 +110,7 @@ TEST(BlendWeights, ShaderFormulaMatchesLongDoubleReferenceOnTheGpu) {
   OffscreenTarget target(width, height);
   const std::string fragment = WithWeights(ShaderSource("test_weights.frag"));
   gl::Program program = gl::LinkProgram(
-      {{GL_VERTEX_SHADER, "test_fullscreen.vert", ShaderSource("test_fullscreen.vert")},
+      {{GL_VERTEX_SHADER, "fullscreen.vert", ShaderSource("fullscreen.vert")},
        {GL_FRAGMENT_SHADER, "test_weights.frag", fragment}});
   gl::VertexArray empty = gl::CreateVertexArray();
   target.Bind();

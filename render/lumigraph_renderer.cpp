@@ -113,7 +113,42 @@ struct LumigraphRenderer::Gpu {
   gl::Buffer views;
   int view_count = 0;
   std::unique_ptr<OffscreenTarget> target;
+  gl::Program lines;
+  gl::Buffer frusta;
+  gl::VertexArray frusta_vertex_array;
+  GLsizei frusta_vertex_count = 0;
+  gl::Program present;
+  gl::VertexArray empty_vertex_array;
 };
+
+namespace {
+
+// Line segments of each source camera's frustum, 0.25 scene radii deep.
+std::vector<float> FrustumLines(const std::vector<BundleView>& views, const Eigen::Vector3d& origin,
+                                double depth) {
+  std::vector<float> lines;
+  const auto push = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    for (const Eigen::Vector3d* p : {&a, &b}) {
+      for (int k = 0; k < 3; ++k) lines.push_back(static_cast<float>((*p)[k] - origin[k]));
+    }
+  };
+  for (const BundleView& v : views) {
+    const Rigid3 local_from_cam = Inverse(v.cam_from_local);
+    const Eigen::Vector3d center = CameraCenter(v.cam_from_local);
+    const PinholeCamera& c = v.camera;
+    Eigen::Vector3d corners[4];
+    const double us[4] = {0, static_cast<double>(c.width), static_cast<double>(c.width), 0};
+    const double vs[4] = {0, 0, static_cast<double>(c.height), static_cast<double>(c.height)};
+    for (int k = 0; k < 4; ++k) corners[k] = local_from_cam * (depth * c.Unproject({us[k], vs[k]}));
+    for (int k = 0; k < 4; ++k) {
+      push(center, corners[k]);
+      push(corners[k], corners[(k + 1) % 4]);
+    }
+  }
+  return lines;
+}
+
+}  // namespace
 
 LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem::path& directory,
                                      const LumigraphLoadOptions& options)
@@ -141,7 +176,8 @@ LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem
           {{GL_VERTEX_SHADER, "lumigraph_depth.vert", ShaderSource("lumigraph_depth.vert")},
            {GL_FRAGMENT_SHADER, "lumigraph_depth.frag", ShaderSource("lumigraph_depth.frag")}}),
       GpuMesh(RecentredMesh(bundle.mesh, gpu_origin_)), gl::CreateTexture(GL_TEXTURE_2D_ARRAY),
-      gl::CreateTexture(GL_TEXTURE_2D_ARRAY), gl::CreateBuffer(), count, nullptr});
+      gl::CreateTexture(GL_TEXTURE_2D_ARRAY), gl::CreateBuffer(), count, nullptr, gl::Program(),
+      gl::Buffer(), gl::VertexArray(), 0, gl::Program(), gl::VertexArray()});
 
   // Colours: sRGB storage, so sampling decodes to linear and filtering happens in linear.
   const GLuint colors = gpu_->colors.id();
@@ -244,6 +280,22 @@ LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem
   }
   glUseProgram(0);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
+
+  gpu_->lines = gl::LinkProgram({{GL_VERTEX_SHADER, "lines.vert", ShaderSource("lines.vert")},
+                                 {GL_FRAGMENT_SHADER, "lines.frag", ShaderSource("lines.frag")}});
+  const std::vector<float> lines = FrustumLines(views, gpu_origin_, 0.25 * bundle.scene.radius);
+  gpu_->frusta = gl::CreateBuffer();
+  glNamedBufferStorage(gpu_->frusta.id(), static_cast<GLsizeiptr>(lines.size() * sizeof(float)), lines.data(), 0);
+  gpu_->frusta_vertex_array = gl::CreateVertexArray();
+  const GLuint vao = gpu_->frusta_vertex_array.id();
+  glVertexArrayVertexBuffer(vao, 0, gpu_->frusta.id(), 0, 3 * sizeof(float));
+  glEnableVertexArrayAttrib(vao, 0);
+  glVertexArrayAttribFormat(vao, 0, 3, GL_FLOAT, GL_FALSE, 0);
+  glVertexArrayAttribBinding(vao, 0, 0);
+  gpu_->frusta_vertex_count = static_cast<GLsizei>(lines.size() / 3);
+  gpu_->present = gl::LinkProgram({{GL_VERTEX_SHADER, "fullscreen.vert", ShaderSource("fullscreen.vert")},
+                                   {GL_FRAGMENT_SHADER, "present.frag", ShaderSource("present.frag")}});
+  gpu_->empty_vertex_array = gl::CreateVertexArray();
   gl::CheckErrors("loading the lumigraph");
 }
 
@@ -251,6 +303,50 @@ LumigraphRenderer::~LumigraphRenderer() = default;
 
 Image LumigraphRenderer::Render(const PinholeCamera& camera, const Rigid3& cam_from_local,
                                 const BlendSettings& settings) {
+  Draw(camera, cam_from_local, settings);
+  return ReadBack();
+}
+
+Image LumigraphRenderer::ReadBack() const {
+  if (!gpu_->target) throw Error("lumigraph: nothing drawn yet");
+  return gpu_->target->ReadRgba();
+}
+
+void LumigraphRenderer::PresentToWindow(int width, int height) const {
+  if (!gpu_->target) return;
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glViewport(0, 0, width, height);
+  glDisable(GL_DEPTH_TEST);
+  glUseProgram(gpu_->present.id());
+  glBindTextureUnit(0, gpu_->target->color_texture());
+  glUniform1i(Uniform(gpu_->present.id(), "u_image"), 0);
+  glBindVertexArray(gpu_->empty_vertex_array.id());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+  glUseProgram(0);
+  gl::CheckErrors("presenting to the window");
+}
+
+void LumigraphRenderer::DrawFrusta(const PinholeCamera& camera, const Rigid3& cam_from_local) {
+  if (!gpu_->target) return;
+  gpu_->target->Bind();
+  const Rigid3 cam_from_gpu = Recentred(cam_from_local, gpu_origin_);
+  const double distance = CameraCenter(cam_from_gpu).norm();
+  const double near = std::max(1e-4 * scene_.radius, distance - 8.0 * scene_.radius);
+  const Eigen::Matrix4f clip =
+      ToFloat(ClipFromCamera(camera, near, distance + 8.0 * scene_.radius) * cam_from_gpu.Matrix());
+  const GLuint program = gpu_->lines.id();
+  glUseProgram(program);
+  glUniformMatrix4fv(Uniform(program, "u_clip_from_local"), 1, GL_FALSE, clip.data());
+  glBindVertexArray(gpu_->frusta_vertex_array.id());
+  glDrawArrays(GL_LINES, 0, gpu_->frusta_vertex_count);
+  glBindVertexArray(0);
+  glUseProgram(0);
+  gl::CheckErrors("drawing camera frusta");
+}
+
+void LumigraphRenderer::Draw(const PinholeCamera& camera, const Rigid3& cam_from_local,
+                             const BlendSettings& settings) {
   if (settings.k < 1 || settings.k > 16) throw Error("lumigraph: k must be 1..16");
   const double alpha = settings.alpha > 0.0 ? settings.alpha : auto_alpha_;
   if (!(alpha >= 1.0 && alpha <= 1e4)) throw Error("lumigraph: alpha must be in [1, 10000]");
@@ -292,7 +388,6 @@ Image LumigraphRenderer::Render(const PinholeCamera& camera, const Rigid3& cam_f
   gpu_->mesh.Draw();
   glUseProgram(0);
   gl::CheckErrors("rendering the lumigraph");
-  return gpu_->target->ReadRgba();
 }
 
 }  // namespace ulr

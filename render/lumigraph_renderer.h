@@ -67,8 +67,17 @@ class LumigraphRenderer {
   ~LumigraphRenderer();
 
   // RGBA float of the camera's size: linear colour, alpha coverage of the proxy.
+  // Draw() then ReadBack().
   Image Render(const PinholeCamera& camera, const Rigid3& cam_from_local,
                const BlendSettings& settings);
+
+  // Draws into the renderer's offscreen target (sized to the camera).
+  void Draw(const PinholeCamera& camera, const Rigid3& cam_from_local, const BlendSettings& settings);
+  // Adds the source cameras as frusta (seed paper, Fig. 2) to what Draw() drew.
+  void DrawFrusta(const PinholeCamera& camera, const Rigid3& cam_from_local);
+  Image ReadBack() const;
+  // Copies the target to the current default framebuffer (a window), flipping rows.
+  void PresentToWindow(int framebuffer_width, int framebuffer_height) const;
 
   double auto_alpha() const { return auto_alpha_; }
   int texture_size() const { return texture_size_; }

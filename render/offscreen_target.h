@@ -20,6 +20,8 @@ class OffscreenTarget {
   // Reads the colour attachment, top row first (see render/projection.h).
   Image ReadRgba() const;
 
+  GLuint framebuffer() const { return framebuffer_.id(); }
+  GLuint color_texture() const { return color_.id(); }
   int width() const { return width_; }
   int height() const { return height_; }
 

@@ -2,7 +2,10 @@
 // Headless work uses HeadlessContext instead; the two never share a file.
 #pragma once
 
+#include <functional>
 #include <string>
+
+#include "io/image.h"
 
 struct GLFWwindow;
 
@@ -16,6 +19,15 @@ struct WindowOptions {
   bool vsync = true;
 };
 
+// What the window reports. Keys arrive as lower-case characters ('m', '+', '-', '0'),
+// '\x1b' for Escape; buttons as 0 left, 1 right.
+struct WindowEvents {
+  std::function<void(char key)> on_key;
+  std::function<void(int button, bool pressed, bool shift, double x, double y)> on_button;
+  std::function<void(double x, double y)> on_cursor;
+  std::function<void(double dy)> on_scroll;
+};
+
 class WindowContext {
  public:
   // Opens the window and makes its context current. Throws ulr::Error when there is no
@@ -26,6 +38,12 @@ class WindowContext {
   WindowContext& operator=(const WindowContext&) = delete;
 
   GLFWwindow* handle() const { return window_; }
+  void SetEvents(WindowEvents events);
+  void SetTitle(const std::string& title) const;
+  void SetSize(int width, int height) const;
+  void RequestClose() const;
+  // The back buffer's pixels, top row first, sRGB-encoded RGB in [0, 1].
+  Image ReadPixels() const;
   bool ShouldClose() const;
   void SwapBuffers() const;
   void PollEvents() const;
@@ -33,6 +51,7 @@ class WindowContext {
 
  private:
   GLFWwindow* window_ = nullptr;
+  WindowEvents events_;
 };
 
 }  // namespace ulr

@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -110,6 +111,94 @@ TEST(Cli, InfoRejectsABrokenBundleNamingFileAndField) {
   const CommandResult none = Ulr("info " + (tmp / "nothing").string());
   EXPECT_EQ(none.exit_code, 1);
   EXPECT_NE(none.output.find("nothing"), std::string::npos);
+}
+
+}  // namespace
+
+namespace {
+
+std::string ReadAll(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// A camera path through a bundle's held-out views, written by hand as a user's
+// recorded file would be.
+void WritePathFromHeldout(const fs::path& bundle_json, const fs::path& path) {
+  const std::string text = ReadAll(bundle_json);
+  const size_t start = text.find("\"heldout_views\"");
+  ASSERT_NE(start, std::string::npos);
+  const size_t open = text.find('[', start);
+  int depth = 0;
+  size_t close = open;
+  for (; close < text.size(); ++close) {
+    if (text[close] == '[') ++depth;
+    if (text[close] == ']' && --depth == 0) break;
+  }
+  std::ofstream(path) << "{\"format\": \"ulr-camera-path\", \"version\": 1, \"frames\": "
+                      << text.substr(open, close - open + 1) << "}\n";
+}
+
+TEST(Cli, RenderAndEvalHeadless) {
+  TempDir tmp;
+  const std::string scene = (tmp / "scene").string();
+  ASSERT_EQ(Ulr("-q synth " + scene + " --preset tiny --test-views 2 --noise 0").exit_code, 0);
+  const CommandResult render = Ulr("-q render " + scene + "/bundle " + (tmp / "frames").string() +
+                                   " --cameras orbit --frames 2 --width 64 --height 48");
+  ASSERT_EQ(render.exit_code, 0) << render.output;
+  EXPECT_NE(render.output.find("ms per frame"), std::string::npos);
+  EXPECT_TRUE(fs::exists(tmp / "frames/frame_001.png"));
+  EXPECT_TRUE(fs::exists(tmp / "frames/render.json"));
+  const CommandResult exr = Ulr("-q render " + scene + "/bundle " + (tmp / "exr").string() +
+                                " --cameras heldout --format exr --mode buehler --k 3");
+  ASSERT_EQ(exr.exit_code, 0) << exr.output;
+  EXPECT_TRUE(fs::exists(tmp / "exr/test_000.exr"));
+
+  const CommandResult eval = Ulr("-q eval " + scene + "/bundle --reference " + scene + "/test --json " +
+                                 (tmp / "scores.json").string() + " --pictures " + (tmp / "pictures").string());
+  ASSERT_EQ(eval.exit_code, 0) << eval.output;
+  EXPECT_NE(eval.output.find("mean  PSNR"), std::string::npos) << eval.output;
+  EXPECT_NE(ReadAll(tmp / "scores.json").find("\"mean_ssim\""), std::string::npos);
+  EXPECT_TRUE(fs::exists(tmp / "pictures/test_001.png"));
+  // Without --reference: the bundle's own held-out views.
+  EXPECT_EQ(Ulr("-q eval " + scene + "/bundle").exit_code, 0);
+
+  const CommandResult bad = Ulr("-q render " + scene + "/bundle " + (tmp / "bad").string() + " --alpha 0.5");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.output.find("--alpha"), std::string::npos);
+  EXPECT_FALSE(fs::exists(tmp / "bad"));
+  // The photos' own cameras are pinhole here, so they can be rendered from...
+  EXPECT_EQ(Ulr("-q render " + scene + "/bundle " + (tmp / "gt").string() + " --cameras " + scene +
+                "/colmap_gt").exit_code, 0);
+  // ...but distorted cameras must be undistorted first.
+  const std::string lens = (tmp / "lens").string();
+  ASSERT_EQ(Ulr("-q synth " + lens + " --preset tiny --test-views 0 --distortion radial").exit_code, 0);
+  const CommandResult distorted = Ulr("-q render " + lens + "/bundle " + (tmp / "d").string() +
+                                      " --cameras " + lens + "/colmap_gt");
+  EXPECT_EQ(distorted.exit_code, 1);
+  EXPECT_NE(distorted.output.find("must be undistorted"), std::string::npos) << distorted.output;
+  EXPECT_FALSE(fs::exists(tmp / "d"));
+}
+
+TEST(Cli, ViewerScreenshotMatchesTheHeadlessRender) {
+  if (std::system("command -v xvfb-run > /dev/null") != 0) {
+    GTEST_SKIP() << "xvfb-run not installed (package xvfb)";
+  }
+  TempDir tmp;
+  const std::string scene = (tmp / "scene").string();
+  ASSERT_EQ(Ulr("-q synth " + scene + " --preset tiny --test-views 2 --noise 0").exit_code, 0);
+  WritePathFromHeldout(tmp / "scene/bundle/bundle.json", tmp / "path.json");
+  const std::string view = "xvfb-run -a -s '-screen 0 640x480x24' " + std::string(ULR_EXECUTABLE) +
+                           " view " + scene + "/bundle --play " + (tmp / "path.json").string() +
+                           " --screenshot " + (tmp / "shot.png").string() + " --exit > /dev/null 2>&1";
+  ASSERT_EQ(std::system(view.c_str()), 0);
+  ASSERT_EQ(Ulr("-q render " + scene + "/bundle " + (tmp / "frames").string() + " --cameras " +
+                (tmp / "path.json").string()).exit_code, 0);
+  // The last frame of the path, in the window, equals the headless render of it
+  // (oiiotool: every channel of every pixel within 1/255).
+  const std::string diff = "oiiotool " + (tmp / "shot.png").string() + " " +
+                           (tmp / "frames/test_001.png").string() + " --diff --fail 0.004 > /dev/null";
+  EXPECT_EQ(std::system(diff.c_str()), 0) << "the viewer's screenshot differs from `ulr render`";
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// Test only: one triangle covering the viewport, no vertex buffer.
+// One triangle covering the viewport, no vertex buffer (draw 3 vertices, empty VAO).
 void main() {
   vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2));
   gl_Position = vec4(p * 2.0 - 1.0, 0.0, 1.0);

@@ -1,0 +1,72 @@
+#include "io/camera_path.h"
+
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "io/bundle.h"
+#include "io/error.h"
+#include "io/json_reader.h"
+
+namespace ulr {
+namespace {
+constexpr const char* kFormat = "ulr-camera-path";
+constexpr int kVersion = 1;
+}  // namespace
+
+std::vector<CameraPathFrame> ReadCameraPath(const std::filesystem::path& file) {
+  std::ifstream stream(file);
+  if (!stream) ThrowIn(file, "cannot open camera path");
+  nlohmann::json root;
+  try {
+    root = nlohmann::json::parse(stream);
+  } catch (const nlohmann::json::parse_error& e) {
+    ThrowIn(file, StrCat("malformed JSON: ", e.what()));
+  }
+  const JsonReader in(file);
+  if (in.String(root, "format", "") != kFormat) ThrowIn(file, "format", StrCat("expected \"", kFormat, "\""));
+  if (in.Integer(root, "version", "") != kVersion) ThrowIn(file, "version", "unknown camera path version");
+  const nlohmann::json& list = in.Member(root, "frames", "");
+  if (!list.is_array() || list.empty()) ThrowIn(file, "frames", "expected a non-empty array");
+  std::vector<CameraPathFrame> frames;
+  for (size_t i = 0; i < list.size(); ++i) {
+    const std::string field = StrCat("frames[", i, "]");
+    const nlohmann::json& j = list[i];
+    CameraPathFrame f;
+    f.name = j.contains("name") ? in.String(j, "name", field) : StrCat("frame_", i);
+    f.camera = {in.Integer(j, "width", field), in.Integer(j, "height", field), in.Number(j, "fx", field),
+                in.Number(j, "fy", field),     in.Number(j, "cx", field),      in.Number(j, "cy", field)};
+    f.cam_from_local = ReadPose(in, j, field);
+    CheckCameraAndPose(f.camera, f.cam_from_local, file, field);
+    frames.push_back(f);
+  }
+  return frames;
+}
+
+void WriteCameraPath(const std::filesystem::path& file, const std::vector<CameraPathFrame>& frames) {
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const CameraPathFrame& f = frames[i];
+    CheckCameraAndPose(f.camera, f.cam_from_local, file, StrCat("frames[", i, "]"));
+    const Eigen::Matrix3d& r = f.cam_from_local.rotation;
+    const Eigen::Vector3d& t = f.cam_from_local.translation;
+    list.push_back({{"name", f.name},
+                    {"width", f.camera.width},
+                    {"height", f.camera.height},
+                    {"fx", f.camera.fx},
+                    {"fy", f.camera.fy},
+                    {"cx", f.camera.cx},
+                    {"cy", f.camera.cy},
+                    {"R", {{r(0, 0), r(0, 1), r(0, 2)}, {r(1, 0), r(1, 1), r(1, 2)}, {r(2, 0), r(2, 1), r(2, 2)}}},
+                    {"t", {t.x(), t.y(), t.z()}}});
+  }
+  const std::filesystem::path partial = file.string() + ".partial";
+  {
+    std::ofstream out(partial);
+    out << nlohmann::ordered_json{{"format", kFormat}, {"version", kVersion}, {"frames", list}}.dump(2) << "\n";
+    if (!out) ThrowIn(file, "cannot write");
+  }
+  std::filesystem::rename(partial, file);
+}
+
+}  // namespace ulr
