@@ -19,6 +19,9 @@ const std::vector<CapturePreset>& CapturePresets() {
        320, 240, 3, 8,
        "the paper's 5 rings at double the steps, small photos: fast enough for CI"},
       {"sparse", {{10.0, 30.0}}, 256, 192, 3, 4, "one ring of 12 photos: a sparse light field"},
+      {"dense",
+       {{-60.0, 10.0}, {-40.0, 8.0}, {-20.0, 8.0}, {0.0, 8.0}, {20.0, 8.0}, {40.0, 8.0}, {60.0, 10.0}},
+       320, 240, 2, 8, "7 rings, 297 photos: the upper end of what heritage captures hold"},
       {"tiny", {{0.0, 60.0}, {35.0, 120.0}}, 128, 96, 2, 2, "9 photos at 128x96, for unit tests"},
   };
   return presets;

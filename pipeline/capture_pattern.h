@@ -33,7 +33,8 @@ struct CapturePreset {
 
 // "paper": the seed paper's pattern (5 rings, 10 degree steps, 30 on the highest and
 // lowest ring: 132 photos, 1024x768); "ci": 66 photos at 320x240; "sparse": one ring of
-// 12 at 256x192; "tiny": 8 photos at 128x96 for unit tests.
+// 12 at 256x192; "dense": 297 photos on 7 rings at 320x240 (benchmarks); "tiny": 9
+// photos at 128x96 for unit tests.
 const CapturePreset& FindCapturePreset(const std::string& name);
 const std::vector<CapturePreset>& CapturePresets();
 

@@ -26,7 +26,7 @@ void AddSynthCommand(CLI::App& app, ulr::SynthOptions& o) {
       ->required();
   cmd->add_option("--preset", o.preset,
                   "Capture preset: paper (132 photos, 1024x768, the seed paper's rings), ci (66, "
-                  "320x240), sparse (12, 256x192), tiny (9, 128x96)")
+                  "320x240), sparse (12, 256x192), dense (297, 320x240), tiny (9, 128x96)")
       ->capture_default_str();
   cmd->add_option("--object", o.object, "Object: jug (glossy bronze, handle, concave) or stone (matte)")
       ->capture_default_str();

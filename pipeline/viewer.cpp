@@ -12,6 +12,7 @@
 #include "io/image.h"
 #include "pipeline/orbit.h"
 #include "pipeline/render_command.h"
+#include "render/text_overlay.h"
 #include "render/window_context.h"
 
 namespace ulr {
@@ -167,19 +168,25 @@ struct Viewer {
                                 50.0 * bundle.scene.radius);
   }
 
+  std::string status;  // the status line, shown on screen and in the title bar
+  TextOverlay* overlay = nullptr;
+
   void UpdateTitle(double fps) {
-    char title[256];
-    std::snprintf(title, sizeof title, "ulr view — %s | alpha %.3g%s | occlusion %s | %.1f fps%s",
+    char line[256];
+    std::snprintf(line, sizeof line, "%s | alpha %.3g%s | occl. %s | %.1f fps%s%s",
                   BlendModeName(blend.mode).c_str(), blend.alpha > 0 ? blend.alpha : renderer.auto_alpha(),
-                  blend.alpha > 0 ? "" : " (auto)", blend.occlusion ? "on" : "off", fps,
-                  recording ? " | REC" : "");
-    window.SetTitle(title);
+                  blend.alpha > 0 ? "" : " auto", blend.occlusion ? "on" : "off", fps,
+                  snapped ? " | source view" : "", recording ? " | REC" : "");
+    status = line;
+    window.SetTitle("ulr view - " + status);
   }
 
   void DrawFrame(const PinholeCamera& camera, const Rigid3& pose) {
     renderer.Draw(camera, pose, blend);
     if (frusta) renderer.DrawFrusta(camera, pose);
     renderer.PresentToWindow(camera.width, camera.height);
+    // The status line is for people, not for scripted screenshots of a played path.
+    if (overlay != nullptr && options.play.empty()) overlay->Draw(status, camera.width, camera.height);
     if (recording) recorded.push_back({StrCat("frame_", recorded.size()), camera, pose});
   }
 };
@@ -196,9 +203,17 @@ void RunViewer(const ViewerOptions& options) {
   LumigraphRenderer renderer(bundle, options.bundle, options.load);
 
   Viewer viewer{options, bundle, renderer, window, options.blend, {}, options.frusta,
-                false, {}, {}, false, {}, 0, 0.0, 0.0, false, false};
+                false, {}, {}, false, {}, 0, 0.0, 0.0, false, false, {}, nullptr};
   viewer.orbit.target = bundle.scene.center;
   viewer.orbit.distance = kOrbitDistanceInRadii * bundle.scene.radius;
+  TextOverlay overlay(14);
+  if (overlay.available()) {
+    viewer.overlay = &overlay;
+  } else {
+    std::fprintf(stderr, "view: no font for the on-screen status line (install fonts-dejavu-core); "
+                         "the title bar shows it\n");
+  }
+  viewer.UpdateTitle(0.0);
   window.SetEvents({[&](char key) { viewer.OnKey(key); },
                     [&](int b, bool p, bool s, double x, double y) { viewer.OnButton(b, p, s, x, y); },
                     [&](double x, double y) { viewer.OnCursor(x, y); },

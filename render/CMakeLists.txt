@@ -15,7 +15,8 @@ file(GLOB ULR_RENDER_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/gl/*.cpp)
 list(FILTER ULR_RENDER_SOURCES EXCLUDE REGEX "_test\\.cpp$")
 add_library(ulr_render STATIC ${ULR_RENDER_SOURCES} ${ULR_SHADER_CPP})
-target_link_libraries(ulr_render PUBLIC ulr_io PRIVATE PkgConfig::EPOXY glfw glm::glm)
+find_package(Freetype REQUIRED)
+target_link_libraries(ulr_render PUBLIC ulr_io PRIVATE PkgConfig::EPOXY glfw glm::glm Freetype::Freetype)
 
 if(ULR_BUILD_TESTS)
   file(GLOB ULR_RENDER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
