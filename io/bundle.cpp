@@ -83,8 +83,6 @@ BundleView ParseView(const JsonReader& in, const json& j, const std::string& fie
 }
 
 OrderedJson ViewToJson(const BundleView& view) {
-  const Eigen::Matrix3d& r = view.cam_from_local.rotation;
-  const Eigen::Vector3d& t = view.cam_from_local.translation;
   OrderedJson j = {{"name", view.name}, {"image", view.image.generic_string()}};
   if (!view.mask.empty()) j["mask"] = view.mask.generic_string();
   j["width"] = view.camera.width;
@@ -93,12 +91,11 @@ OrderedJson ViewToJson(const BundleView& view) {
   j["fy"] = view.camera.fy;
   j["cx"] = view.camera.cx;
   j["cy"] = view.camera.cy;
-  j["R"] = {{r(0, 0), r(0, 1), r(0, 2)}, {r(1, 0), r(1, 1), r(1, 2)}, {r(2, 0), r(2, 1), r(2, 2)}};
-  j["t"] = {t.x(), t.y(), t.z()};
+  j["R"] = MatrixRowsJson(view.cam_from_local.rotation);
+  j["t"] = VectorJson(view.cam_from_local.translation);
   return j;
 }
 
-OrderedJson Vector3ToJson(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 void CheckScene(const SceneFrame& scene, const fs::path& file) {
   if (!scene.center.allFinite()) ThrowIn(file, "scene.center", "not finite");
@@ -237,10 +234,10 @@ void WriteBundle(const Bundle& bundle, const fs::path& directory) {
   OrderedJson root;
   root["format"] = kFormatName;
   root["version"] = kBundleFormatVersion;
-  root["origin"] = Vector3ToJson(bundle.origin);
-  root["scene"] = {{"center", Vector3ToJson(bundle.scene.center)},
+  root["origin"] = VectorJson(bundle.origin);
+  root["scene"] = {{"center", VectorJson(bundle.scene.center)},
                    {"radius", bundle.scene.radius},
-                   {"up", Vector3ToJson(bundle.scene.up)}};
+                   {"up", VectorJson(bundle.scene.up)}};
   root["mesh"] = bundle.mesh_file.generic_string();
   root["views"] = OrderedJson::array();
   for (const BundleView& v : bundle.views) root["views"].push_back(ViewToJson(v));

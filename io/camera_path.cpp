@@ -48,8 +48,6 @@ void WriteCameraPath(const std::filesystem::path& file, const std::vector<Camera
   for (size_t i = 0; i < frames.size(); ++i) {
     const CameraPathFrame& f = frames[i];
     CheckCameraAndPose(f.camera, f.cam_from_local, file, StrCat("frames[", i, "]"));
-    const Eigen::Matrix3d& r = f.cam_from_local.rotation;
-    const Eigen::Vector3d& t = f.cam_from_local.translation;
     list.push_back({{"name", f.name},
                     {"width", f.camera.width},
                     {"height", f.camera.height},
@@ -57,8 +55,8 @@ void WriteCameraPath(const std::filesystem::path& file, const std::vector<Camera
                     {"fy", f.camera.fy},
                     {"cx", f.camera.cx},
                     {"cy", f.camera.cy},
-                    {"R", {{r(0, 0), r(0, 1), r(0, 2)}, {r(1, 0), r(1, 1), r(1, 2)}, {r(2, 0), r(2, 1), r(2, 2)}}},
-                    {"t", {t.x(), t.y(), t.z()}}});
+                    {"R", MatrixRowsJson(f.cam_from_local.rotation)},
+                    {"t", VectorJson(f.cam_from_local.translation)}});
   }
   const std::filesystem::path partial = file.string() + ".partial";
   {

@@ -85,6 +85,12 @@ class JsonReader {
 };
 
 
+// A 3-vector and a 3x3 matrix (as rows), as every ulr JSON file writes them.
+inline nlohmann::ordered_json VectorJson(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+inline nlohmann::ordered_json MatrixRowsJson(const Eigen::Matrix3d& m) {
+  return {{m(0, 0), m(0, 1), m(0, 2)}, {m(1, 0), m(1, 1), m(1, 2)}, {m(2, 0), m(2, 1), m(2, 2)}};
+}
+
 // Reads "R" (3x3, rows) and "t" (3) of `object` as a pose; rotation checks are the caller's.
 inline Rigid3 ReadPose(const JsonReader& in, const nlohmann::json& object, const std::string& field) {
   return {in.Matrix3(object, "R", field), in.Vector3(object, "t", field)};

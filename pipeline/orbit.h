@@ -21,6 +21,12 @@ struct OrbitCamera {
 OrbitCamera MakeOrbitCamera(const SceneFrame& scene, double azimuth_deg, double elevation_deg,
                             int width, int height);
 
+// A camera on a sphere of `distance` around `target`, at `azimuth_deg` around `up` and
+// `elevation_deg` above the horizon, looking at the target (azimuth 0 along
+// up.unitOrthogonal(), increasing counter-clockwise seen from above).
+Rigid3 OrbitPose(const Eigen::Vector3d& target, const Eigen::Vector3d& up, double azimuth_deg,
+                 double elevation_deg, double distance);
+
 // Focal length (pixels) that frames a sphere seen from `distance_in_radii` radii away.
 double FramingFocal(int width, int height, double distance_in_radii);
 

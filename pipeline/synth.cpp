@@ -15,6 +15,7 @@
 #include "io/colmap_model.h"
 #include "io/error.h"
 #include "io/image.h"
+#include "io/json_reader.h"
 #include "io/ply.h"
 #include "pipeline/capture_pattern.h"
 #include "pipeline/orbit.h"
@@ -152,18 +153,13 @@ std::string NumberedName(const char* prefix, size_t index) {
   return buffer;
 }
 
-json Vector3Json(const Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-json PoseJson(const Rigid3& p) {
-  const Eigen::Matrix3d& r = p.rotation;
-  return {{"R", {{r(0, 0), r(0, 1), r(0, 2)}, {r(1, 0), r(1, 1), r(1, 2)}, {r(2, 0), r(2, 1), r(2, 2)}}},
-          {"t", Vector3Json(p.translation)}};
-}
+json PoseJson(const Rigid3& p) { return {{"R", MatrixRowsJson(p.rotation)}, {"t", VectorJson(p.translation)}}; }
 
 json OptionsJson(const SynthOptions& o) {
   // Everything that shapes the output, and nothing that does not (not the output path,
   // not --force), so the same options give byte-identical files.
   json fiducials = json::array();
-  for (const Vector3d& f : o.fiducials) fiducials.push_back(Vector3Json(f));
+  for (const Vector3d& f : o.fiducials) fiducials.push_back(VectorJson(f));
   return {{"preset", o.preset},       {"object", o.object},
           {"mode", o.mode},           {"seed", o.seed},
           {"width", o.width},         {"height", o.height},
@@ -428,8 +424,8 @@ SynthSummary RunSynth(const SynthOptions& options) {
   json lights_json = json::array();
   for (const PointLight& l : room_lights) {
     // Room frame: the object frame at turntable angle 0 (orbit: always).
-    lights_json.push_back({{"position", Vector3Json(l.position)},
-                           {"intensity", Vector3Json(l.intensity)}});
+    lights_json.push_back({{"position", VectorJson(l.position)},
+                           {"intensity", VectorJson(l.intensity)}});
   }
   json camera_json = {{"model", std::string(CameraModelName(photo_camera.model))},
                       {"width", width},
@@ -448,9 +444,9 @@ SynthSummary RunSynth(const SynthOptions& options) {
                                                                          : "fiducials"},
         {"vertices", object.vertices.size()},
         {"triangles", object.faces.size()},
-        {"center", Vector3Json(frame.center)},
+        {"center", VectorJson(frame.center)},
         {"radius", frame.radius},
-        {"up", Vector3Json(up)}}},
+        {"up", VectorJson(up)}}},
       {"capture",
        {{"preset", preset.name},
         {"mode", options.mode},

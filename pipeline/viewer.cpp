@@ -28,14 +28,8 @@ struct OrbitState {
   double distance = 1.0;
 };
 
-Rigid3 OrbitPose(const OrbitState& o, const SceneFrame& scene) {
-  const Eigen::Vector3d up = scene.up.normalized();
-  const Eigen::Vector3d east = up.unitOrthogonal();
-  const Eigen::Vector3d north = up.cross(east);
-  const double az = o.azimuth_deg * kDegree, el = o.elevation_deg * kDegree;
-  const Eigen::Vector3d direction =
-      std::cos(el) * (std::cos(az) * east + std::sin(az) * north) + std::sin(el) * up;
-  return LookAt(o.target + o.distance * direction, o.target, up);
+Rigid3 PoseOnOrbit(const OrbitState& o, const SceneFrame& scene) {
+  return OrbitPose(o.target, scene.up, o.azimuth_deg, o.elevation_deg, o.distance);
 }
 
 // The orbit that passes through a camera pose looking at the scene centre's depth.
@@ -77,7 +71,7 @@ struct Viewer {
     const double f = FramingFocal(w, h, kOrbitDistanceInRadii);
     return {w, h, f, f, 0.5 * w, 0.5 * h};
   }
-  Rigid3 CurrentPose() const { return snapped ? snapped_pose : OrbitPose(orbit, bundle.scene); }
+  Rigid3 CurrentPose() const { return snapped ? snapped_pose : PoseOnOrbit(orbit, bundle.scene); }
 
   void SnapToNearestView() {
     const Eigen::Vector3d eye = CameraCenter(CurrentPose());
@@ -154,7 +148,7 @@ struct Viewer {
       orbit.elevation_deg = std::clamp(orbit.elevation_deg + 0.3 * dy, -89.0, 89.0);
     } else if (dragging_pan) {
       snapped = false;
-      const Rigid3 pose = OrbitPose(orbit, bundle.scene);
+      const Rigid3 pose = PoseOnOrbit(orbit, bundle.scene);
       const double scale = orbit.distance / FramingFocal(CurrentCamera().width, CurrentCamera().height,
                                                          kOrbitDistanceInRadii);
       const Eigen::Matrix3d local_from_cam = pose.rotation.transpose();

@@ -79,6 +79,16 @@ TriangleMesh RecentredMesh(const TriangleMesh& mesh, const Eigen::Vector3d& orig
 
 GLint Uniform(GLuint program, const char* name) { return glGetUniformLocation(program, name); }
 
+// Clip space for a camera `cam_from_gpu` (GPU frame: the scene centre at the origin),
+// with near and far planes around the scene's bounding sphere, `margin` radii wide.
+Eigen::Matrix4f ClipFromGpu(const PinholeCamera& camera, const Rigid3& cam_from_gpu, double radius,
+                            double margin) {
+  const double distance = CameraCenter(cam_from_gpu).norm();
+  const double near = std::max(1e-4 * radius, distance - margin * radius);
+  const double far = distance + margin * radius;
+  return ToFloat(ClipFromCamera(camera, near, far) * cam_from_gpu.Matrix());
+}
+
 }  // namespace
 
 std::string WithWeights(std::string_view fragment_source) {
@@ -269,10 +279,7 @@ LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem
     layer_camera.width = lw;
     layer_camera.height = lh;
     const Rigid3 cam_from_gpu = Recentred(views[i].cam_from_local, gpu_origin_);
-    const double distance = (CameraCenter(cam_from_gpu)).norm();  // scene centre is the origin
-    const double near = std::max(1e-4 * radius, distance - 4.0 * radius);
-    const double far = distance + 4.0 * radius;
-    const Eigen::Matrix4f clip = ToFloat(ClipFromCamera(layer_camera, near, far) * cam_from_gpu.Matrix());
+    const Eigen::Matrix4f clip = ClipFromGpu(layer_camera, cam_from_gpu, radius, 4.0);
     const Eigen::Matrix4f cam = ToFloat(cam_from_gpu.Matrix());
     glUniformMatrix4fv(Uniform(program, "u_clip_from_local"), 1, GL_FALSE, clip.data());
     glUniformMatrix4fv(Uniform(program, "u_cam_from_local"), 1, GL_FALSE, cam.data());
@@ -331,10 +338,7 @@ void LumigraphRenderer::DrawFrusta(const PinholeCamera& camera, const Rigid3& ca
   if (!gpu_->target) return;
   gpu_->target->Bind();
   const Rigid3 cam_from_gpu = Recentred(cam_from_local, gpu_origin_);
-  const double distance = CameraCenter(cam_from_gpu).norm();
-  const double near = std::max(1e-4 * scene_.radius, distance - 8.0 * scene_.radius);
-  const Eigen::Matrix4f clip =
-      ToFloat(ClipFromCamera(camera, near, distance + 8.0 * scene_.radius) * cam_from_gpu.Matrix());
+  const Eigen::Matrix4f clip = ClipFromGpu(camera, cam_from_gpu, scene_.radius, 8.0);
   const GLuint program = gpu_->lines.id();
   glUseProgram(program);
   glUniformMatrix4fv(Uniform(program, "u_clip_from_local"), 1, GL_FALSE, clip.data());
@@ -362,12 +366,9 @@ void LumigraphRenderer::Draw(const PinholeCamera& camera, const Rigid3& cam_from
   glDisable(GL_CULL_FACE);
 
   const Rigid3 cam_from_gpu = Recentred(cam_from_local, gpu_origin_);
-  const double distance = CameraCenter(cam_from_gpu).norm();
-  const double near = std::max(1e-4 * scene_.radius, distance - 4.0 * scene_.radius);
-  const double far = distance + 4.0 * scene_.radius;
   const GLuint program = gpu_->blend.id();
   glUseProgram(program);
-  const Eigen::Matrix4f clip = ToFloat(ClipFromCamera(camera, near, far) * cam_from_gpu.Matrix());
+  const Eigen::Matrix4f clip = ClipFromGpu(camera, cam_from_gpu, scene_.radius, 4.0);
   glUniformMatrix4fv(Uniform(program, "u_clip_from_local"), 1, GL_FALSE, clip.data());
   const Eigen::Vector3f eye = CameraCenter(cam_from_gpu).cast<float>();
   glUniform3fv(Uniform(program, "u_eye"), 1, eye.data());
