@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -111,6 +112,27 @@ TEST_F(SynthTest, WritesEveryProductAndAValidBundle) {
   for (float v : mask.data) covered += v;
   EXPECT_GT(covered / static_cast<double>(mask.data.size()), 0.15);
   EXPECT_LT(covered / static_cast<double>(mask.data.size()), 0.8);
+}
+
+TEST_F(SynthTest, JpegPhotosKeepALosslessBundle) {
+  TempDir tmp;
+  SynthOptions o = TinyOptions(tmp / "jpg");
+  o.image_format = "jpg";
+  RunSynth(o);
+  const Image photo = ReadImage(tmp / "jpg/photos/photo_003.jpg");
+  const Bundle bundle = ReadBundle(tmp / "jpg/bundle");
+  const Image lossless = ReadImage(tmp / "jpg/bundle" / bundle.views[3].image);
+  EXPECT_EQ(bundle.views[3].image.extension(), ".png");
+  ASSERT_EQ(photo.width, lossless.width);
+  // The JPEG is the same picture, compressed: close, but not bit-identical.
+  double squared = 0;
+  for (size_t i = 0; i < photo.data.size(); ++i) {
+    squared += (photo.data[i] - lossless.data[i]) * (photo.data[i] - lossless.data[i]);
+  }
+  const double psnr = -10.0 * std::log10(squared / static_cast<double>(photo.data.size()));
+  EXPECT_GT(psnr, 30.0);
+  EXPECT_LT(psnr, 80.0);
+  EXPECT_EQ(ReadColmapModel(tmp / "jpg/colmap_gt").images.at(4).name, "photo_003.jpg");
 }
 
 TEST_F(SynthTest, RefusesToOverwriteWithoutForce) {
