@@ -8,6 +8,7 @@
 #include "io/error.h"
 #include "pipeline/bundle_info.h"
 #include "pipeline/eval.h"
+#include "pipeline/import_colmap.h"
 #include "pipeline/render_command.h"
 #include "pipeline/preview.h"
 #include "pipeline/progress.h"
@@ -187,6 +188,23 @@ void AddViewCommand(CLI::App& app, ViewArgs& a) {
   AddBlendOptions(cmd, a.blend, a.options.blend, a.options.load);
 }
 
+void AddImportColmapCommand(CLI::App& app, ulr::ImportColmapOptions& o) {
+  CLI::App* cmd = app.add_subcommand(
+      "import-colmap", "Make a lumigraph bundle from a COLMAP sparse model, its photos and a proxy "
+                       "mesh: photos undistorted to pinhole with exact maps, everything re-centred.");
+  cmd->add_option("sparse", o.sparse, "COLMAP model directory (cameras, images: .bin or .txt)")->required();
+  cmd->add_option("output", o.output, "Bundle directory to create (must not exist, unless --force)")
+      ->required();
+  cmd->add_option("--images", o.images, "Folder of the photos, named as in the model")->required();
+  cmd->add_option("--mesh", o.mesh, "Proxy mesh (PLY) in the model's frame")->required();
+  cmd->add_option("--masks", o.masks, "Object masks: NAME.png per photo (COLMAP's mask_path layout)");
+  cmd->add_option("--holdout-every", o.holdout_every,
+                  "Hold out every Nth photo for `ulr eval` (0: none)")->capture_default_str();
+  cmd->add_option("--max-size", o.max_size, "Longest side of undistorted images (0: keep)")
+      ->capture_default_str();
+  cmd->add_flag("--force", o.force, "Replace an existing bundle");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -212,6 +230,8 @@ int main(int argc, char** argv) {
   AddEvalCommand(app, eval);
   ViewArgs view;
   AddViewCommand(app, view);
+  ulr::ImportColmapOptions import_colmap;
+  AddImportColmapCommand(app, import_colmap);
 
   try {
     app.parse(argc, argv);
@@ -239,6 +259,10 @@ int main(int argc, char** argv) {
       eval.blend.Apply(eval.options.blend);
       const ulr::EvalReport report = ulr::RunEval(eval.options);
       std::cout << ulr::FormatEvalReport(report);
+    } else if (app.got_subcommand("import-colmap")) {
+      const ulr::ImportSummary s = ulr::RunImportColmap(import_colmap);
+      std::cout << "wrote " << s.output.string() << ": " << s.views << " views, " << s.heldout
+                << " held out, in " << s.seconds << " s\n";
     } else if (app.got_subcommand("view")) {
       view.blend.Apply(view.options.blend);
       ulr::RunViewer(view.options);

@@ -1,0 +1,145 @@
+#include "pipeline/import_colmap.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "io/atomic_directory.h"
+#include "io/bundle.h"
+#include "io/colmap_model.h"
+#include "io/error.h"
+#include "io/image.h"
+#include "io/ply.h"
+#include "pipeline/progress.h"
+#include "pipeline/undistortion.h"
+
+namespace ulr {
+namespace fs = std::filesystem;
+
+void ImportColmapOptions::Check() const {
+  if (sparse.empty() || images.empty() || output.empty()) {
+    throw Error("import-colmap: a sparse model, an image folder and an output are required");
+  }
+  if (mesh.empty()) {
+    throw Error("import-colmap: --mesh is required (building a proxy from the sparse points is "
+                "`ulr reconstruct`'s job)");
+  }
+  if (!fs::is_directory(images)) ThrowIn(images, "not an image folder");
+  if (!masks.empty() && !fs::is_directory(masks)) ThrowIn(masks, "not a mask folder");
+  if (holdout_every < 0 || holdout_every == 1) {
+    throw Error("--holdout-every: 0 (none) or at least 2 (one in N photos held out)");
+  }
+  if (max_size < 0) throw Error("--max-size: must be >= 0");
+}
+
+namespace {
+
+fs::path FindMask(const fs::path& masks, const std::string& image_name) {
+  // COLMAP's convention is NAME.png (e.g. IMG_1.JPG.png); also accept the stem.
+  for (const fs::path& candidate :
+       {masks / (image_name + ".png"), masks / fs::path(image_name).replace_extension(".png")}) {
+    if (fs::exists(candidate)) return candidate;
+  }
+  return {};
+}
+
+// A photographer holds the camera upright on average: the scene's up is the mean of
+// the cameras' up directions (-y in the camera frame).
+Eigen::Vector3d MeanCameraUp(const ColmapModel& model) {
+  Eigen::Vector3d up = Eigen::Vector3d::Zero();
+  for (const auto& [id, image] : model.images) up -= image.CamFromWorld().rotation.row(1).transpose();
+  return up.norm() > 1e-9 ? up.normalized() : Eigen::Vector3d::UnitZ();
+}
+
+}  // namespace
+
+ImportSummary RunImportColmap(const ImportColmapOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  options.Check();
+  const ColmapModel model = ReadColmapModel(options.sparse);
+  if (model.images.empty()) ThrowIn(options.sparse, "the model has no registered images");
+  TriangleMesh mesh = ReadPly(options.mesh);
+  if (mesh.faces.empty()) ThrowIn(options.mesh, "mesh has no faces (a proxy surface is required)");
+
+  // Everything re-centred on the mesh, in double, before anything becomes float.
+  const Aabb box = BoundingBox(mesh);
+  const Eigen::Vector3d origin = 0.5 * (box.min + box.max);
+  Bundle bundle;
+  bundle.origin = origin;
+  for (Eigen::Vector3d& v : mesh.vertices) v -= origin;
+  bundle.mesh = mesh;
+  bundle.scene.center = Eigen::Vector3d::Zero();
+  bundle.scene.radius = 0.0;
+  for (const Eigen::Vector3d& v : mesh.vertices) bundle.scene.radius = std::max(bundle.scene.radius, v.norm());
+  bundle.scene.up = MeanCameraUp(model);
+
+  AtomicDirectory out(options.output, {options.force, {kBundleFileName}});
+  fs::create_directories(out.staging() / "images");
+  fs::create_directories(out.staging() / "masks");
+  std::map<uint32_t, std::unique_ptr<Undistorter>> undistorters;
+  Progress progress("import-colmap: photos", model.images.size());
+  size_t index = 0;
+  for (const auto& [id, image] : model.images) {
+    const ColmapCamera& camera = model.cameras.at(image.camera_id);
+    std::unique_ptr<Undistorter>& undistorter = undistorters[image.camera_id];
+    const PinholeCamera pinhole = UndistortedCamera(camera.intrinsics, options.max_size);
+    if (!undistorter) undistorter = std::make_unique<Undistorter>(camera.intrinsics, pinhole);
+
+    const fs::path photo_path = options.images / image.name;
+    if (!fs::exists(photo_path)) ThrowIn(photo_path, "photo of the model is missing");
+    const Image photo = ReadImage(photo_path);
+    if (photo.width != camera.intrinsics.width || photo.height != camera.intrinsics.height) {
+      ThrowIn(photo_path, StrCat("is ", photo.width, "x", photo.height, " but camera ", image.camera_id,
+                                 " is ", camera.intrinsics.width, "x", camera.intrinsics.height));
+    }
+    // COLMAP names are unique paths below the image folder: flatten them.
+    std::string name = fs::path(image.name).replace_extension().generic_string();
+    std::replace(name.begin(), name.end(), '/', '_');
+    BundleView view;
+    view.name = name;
+    view.image = fs::path("images") / (name + ".png");
+    view.camera = pinhole;
+    view.cam_from_local = image.CamFromWorld();
+    view.cam_from_local.translation += view.cam_from_local.rotation * origin;
+    WriteImage(out.staging() / view.image, undistorter->UndistortPhoto(photo));
+
+    // Masks: the user's, through the same maps; else only the lens's valid region,
+    // so black borders of a strong lens never blend in.
+    const fs::path mask_path = options.masks.empty() ? fs::path() : FindMask(options.masks, image.name);
+    if (!options.masks.empty() && mask_path.empty()) {
+      ThrowIn(options.masks, StrCat("no mask for ", image.name, " (expected ", image.name, ".png)"));
+    }
+    const bool lens_clips = std::any_of(undistorter->valid().data.begin(), undistorter->valid().data.end(),
+                                        [](float v) { return v == 0.0f; });
+    if (!mask_path.empty() || lens_clips) {
+      view.mask = fs::path("masks") / (name + ".png");
+      const Image mask = mask_path.empty() ? undistorter->valid() : undistorter->UndistortMask(ReadImage(mask_path));
+      WriteImage(out.staging() / view.mask, mask);
+    }
+    const bool heldout = options.holdout_every >= 2 &&
+                         index % static_cast<size_t>(options.holdout_every) ==
+                             static_cast<size_t>(options.holdout_every - 1);
+    (heldout ? bundle.heldout_views : bundle.views).push_back(view);
+    ++index;
+    progress.Advance();
+  }
+  bundle.provenance.command = "ulr import-colmap";
+  bundle.provenance.ulr_version = ULR_VERSION;
+  bundle.provenance.inputs = {options.sparse.string(), options.images.string(), options.mesh.string()};
+  bundle.provenance.options_json = nlohmann::json{{"holdout_every", options.holdout_every},
+                                                  {"max_size", options.max_size},
+                                                  {"masks", options.masks.string()}}
+                                       .dump();
+  WriteBundle(bundle, out.staging());
+  ImportSummary summary{out.destination(), static_cast<int>(bundle.views.size()),
+                        static_cast<int>(bundle.heldout_views.size()),
+                        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
+  out.Commit();
+  return summary;
+}
+
+}  // namespace ulr
