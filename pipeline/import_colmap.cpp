@@ -57,39 +57,37 @@ Eigen::Vector3d MeanCameraUp(const ColmapModel& model) {
 
 }  // namespace
 
-ImportSummary RunImportColmap(const ImportColmapOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  options.Check();
-  const ColmapModel model = ReadColmapModel(options.sparse);
-  if (model.images.empty()) ThrowIn(options.sparse, "the model has no registered images");
-  TriangleMesh mesh = ReadPly(options.mesh);
-  if (mesh.faces.empty()) ThrowIn(options.mesh, "mesh has no faces (a proxy surface is required)");
+Bundle WriteBundleFromColmap(const ColmapBundleInputs& in, const fs::path& directory,
+                             const Provenance& provenance) {
+  const ColmapModel& model = *in.model;
+  if (model.images.empty()) throw Error("the COLMAP model has no registered images");
+  if (in.mesh.faces.empty()) throw Error("the proxy mesh has no faces");
 
   // Everything re-centred on the mesh, in double, before anything becomes float.
-  const Aabb box = BoundingBox(mesh);
+  const Aabb box = BoundingBox(in.mesh);
   const Eigen::Vector3d origin = 0.5 * (box.min + box.max);
   Bundle bundle;
   bundle.origin = origin;
-  for (Eigen::Vector3d& v : mesh.vertices) v -= origin;
-  bundle.mesh = mesh;
+  bundle.mesh = in.mesh;
+  for (Eigen::Vector3d& v : bundle.mesh.vertices) v -= origin;
   bundle.scene.center = Eigen::Vector3d::Zero();
   bundle.scene.radius = 0.0;
-  for (const Eigen::Vector3d& v : mesh.vertices) bundle.scene.radius = std::max(bundle.scene.radius, v.norm());
+  for (const Eigen::Vector3d& v : bundle.mesh.vertices) bundle.scene.radius = std::max(bundle.scene.radius, v.norm());
   bundle.scene.up = MeanCameraUp(model);
+  bundle.provenance = provenance;
 
-  AtomicDirectory out(options.output, {options.force, {kBundleFileName}});
-  fs::create_directories(out.staging() / "images");
-  fs::create_directories(out.staging() / "masks");
+  fs::create_directories(directory / "images");
+  fs::create_directories(directory / "masks");
   std::map<uint32_t, std::unique_ptr<Undistorter>> undistorters;
-  Progress progress("import-colmap: photos", model.images.size());
+  Progress progress("bundle: undistorting photos", model.images.size());
   size_t index = 0;
   for (const auto& [id, image] : model.images) {
     const ColmapCamera& camera = model.cameras.at(image.camera_id);
+    const PinholeCamera pinhole = UndistortedCamera(camera.intrinsics, in.max_size);
     std::unique_ptr<Undistorter>& undistorter = undistorters[image.camera_id];
-    const PinholeCamera pinhole = UndistortedCamera(camera.intrinsics, options.max_size);
     if (!undistorter) undistorter = std::make_unique<Undistorter>(camera.intrinsics, pinhole);
 
-    const fs::path photo_path = options.images / image.name;
+    const fs::path photo_path = in.images / image.name;
     if (!fs::exists(photo_path)) ThrowIn(photo_path, "photo of the model is missing");
     const Image photo = ReadImage(photo_path);
     if (photo.width != camera.intrinsics.width || photo.height != camera.intrinsics.height) {
@@ -105,36 +103,49 @@ ImportSummary RunImportColmap(const ImportColmapOptions& options) {
     view.camera = pinhole;
     view.cam_from_local = image.CamFromWorld();
     view.cam_from_local.translation += view.cam_from_local.rotation * origin;
-    WriteImage(out.staging() / view.image, undistorter->UndistortPhoto(photo));
+    WriteImage(directory / view.image, undistorter->UndistortPhoto(photo));
 
     // Masks: the user's, through the same maps; else only the lens's valid region,
     // so black borders of a strong lens never blend in.
-    const fs::path mask_path = options.masks.empty() ? fs::path() : FindMask(options.masks, image.name);
-    if (!options.masks.empty() && mask_path.empty()) {
-      ThrowIn(options.masks, StrCat("no mask for ", image.name, " (expected ", image.name, ".png)"));
+    const fs::path mask_path = in.masks.empty() ? fs::path() : FindMask(in.masks, image.name);
+    if (!in.masks.empty() && mask_path.empty()) {
+      ThrowIn(in.masks, StrCat("no mask for ", image.name, " (expected ", image.name, ".png)"));
     }
     const bool lens_clips = std::any_of(undistorter->valid().data.begin(), undistorter->valid().data.end(),
                                         [](float v) { return v == 0.0f; });
     if (!mask_path.empty() || lens_clips) {
       view.mask = fs::path("masks") / (name + ".png");
       const Image mask = mask_path.empty() ? undistorter->valid() : undistorter->UndistortMask(ReadImage(mask_path));
-      WriteImage(out.staging() / view.mask, mask);
+      WriteImage(directory / view.mask, mask);
     }
-    const bool heldout = options.holdout_every >= 2 &&
-                         index % static_cast<size_t>(options.holdout_every) ==
-                             static_cast<size_t>(options.holdout_every - 1);
+    const bool heldout = in.holdout_every >= 2 &&
+                         index % static_cast<size_t>(in.holdout_every) == static_cast<size_t>(in.holdout_every - 1);
     (heldout ? bundle.heldout_views : bundle.views).push_back(view);
     ++index;
     progress.Advance();
   }
-  bundle.provenance.command = "ulr import-colmap";
-  bundle.provenance.ulr_version = ULR_VERSION;
-  bundle.provenance.inputs = {options.sparse.string(), options.images.string(), options.mesh.string()};
-  bundle.provenance.options_json = nlohmann::json{{"holdout_every", options.holdout_every},
-                                                  {"max_size", options.max_size},
-                                                  {"masks", options.masks.string()}}
-                                       .dump();
-  WriteBundle(bundle, out.staging());
+  WriteBundle(bundle, directory);
+  return bundle;
+}
+
+ImportSummary RunImportColmap(const ImportColmapOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  options.Check();
+  const ColmapModel model = ReadColmapModel(options.sparse);
+  if (model.images.empty()) ThrowIn(options.sparse, "the model has no registered images");
+  ColmapBundleInputs inputs{&model, options.images, options.masks, ReadPly(options.mesh),
+                            options.holdout_every, options.max_size};
+  if (inputs.mesh.faces.empty()) ThrowIn(options.mesh, "mesh has no faces (a proxy surface is required)");
+  Provenance provenance;
+  provenance.command = "ulr import-colmap";
+  provenance.ulr_version = ULR_VERSION;
+  provenance.inputs = {options.sparse.string(), options.images.string(), options.mesh.string()};
+  provenance.options_json = nlohmann::json{{"holdout_every", options.holdout_every},
+                                           {"max_size", options.max_size},
+                                           {"masks", options.masks.string()}}
+                                .dump();
+  AtomicDirectory out(options.output, {options.force, {kBundleFileName}});
+  const Bundle bundle = WriteBundleFromColmap(inputs, out.staging(), provenance);
   ImportSummary summary{out.destination(), static_cast<int>(bundle.views.size()),
                         static_cast<int>(bundle.heldout_views.size()),
                         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};

@@ -4,7 +4,26 @@
 
 #include <filesystem>
 
+#include "io/bundle.h"
+#include "io/colmap_model.h"
+
 namespace ulr {
+
+// What a bundle is made of when it comes from COLMAP (import-colmap and reconstruct).
+struct ColmapBundleInputs {
+  const ColmapModel* model = nullptr;  // registered images and their cameras
+  std::filesystem::path images;        // the photos, named as in the model
+  std::filesystem::path masks;         // optional object masks (NAME.png)
+  TriangleMesh mesh;                   // the proxy, in the model's frame
+  int holdout_every = 0;               // every Nth image held out (0: none)
+  int max_size = 0;                    // longest side of undistorted images (0: keep)
+};
+
+// Undistorts every photo (and mask) into `directory`, re-centres poses and mesh on
+// the mesh, and writes the bundle there. Throws ulr::Error naming a missing or
+// mis-sized photo or mask.
+Bundle WriteBundleFromColmap(const ColmapBundleInputs& inputs, const std::filesystem::path& directory,
+                             const Provenance& provenance);
 
 struct ImportColmapOptions {
   std::filesystem::path sparse;   // COLMAP model directory (cameras/images .bin or .txt)
