@@ -857,20 +857,26 @@ TriangleMesh ReadPly(const std::filesystem::path& path) { return PlyParser(path)
 void WritePly(const std::filesystem::path& path, const TriangleMesh& mesh, PlyFormat format) {
   CheckWritable(path, mesh);
   const bool ascii = format == PlyFormat::kAscii;
+  const bool single = format == PlyFormat::kBinaryFloatPoints;
+  const char* scalar = single ? "float" : "double";
   const bool has_normals = !mesh.normals.empty();
   const bool has_colors = !mesh.colors.empty();
 
   AtomicFileWriter writer(path);
   std::string& out = writer.buffer();
   out += StrCat("ply\nformat ", ascii ? "ascii" : "binary_little_endian",
-                " 1.0\ncomment written by ulr\nelement vertex ", mesh.vertices.size(),
-                "\nproperty double x\nproperty double y\nproperty double z\n");
-  if (has_normals) out += "property double nx\nproperty double ny\nproperty double nz\n";
+                " 1.0\ncomment written by ulr\nelement vertex ", mesh.vertices.size(), "\nproperty ", scalar,
+                " x\nproperty ", scalar, " y\nproperty ", scalar, " z\n");
+  if (has_normals) {
+    out += StrCat("property ", scalar, " nx\nproperty ", scalar, " ny\nproperty ", scalar, " nz\n");
+  }
   if (has_colors) out += "property uchar red\nproperty uchar green\nproperty uchar blue\n";
   // Always declare the face element, even when empty: the file then says explicitly
   // that the mesh has no faces rather than looking like a bare point cloud format.
-  out += StrCat("element face ", mesh.faces.size(),
-                "\nproperty list uchar uint vertex_indices\nend_header\n");
+  if (!(single && mesh.faces.empty())) {
+    out += StrCat("element face ", mesh.faces.size(), "\nproperty list uchar uint vertex_indices\n");
+  }
+  out += "end_header\n";
 
   for (size_t i = 0; i < mesh.vertices.size(); ++i) {
     const Eigen::Vector3d& v = mesh.vertices[i];
@@ -892,6 +898,14 @@ void WritePly(const std::filesystem::path& path, const TriangleMesh& mesh, PlyFo
         }
       }
       out += '\n';
+    } else if (single) {
+      for (int k = 0; k < 3; ++k) AppendLittleEndian(out, static_cast<float>(v[k]));
+      if (has_normals) {
+        for (int k = 0; k < 3; ++k) AppendLittleEndian(out, static_cast<float>(mesh.normals[i][k]));
+      }
+      if (has_colors) {
+        for (const uint8_t channel : mesh.colors[i]) AppendLittleEndian(out, channel);
+      }
     } else {
       for (int k = 0; k < 3; ++k) AppendLittleEndian(out, v[k]);
       if (has_normals) {

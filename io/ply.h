@@ -15,7 +15,13 @@
 
 namespace ulr {
 
-enum class PlyFormat { kBinaryLittleEndian, kAscii };
+enum class PlyFormat {
+  kBinaryLittleEndian,  // double positions and normals: exact
+  kAscii,               // the same, as text with 17 digits
+  // float positions and normals, binary, and no face element when there are no faces:
+  // the point-cloud layout COLMAP's poisson_mesher (PoissonRecon) accepts.
+  kBinaryFloatPoints,
+};
 
 TriangleMesh ReadPly(const std::filesystem::path& path);
 

@@ -9,6 +9,7 @@
 #include "pipeline/bundle_info.h"
 #include "pipeline/eval.h"
 #include "pipeline/import_colmap.h"
+#include "pipeline/reconstruct.h"
 #include "pipeline/render_command.h"
 #include "pipeline/preview.h"
 #include "pipeline/progress.h"
@@ -205,6 +206,24 @@ void AddImportColmapCommand(CLI::App& app, ulr::ImportColmapOptions& o) {
   cmd->add_flag("--force", o.force, "Replace an existing bundle");
 }
 
+void AddReconstructCommand(CLI::App& app, ulr::ReconstructOptions& o) {
+  CLI::App* cmd = app.add_subcommand(
+      "reconstruct", "Photos -> lumigraph bundle through COLMAP (CPU: SIFT, exhaustive matching, mapper, "
+                     "a Poisson proxy from the sparse points), resumable in a workspace.");
+  cmd->add_option("photos", o.photos, "Folder of photos")->required();
+  cmd->add_option("output", o.output, "Bundle directory to create (must not exist, unless --force)")->required();
+  cmd->add_option("--workspace", o.workspace, "COLMAP's files and logs (default: OUTPUT.workspace)");
+  cmd->add_option("--masks", o.masks, "Object masks: NAME.png per photo (COLMAP's mask_path layout)");
+  cmd->add_option("--mesh", o.mesh, "Your own proxy mesh (PLY) in the reconstruction's frame");
+  cmd->add_option("--holdout-every", o.holdout_every, "Hold out every Nth photo for `ulr eval` (0: none)")
+      ->capture_default_str();
+  cmd->add_option("--threads", o.threads, "COLMAP threads (0: all cores)")->capture_default_str();
+  cmd->add_option("--camera-model", o.camera_model,
+                  "COLMAP camera model shared by the photos (SIMPLE_RADIAL, RADIAL, OPENCV, ...)")
+      ->capture_default_str();
+  cmd->add_flag("--force", o.force, "Replace an existing bundle");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -232,6 +251,8 @@ int main(int argc, char** argv) {
   AddViewCommand(app, view);
   ulr::ImportColmapOptions import_colmap;
   AddImportColmapCommand(app, import_colmap);
+  ulr::ReconstructOptions reconstruct;
+  AddReconstructCommand(app, reconstruct);
 
   try {
     app.parse(argc, argv);
@@ -259,6 +280,15 @@ int main(int argc, char** argv) {
       eval.blend.Apply(eval.options.blend);
       const ulr::EvalReport report = ulr::RunEval(eval.options);
       std::cout << ulr::FormatEvalReport(report);
+    } else if (app.got_subcommand("reconstruct")) {
+      const ulr::ReconstructSummary s = ulr::RunReconstruct(reconstruct);
+      std::cout << "wrote " << s.output.string() << ": COLMAP " << s.colmap_version << " registered "
+                << s.registered << " of " << s.photos << " photos";
+      if (!s.unregistered.empty()) std::cout << " (left out: " << s.unregistered.front() << ", ...)";
+      std::cout << "; proxy: " << s.proxy_route << "\n";
+      for (const ulr::StageTime& t : s.stages) {
+        std::cout << "  " << t.stage << ": " << t.seconds << " s" << (t.reused ? " (reused)" : "") << "\n";
+      }
     } else if (app.got_subcommand("import-colmap")) {
       const ulr::ImportSummary s = ulr::RunImportColmap(import_colmap);
       std::cout << "wrote " << s.output.string() << ": " << s.views << " views, " << s.heldout
