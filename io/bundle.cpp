@@ -10,6 +10,7 @@
 #include "io/image.h"
 #include "io/json_reader.h"
 #include "io/ply.h"
+#include "io/text_file.h"
 
 namespace ulr {
 namespace fs = std::filesystem;
@@ -254,13 +255,7 @@ void WriteBundle(const Bundle& bundle, const fs::path& directory) {
 
   fs::create_directories((directory / bundle.mesh_file).parent_path());
   WritePly(directory / bundle.mesh_file, bundle.mesh);
-  const fs::path partial = directory / ".bundle.json.partial";
-  {
-    std::ofstream out(partial);
-    out << root.dump(2) << "\n";
-    if (!out) ThrowIn(file, "cannot write");
-  }
-  fs::rename(partial, file);
+  WriteTextFile(file, root.dump(2) + "\n");
 }
 
 }  // namespace ulr

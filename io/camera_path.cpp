@@ -7,6 +7,7 @@
 #include "io/bundle.h"
 #include "io/error.h"
 #include "io/json_reader.h"
+#include "io/text_file.h"
 
 namespace ulr {
 namespace {
@@ -58,13 +59,8 @@ void WriteCameraPath(const std::filesystem::path& file, const std::vector<Camera
                     {"R", MatrixRowsJson(f.cam_from_local.rotation)},
                     {"t", VectorJson(f.cam_from_local.translation)}});
   }
-  const std::filesystem::path partial = file.string() + ".partial";
-  {
-    std::ofstream out(partial);
-    out << nlohmann::ordered_json{{"format", kFormat}, {"version", kVersion}, {"frames", list}}.dump(2) << "\n";
-    if (!out) ThrowIn(file, "cannot write");
-  }
-  std::filesystem::rename(partial, file);
+  WriteTextFile(file, nlohmann::ordered_json{{"format", kFormat}, {"version", kVersion}, {"frames", list}}.dump(2) +
+                         "\n");
 }
 
 }  // namespace ulr

@@ -127,6 +127,15 @@ float LinearToSrgb(float linear) {
   return 1.055f * std::pow(linear, 1.0f / 2.4f) - 0.055f;
 }
 
+Image EncodeSrgb(const Image& rgba) {
+  if (rgba.channels != 4) throw Error("EncodeSrgb: expected an RGBA image");
+  Image out(rgba.width, rgba.height, 3);
+  for (size_t p = 0, q = 0; p < rgba.data.size(); p += 4) {
+    for (int c = 0; c < 3; ++c) out.data[q++] = LinearToSrgb(rgba.data[p + c]);
+  }
+  return out;
+}
+
 uint8_t QuantizeUnorm8(float value) {
   if (!(value > 0.0f)) return 0;
   if (value >= 1.0f) return 255;

@@ -57,6 +57,9 @@ Image ResizeImage(const Image& image, int width, int height);
 float SrgbToLinear(float encoded);
 float LinearToSrgb(float linear);
 
+// Linear RGBA (as renderers produce) -> sRGB-encoded RGB (as PNGs store it).
+Image EncodeSrgb(const Image& linear_rgba);
+
 // Quantizes [0, 1] to 8 bits, rounding to nearest; NaN maps to 0.
 uint8_t QuantizeUnorm8(float value);
 

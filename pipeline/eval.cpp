@@ -10,6 +10,7 @@
 #include "io/atomic_directory.h"
 #include "io/bundle.h"
 #include "io/error.h"
+#include "io/text_file.h"
 #include "pipeline/progress.h"
 #include "pipeline/render_command.h"
 #include "pipeline/view_cameras.h"
@@ -110,13 +111,7 @@ EvalReport RunEval(const EvalOptions& options) {
     pictures->Commit();
   }
   if (!options.json.empty()) {
-    const fs::path partial = options.json.string() + ".partial";
-    {
-      std::ofstream out(partial);
-      out << EvalReportJson(report) << "\n";
-      if (!out) ThrowIn(options.json, "cannot write");
-    }
-    fs::rename(partial, options.json);
+    WriteTextFile(options.json, EvalReportJson(report) + "\n");
   }
   return report;
 }

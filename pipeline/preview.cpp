@@ -42,10 +42,7 @@ PreviewSummary RunPreview(const PreviewOptions& options) {
     const auto start = std::chrono::steady_clock::now();
     const Image rgba = renderer.Render(orbit.camera, orbit.cam_from_local);
     render_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    Image frame(rgba.width, rgba.height, 3);
-    for (size_t p = 0, q = 0; p < rgba.data.size(); p += 4) {
-      for (int c = 0; c < 3; ++c) frame.data[q++] = LinearToSrgb(rgba.data[p + c]);
-    }
+    const Image frame = EncodeSrgb(rgba);
     char name[32];
     std::snprintf(name, sizeof name, "frame_%03d.png", i);
     WriteImage(out.staging() / name, frame);

@@ -235,6 +235,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
   Stage proxy(workspace, "proxy", options.mesh.empty() ? "poisson v1\n" : "mesh " + options.mesh.string(),
               summary.stages);
   TriangleMesh mesh;
+  bool proxy_reused = options.mesh.empty();  // until poisson_mesher has to run
   if (!options.mesh.empty()) {
     mesh = ReadPly(options.mesh);
     summary.proxy_route = "--mesh " + options.mesh.string();
@@ -249,6 +250,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
     for (const char* trim : {"5", "3", "0"}) {
       const fs::path mesh_file = workspace / StrCat("proxy_mesh_trim", trim, ".ply");
       if (!fs::exists(mesh_file) || !proxy.Done()) {
+        proxy_reused = false;
         RunColmap(colmap, "poisson_mesher",
                   {"--input_path", points.string(), "--output_path", mesh_file.string(),
                    "--PoissonMeshing.depth", "8", "--PoissonMeshing.trim", trim,
@@ -270,7 +272,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
     }
     if (mesh.faces.empty()) throw Error("reconstruct: poisson_mesher produced no surface; pass --mesh");
   }
-  proxy.Finish(false);
+  proxy.Finish(proxy_reused);
 
   // Bundle.
   Stage bundle_stage(workspace, "bundle", "", summary.stages);

@@ -46,7 +46,6 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
   ReconstructOptions options;
   options.photos = tmp / "scene/photos";
   options.output = tmp / "bundle";
-  if (const char* model = std::getenv("ULR_TEST_CAMERA_MODEL")) options.camera_model = model;
   const ReconstructSummary summary = RunReconstruct(options);
   const Bundle rec = ReadBundle(tmp / "bundle");
   const Bundle truth = ReadBundle(tmp / "scene/bundle");

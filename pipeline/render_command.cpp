@@ -37,14 +37,6 @@ Fallback ParseFallback(const std::string& name) {
   throw Error(StrCat("--fallback: unknown '", name, "' (nearest, mesh, transparent)"));
 }
 
-Image EncodeSrgb(const Image& rgba) {
-  Image out(rgba.width, rgba.height, 3);
-  for (size_t p = 0, q = 0; p < rgba.data.size(); p += 4) {
-    for (int c = 0; c < 3; ++c) out.data[q++] = LinearToSrgb(rgba.data[p + c]);
-  }
-  return out;
-}
-
 void RenderOptions::Check() const {
   if (frames < 1 || frames > 3600) throw Error("--frames: must be 1..3600");
   if (width < 16 || height < 16 || width > 8192 || height > 8192) {

@@ -40,7 +40,4 @@ BlendMode ParseBlendMode(const std::string& name);
 std::string BlendModeName(BlendMode mode);
 Fallback ParseFallback(const std::string& name);
 
-// Linear RGBA -> sRGB RGB in [0, 1].
-Image EncodeSrgb(const Image& linear_rgba);
-
 }  // namespace ulr
