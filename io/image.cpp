@@ -41,6 +41,69 @@ ImageInfo ReadImageInfo(const std::filesystem::path& path) {
   return info;
 }
 
+namespace {
+
+// Millimetres per EXIF FocalPlaneResolutionUnit (2 inch, 3 cm, 4 mm, 5 micrometre).
+double MillimetresPerResolutionUnit(int unit) {
+  switch (unit) {
+    case 3: return 10.0;
+    case 4: return 1.0;
+    case 5: return 1e-3;
+    default: return 25.4;  // 2, and EXIF's default when the tag is missing
+  }
+}
+
+double FocalLengthPixels(const OIIO::ImageSpec& spec, double focal_mm) {
+  const double width = spec.width, height = spec.height;
+  double focal_px = 0.0;
+  const float x_resolution = spec.get_float_attribute("Exif:FocalPlaneXResolution", 0.0f);
+  if (focal_mm > 0 && x_resolution > 0) {
+    const double unit_mm = MillimetresPerResolutionUnit(spec.get_int_attribute("Exif:FocalPlaneResolutionUnit", 2));
+    focal_px = focal_mm * x_resolution / unit_mm;
+    // The resolution describes the sensor's full-size image; a resized file keeps it.
+    const int sensor_width = spec.get_int_attribute("Exif:PixelXDimension", 0);
+    if (sensor_width > 0 && sensor_width != spec.width) focal_px *= width / sensor_width;
+  } else if (const int f35 = spec.get_int_attribute("Exif:FocalLengthIn35mmFilm", 0); f35 > 0) {
+    focal_px = f35 * std::hypot(width, height) / std::hypot(36.0, 24.0);
+  }
+  // Between a 170-degree fisheye and a 6-degree telephoto; anything else is a bad tag.
+  const double longest = std::max(width, height);
+  return focal_px > 0.05 * longest && focal_px < 20.0 * longest ? focal_px : 0.0;
+}
+
+}  // namespace
+
+PhotoMetadata ReadPhotoMetadata(const std::filesystem::path& path) {
+  auto input = OpenInput(path);
+  const OIIO::ImageSpec& spec = input->spec();
+  PhotoMetadata m;
+  m.width = spec.width;
+  m.height = spec.height;
+  m.make = spec.get_string_attribute("Make");
+  m.model = spec.get_string_attribute("Model");
+  m.focal_length_mm = std::max(0.0f, spec.get_float_attribute("Exif:FocalLength", 0.0f));
+  m.focal_length_px = FocalLengthPixels(spec, m.focal_length_mm);
+  m.orientation = spec.get_int_attribute("Orientation", 1);
+  input->close();
+  return m;
+}
+
+void CheckImageDecodes(const std::filesystem::path& path) {
+  auto input = OpenInput(path);
+  const OIIO::ImageSpec& spec = input->spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) ThrowIn(path, "image has no pixels");
+  constexpr int kBand = 256;
+  std::vector<uint8_t> band(static_cast<size_t>(spec.scanline_bytes(true)) * kBand);
+  for (int y = spec.y; y < spec.y + spec.height; y += kBand) {
+    const int end = std::min(y + kBand, spec.y + spec.height);
+    if (!input->read_scanlines(0, 0, y, end, 0, 0, spec.nchannels, spec.format, band.data()) ||
+        input->has_error()) {
+      ThrowIn(path, StrCat("cannot decode image (corrupt or truncated?): ", input->geterror()));
+    }
+  }
+  input->close();
+}
+
 Image ReadImage(const std::filesystem::path& path) {
   auto input = OpenInput(path);
   const OIIO::ImageSpec& spec = input->spec();
@@ -48,7 +111,8 @@ Image ReadImage(const std::filesystem::path& path) {
     ThrowIn(path, "image has no pixels");
   }
   Image image(spec.width, spec.height, spec.nchannels);
-  if (!input->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.data.data())) {
+  if (!input->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.data.data()) ||
+      input->has_error()) {
     ThrowIn(path, StrCat("cannot decode image: ", input->geterror()));
   }
   input->close();

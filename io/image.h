@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace ulr {
@@ -36,6 +37,25 @@ struct ImageInfo {
 
 // Reads the header only: size and channel count. Throws ulr::Error naming the file.
 ImageInfo ReadImageInfo(const std::filesystem::path& path);
+
+// What a photo's header says about the camera (EXIF, as OpenImageIO reads it).
+struct PhotoMetadata {
+  int width = 0;
+  int height = 0;
+  std::string make;              // EXIF Make / Model, empty when absent
+  std::string model;
+  double focal_length_mm = 0.0;  // EXIF FocalLength; 0 when absent
+  // The focal length in pixels of this file, from FocalLength and the focal-plane
+  // resolution (scaled when the file was resized), else from the 35 mm equivalent
+  // (diagonal convention); 0 when the header does not say or says something absurd.
+  double focal_length_px = 0.0;
+  int orientation = 1;           // EXIF Orientation, 1 = as stored
+};
+PhotoMetadata ReadPhotoMetadata(const std::filesystem::path& path);
+
+// Decodes every pixel (in bands, so a large photo costs little memory) without keeping
+// them. Throws ulr::Error naming the file when it is not an image, corrupt or truncated.
+void CheckImageDecodes(const std::filesystem::path& path);
 
 // Reads the whole image. Throws ulr::Error naming the file when it is missing,
 // unreadable or truncated.

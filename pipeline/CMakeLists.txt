@@ -17,7 +17,8 @@ if(ULR_BUILD_TESTS)
     add_executable(ulr_pipeline_test ${ULR_PIPELINE_TESTS})
     target_link_libraries(ulr_pipeline_test PRIVATE ulr_pipeline nlohmann_json::nlohmann_json
                           GTest::gtest_main)
-    target_compile_definitions(ulr_pipeline_test PRIVATE ULR_EXECUTABLE="$<TARGET_FILE:ulr>")
+    target_compile_definitions(ulr_pipeline_test PRIVATE ULR_EXECUTABLE="$<TARGET_FILE:ulr>"
+                               ULR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     add_dependencies(ulr_pipeline_test ulr)
     gtest_discover_tests(ulr_pipeline_test DISCOVERY_TIMEOUT 60)
   endif()

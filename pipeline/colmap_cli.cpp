@@ -5,6 +5,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <deque>
@@ -13,6 +16,7 @@
 #include <sstream>
 
 #include "io/error.h"
+#include "pipeline/progress.h"
 
 extern char** environ;
 
@@ -31,8 +35,9 @@ fs::path FindInPath(const std::string& name) {
   return {};
 }
 
-// Spawns argv with stdout/stderr to `log` (appended); returns the wait status.
-int Spawn(const std::vector<std::string>& argv, const fs::path& log) {
+// Spawns argv with stdout/stderr to `log` (appended); returns the wait status. While it
+// runs, new log lines go to `progress` (if any) every 200 ms.
+int Spawn(const std::vector<std::string>& argv, const fs::path& log, const LogProgress* progress = nullptr) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
@@ -46,9 +51,52 @@ int Spawn(const std::vector<std::string>& argv, const fs::path& log) {
   posix_spawn_file_actions_destroy(&actions);
   if (error != 0) throw Error(StrCat("cannot start ", argv[0], ": ", std::strerror(error)));
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  if (!progress) {
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    return status;
   }
+  Progress bar(progress->stage, progress->total);
+  std::ifstream in(log);
+  in.seekg(0, std::ios::end);
+  size_t done = 0;
+  std::string partial;
+  const auto read_new_lines = [&] {
+    in.clear();
+    for (std::string line; std::getline(in, line);) {
+      if (in.eof()) {  // no newline yet: keep it for the next round
+        partial += line;
+        break;
+      }
+      const size_t now = std::min(progress->total, progress->count(partial + line, done));
+      partial.clear();
+      if (now > done) bar.Advance(now - done);
+      done = std::max(done, now);
+    }
+  };
+  while (true) {
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    if (r == pid || (r < 0 && errno != EINTR)) break;
+    read_new_lines();
+    ::usleep(200'000);
+  }
+  read_new_lines();
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && done < progress->total) bar.Advance(progress->total - done);
   return status;
+}
+
+// The numbers in "... [a/b] ..." or "... [a/b, c/d] ...".
+std::vector<size_t> BracketNumbers(const std::string& line, const std::string& prefix) {
+  std::vector<size_t> numbers;
+  const size_t at = line.find(prefix);
+  if (at == std::string::npos) return numbers;
+  const size_t open = line.find('[', at), close = line.find(']', at);
+  if (open == std::string::npos || close == std::string::npos) return numbers;
+  std::string inside = line.substr(open + 1, close - open - 1);
+  for (char& ch : inside) if (!std::isdigit(static_cast<unsigned char>(ch))) ch = ' ';
+  std::stringstream s(inside);
+  for (size_t v; s >> v;) numbers.push_back(v);
+  return numbers;
 }
 
 std::string Tail(const fs::path& file, size_t lines) {
@@ -92,8 +140,23 @@ ColmapInstallation FindColmap() {
   return c;
 }
 
+void CheckColmapVersion(const ColmapInstallation& colmap) {
+  int major = 0, minor = 0;
+  if (std::sscanf(colmap.version.c_str(), "%d.%d", &major, &minor) != 2) {
+    throw Error(StrCat(colmap.executable.string(), ": cannot read a version from '", colmap.banner, "'"));
+  }
+  if (major < 3 || (major == 3 && minor < 8)) {
+    throw Error(StrCat(colmap.executable.string(), " is COLMAP ", colmap.version,
+                       "; ulr needs 3.8 (Debian 12's package `colmap`) or newer"));
+  }
+  if (major != 3 || minor != 8) {
+    std::fprintf(stderr, "ulr: warning: COLMAP %s: ulr is tested with 3.8; if a command rejects an option, "
+                         "its log says which\n", colmap.version.c_str());
+  }
+}
+
 void RunColmap(const ColmapInstallation& colmap, const std::string& command,
-               const std::vector<std::string>& args, const fs::path& log) {
+               const std::vector<std::string>& args, const fs::path& log, const LogProgress* progress) {
   std::vector<std::string> argv = {colmap.executable.string(), command};
   argv.insert(argv.end(), args.begin(), args.end());
   {
@@ -102,12 +165,40 @@ void RunColmap(const ColmapInstallation& colmap, const std::string& command,
     for (const std::string& a : argv) header << " " << a;
     header << "\n";
   }
-  const int status = Spawn(argv, log);
+  const int status = Spawn(argv, log, progress);
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     throw Error(StrCat("colmap ", command, " failed (",
                        WIFEXITED(status) ? StrCat("exit status ", WEXITSTATUS(status)) : std::string("killed"),
                        "); log ", log.string(), ":", Tail(log, 8)));
   }
+}
+
+LogProgress FeatureExtractionProgress(size_t photos) {
+  return {"features", photos, [](const std::string& line, size_t done) {
+            const std::vector<size_t> n = BracketNumbers(line, "Processed file");
+            return n.size() == 2 ? std::max(done, n[0]) : done;
+          }};
+}
+
+LogProgress MatchingProgress(const std::string& stage, size_t blocks) {
+  return {stage, blocks, [](const std::string& line, size_t done) {
+            // exhaustive: "Matching block [i/n, j/n]" (row-major over n x n blocks);
+            // sequential and vocabulary tree: "Matching image [i/n]".
+            std::vector<size_t> n = BracketNumbers(line, "Matching block");
+            if (n.size() == 4) return std::max(done, (n[0] - 1) * n[3] + n[2]);
+            n = BracketNumbers(line, "Matching image");
+            return n.size() == 2 ? std::max(done, n[0]) : done;
+          }};
+}
+
+LogProgress MappingProgress(size_t photos) {
+  return {"mapping (registered photos)", photos, [](const std::string& line, size_t done) {
+            const size_t at = line.find("Registering image #");
+            if (at == std::string::npos) return done;
+            const size_t open = line.find('(', at);
+            if (open == std::string::npos) return done;
+            return std::max(done, static_cast<size_t>(std::strtoul(line.c_str() + open + 1, nullptr, 10)));
+          }};
 }
 
 }  // namespace ulr

@@ -20,6 +20,9 @@ struct EvalOptions {
   BlendSettings blend;
   LumigraphLoadOptions load;
   bool force = false;               // replace an earlier pictures directory
+  // Compare camera poses with this reference (a bundle or a COLMAP model, matched by
+  // image name) instead of rendering: after a similarity alignment, see pose_comparison.h.
+  std::filesystem::path poses;
 };
 
 struct ViewScore {

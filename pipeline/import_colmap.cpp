@@ -36,8 +36,6 @@ void ImportColmapOptions::Check() const {
   if (max_size < 0) throw Error("--max-size: must be >= 0");
 }
 
-namespace {
-
 fs::path FindMask(const fs::path& masks, const std::string& image_name) {
   // COLMAP's convention is NAME.png (e.g. IMG_1.JPG.png); also accept the stem.
   for (const fs::path& candidate :
@@ -46,6 +44,8 @@ fs::path FindMask(const fs::path& masks, const std::string& image_name) {
   }
   return {};
 }
+
+namespace {
 
 // A photographer holds the camera upright on average: the scene's up is the mean of
 // the cameras' up directions (-y in the camera frame).

@@ -19,6 +19,10 @@ struct ColmapBundleInputs {
   int max_size = 0;                    // longest side of undistorted images (0: keep)
 };
 
+// The mask of a photo: MASKS/NAME.png (COLMAP's mask_path layout, e.g. IMG_1.JPG.png) or
+// MASKS/STEM.png; empty when neither exists.
+std::filesystem::path FindMask(const std::filesystem::path& masks, const std::string& image_name);
+
 // Undistorts every photo (and mask) into `directory`, re-centres poses and mesh on
 // the mesh, and writes the bundle there. Throws ulr::Error naming a missing or
 // mis-sized photo or mask.

@@ -8,6 +8,7 @@
 #include "io/error.h"
 #include "pipeline/bundle_info.h"
 #include "pipeline/eval.h"
+#include "pipeline/pose_comparison.h"
 #include "pipeline/import_colmap.h"
 #include "pipeline/reconstruct.h"
 #include "pipeline/render_command.h"
@@ -163,6 +164,9 @@ void AddEvalCommand(CLI::App& app, EvalArgs& a) {
   cmd->add_option("--pictures", a.options.pictures,
                   "Write reference | render | error pictures into this directory");
   cmd->add_flag("--force", a.options.force, "Replace an earlier pictures directory");
+  cmd->add_option("--poses", a.options.poses,
+                  "Instead of rendering: compare the bundle's camera poses with a reference bundle or "
+                  "COLMAP model (by image name) after a similarity alignment");
   AddBlendOptions(cmd, a.blend, a.options.blend, a.options.load);
 }
 
@@ -213,14 +217,22 @@ void AddReconstructCommand(CLI::App& app, ulr::ReconstructOptions& o) {
   cmd->add_option("photos", o.photos, "Folder of photos")->required();
   cmd->add_option("output", o.output, "Bundle directory to create (must not exist, unless --force)")->required();
   cmd->add_option("--workspace", o.workspace, "COLMAP's files and logs (default: OUTPUT.workspace)");
-  cmd->add_option("--masks", o.masks, "Object masks: NAME.png per photo (COLMAP's mask_path layout)");
+  cmd->add_option("--masks", o.masks, "Object masks: NAME.png per photo (COLMAP's mask_path layout); the proxy "
+                                      "is built inside them and they go into the bundle");
+  cmd->add_flag("--mask-features", o.mask_features,
+                "Also hide the background from feature extraction (turntable captures)");
   cmd->add_option("--mesh", o.mesh, "Your own proxy mesh (PLY) in the reconstruction's frame");
   cmd->add_option("--holdout-every", o.holdout_every, "Hold out every Nth photo for `ulr eval` (0: none)")
       ->capture_default_str();
   cmd->add_option("--threads", o.threads, "COLMAP threads (0: all cores)")->capture_default_str();
   cmd->add_option("--camera-model", o.camera_model,
-                  "COLMAP camera model shared by the photos (SIMPLE_RADIAL, RADIAL, OPENCV, ...)")
+                  "auto (SIMPLE_RADIAL, then OPENCV / FULL_OPENCV where the residuals need them) or a "
+                  "COLMAP camera model for every camera")
       ->capture_default_str();
+  cmd->add_option("--max-reprojection-error", o.max_reprojection_error,
+                  "Pixels: the mapper drops observations beyond this")->capture_default_str();
+  cmd->add_flag("--skip-bad-photos", o.skip_bad_photos,
+                "Leave out photos that do not decode instead of stopping");
   cmd->add_flag("--force", o.force, "Replace an existing bundle");
 }
 
@@ -278,6 +290,15 @@ int main(int argc, char** argv) {
                 << s.texture_size << " px (" << s.gpu_mib << " MiB); " << s.gl_description << "\n";
     } else if (app.got_subcommand("eval")) {
       eval.blend.Apply(eval.options.blend);
+      if (!eval.options.poses.empty()) {
+        const ulr::CameraPoses model = ulr::ReadCameraPoses(eval.options.bundle);
+        const ulr::CameraPoses reference = ulr::ReadCameraPoses(eval.options.poses);
+        const ulr::PoseComparison c = ulr::ComparePoses(model.cam_from_world, reference.cam_from_world);
+        const double radius = reference.scene_radius > 0 ? reference.scene_radius
+                                                         : model.scene_radius * c.reference_from_model.scale;
+        std::cout << ulr::FormatPoseComparison(c, radius);
+        return 0;
+      }
       const ulr::EvalReport report = ulr::RunEval(eval.options);
       std::cout << ulr::FormatEvalReport(report);
     } else if (app.got_subcommand("reconstruct")) {
@@ -285,7 +306,8 @@ int main(int argc, char** argv) {
       std::cout << "wrote " << s.output.string() << ": COLMAP " << s.colmap_version << " registered "
                 << s.registered << " of " << s.photos << " photos";
       if (!s.unregistered.empty()) std::cout << " (left out: " << s.unregistered.front() << ", ...)";
-      std::cout << "; proxy: " << s.proxy_route << "\n";
+      std::cout << "; proxy: " << s.proxy_route << "\n  camera model " << s.camera_model << "\n  matching: "
+                << s.matcher << "\n";
       for (const ulr::StageTime& t : s.stages) {
         std::cout << "  " << t.stage << ": " << t.seconds << " s" << (t.reused ? " (reused)" : "") << "\n";
       }

@@ -20,6 +20,7 @@ std::string FormatDuration(double seconds) {
 }  // namespace
 
 void Progress::SetQuiet(bool quiet) { g_quiet = quiet; }
+bool Progress::Quiet() { return g_quiet; }
 
 Progress::Progress(std::string stage, size_t total)
     : stage_(std::move(stage)),

@@ -22,6 +22,7 @@ class Progress {
 
   // Silences every Progress (tests, --quiet).
   static void SetQuiet(bool quiet);
+  static bool Quiet();
 
  private:
   void Print(bool final);

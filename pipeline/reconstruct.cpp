@@ -1,6 +1,9 @@
 #include "pipeline/reconstruct.h"
 
 #include <algorithm>
+#include <map>
+
+#include <Eigen/Eigenvalues>
 #include <chrono>
 #include <fstream>
 #include <set>
@@ -11,28 +14,23 @@
 #include "io/atomic_directory.h"
 #include "io/colmap_model.h"
 #include "io/error.h"
+#include "io/image.h"
 #include "io/ply.h"
 #include "pipeline/colmap_cli.h"
+#include "pipeline/camera_model_selection.h"
 #include "pipeline/import_colmap.h"
+#include "pipeline/photo_survey.h"
 #include "pipeline/progress.h"
 
 namespace ulr {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr int kMaxExhaustivePhotos = 250;
-
-std::vector<std::string> ListPhotos(const fs::path& folder) {
-  static const std::set<std::string> kExtensions = {".jpg", ".jpeg", ".png", ".tif", ".tiff", ".bmp"};
-  std::vector<std::string> photos;
-  for (const auto& entry : fs::directory_iterator(folder)) {
-    std::string ext = entry.path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (entry.is_regular_file() && kExtensions.count(ext)) photos.push_back(entry.path().filename().string());
-  }
-  std::sort(photos.begin(), photos.end());
-  return photos;
-}
+// Exhaustive matching costs n^2/2 pairs (~20 ms each at 320x240 on 2 cores, ~60 ms at
+// 640x480); above this a vocabulary tree built from the photos themselves picks the
+// pairs worth matching.
+constexpr size_t kMaxExhaustivePhotos = 120;
+constexpr int kVocabTreeNeighbours = 30;
 
 // A stage runs unless its stamp holds exactly this description of its inputs.
 class Stage {
@@ -51,8 +49,10 @@ class Stage {
     if (!reused) std::ofstream(stamp_) << inputs_;
     times_.push_back({name_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(),
                       reused});
-    std::fprintf(stderr, "reconstruct: %s %s in %.1f s\n", name_.c_str(), reused ? "reused" : "done",
-                 times_.back().seconds);
+    if (!Progress::Quiet()) {
+      std::fprintf(stderr, "reconstruct: %s %s in %.1f s\n", name_.c_str(), reused ? "reused" : "done",
+                   times_.back().seconds);
+    }
   }
 
  private:
@@ -80,11 +80,78 @@ ColmapModel LargestModel(const fs::path& sparse) {
   return best;
 }
 
-// Sparse points fit to be a surface sample, with normals pointing at their cameras.
-TriangleMesh OrientedSparsePoints(const ColmapModel& model) {
-  TriangleMesh cloud;
+// Sparse points fit to be a surface sample: seen in 3 photos, within 2 px.
+std::vector<uint64_t> ReliablePoints(const ColmapModel& model) {
+  std::vector<uint64_t> ids;
   for (const auto& [id, point] : model.points3D) {
-    if (point.track.size() < 3 || !(point.error < 2.0)) continue;
+    if (point.track.size() >= 3 && point.error < 2.0) ids.push_back(id);
+  }
+  return ids;
+}
+
+// Keeps the points that fall inside the object mask in most of the photos that see
+// them (one mask in memory at a time: masks of 300 large photos would not fit).
+std::vector<uint64_t> PointsInsideMasks(const ColmapModel& model, const std::vector<uint64_t>& ids,
+                                        const fs::path& masks) {
+  std::map<uint64_t, std::pair<int, int>> votes;  // id -> (inside, seen)
+  for (const uint64_t id : ids) votes[id] = {0, 0};
+  for (const auto& [image_id, image] : model.images) {
+    const fs::path file = FindMask(masks, image.name);
+    if (file.empty()) ThrowIn(masks, StrCat("no mask for ", image.name, " (expected ", image.name, ".png)"));
+    const Image mask = ReadImage(file);
+    for (const ColmapPoint2D& p : image.points2D) {
+      const auto vote = votes.find(p.point3D_id);
+      if (vote == votes.end()) continue;
+      const int x = std::clamp(static_cast<int>(p.xy.x()), 0, mask.width - 1);
+      const int y = std::clamp(static_cast<int>(p.xy.y()), 0, mask.height - 1);
+      vote->second.first += mask.at(x, y, 0) > 0.5f;
+      vote->second.second += 1;
+    }
+  }
+  std::vector<uint64_t> kept;
+  for (const auto& [id, v] : votes) {
+    if (2 * v.first > v.second) kept.push_back(id);
+  }
+  return kept;
+}
+
+// Without masks, an object capture still says where the object is: the point nearest to
+// all optical axes. Points farther from it than the median camera distance (the room,
+// the far wall) are dropped. Returns false, keeping everything, when the axes are close
+// to parallel (a facade, a painting) and the point is not defined.
+bool CropToWhereCamerasLook(const ColmapModel& model, std::vector<uint64_t>& ids, std::string* note) {
+  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> centers;
+  for (const auto& [id, image] : model.images) {
+    const Rigid3 cam = image.CamFromWorld();
+    const Eigen::Vector3d c = CameraCenter(cam);
+    const Eigen::Vector3d axis = cam.rotation.row(2).transpose();
+    const Eigen::Matrix3d off_axis = Eigen::Matrix3d::Identity() - axis * axis.transpose();
+    a += off_axis;
+    b += off_axis * c;
+    centers.push_back(c);
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(a);
+  if (!(eigen.eigenvalues()(0) > 0.05 * static_cast<double>(centers.size()))) return false;
+  const Eigen::Vector3d target = a.ldlt().solve(b);
+  std::vector<double> distances;
+  for (const Eigen::Vector3d& c : centers) distances.push_back((c - target).norm());
+  std::nth_element(distances.begin(), distances.begin() + static_cast<std::ptrdiff_t>(distances.size() / 2),
+                   distances.end());
+  const double radius = distances[distances.size() / 2];
+  const size_t before = ids.size();
+  std::erase_if(ids, [&](uint64_t id) { return (model.points3D.at(id).xyz - target).norm() > radius; });
+  *note = StrCat("kept ", ids.size(), " of ", before, " points within the median camera distance of where the "
+                 "cameras look");
+  return true;
+}
+
+// The chosen points with normals pointing at the cameras that see them.
+TriangleMesh OrientedPoints(const ColmapModel& model, const std::vector<uint64_t>& ids) {
+  TriangleMesh cloud;
+  for (const uint64_t id : ids) {
+    const ColmapPoint3D& point = model.points3D.at(id);
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();
     for (const ColmapTrackElement& t : point.track) {
       const auto image = model.images.find(t.image_id);
@@ -122,18 +189,26 @@ void ReconstructOptions::Check() const {
   if (photos.empty() || output.empty()) throw Error("reconstruct: a photo folder and an output are required");
   if (!fs::is_directory(photos)) ThrowIn(photos, "not a folder of photos");
   if (!masks.empty() && !fs::is_directory(masks)) ThrowIn(masks, "not a mask folder");
+  if (mask_features && masks.empty()) throw Error("--mask-features needs --masks");
   if (holdout_every < 0 || holdout_every == 1) throw Error("--holdout-every: 0 or at least 2");
   if (threads < 0) throw Error("--threads: must be >= 0");
+  if (camera_model != "auto" && !CameraModelFromName(camera_model)) {
+    throw Error(StrCat("--camera-model: '", camera_model, "' is not a COLMAP camera model (or auto)"));
+  }
+  if (!(max_reprojection_error > 0)) throw Error("--max-reprojection-error: must be > 0");
 }
 
 ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
   options.Check();
-  const std::vector<std::string> photos = ListPhotos(options.photos);
-  if (photos.size() < 3) {
-    ThrowIn(options.photos, StrCat("found ", photos.size(), " photos; a reconstruction needs at least 3 "
-                                   "(jpg, png, tif)"));
-  }
   const ColmapInstallation colmap = FindColmap();
+  CheckColmapVersion(colmap);
+  const PhotoSurvey survey = SurveyPhotos(options.photos, options.skip_bad_photos);
+  for (const std::string& w : SurveyWarnings(survey)) std::fprintf(stderr, "reconstruct: %s\n", w.c_str());
+  const std::vector<std::string>& photos = survey.photos;
+  if (photos.size() < 3) {
+    ThrowIn(options.photos, StrCat("found ", photos.size(), " usable photos; a reconstruction needs at least 3 "
+                                   "overlapping ones"));
+  }
   // Refuse an existing output before minutes of work, not after.
   { AtomicDirectory probe(options.output, {options.force, {kBundleFileName}}); }
   fs::path workspace = options.workspace;
@@ -146,58 +221,106 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
   summary.photos = static_cast<int>(photos.size());
   summary.colmap_version = colmap.version;
 
-  // Features.
-  std::vector<std::string> feature_args = {
-      "--database_path", database.string(), "--image_path", fs::absolute(options.photos).string(),
-      "--ImageReader.camera_model", options.camera_model, "--ImageReader.single_camera", "1",
-      "--SiftExtraction.use_gpu", "0", "--SiftExtraction.num_threads", threads,
-      // Small or low-contrast photos give few features at COLMAP's default threshold.
-      "--SiftExtraction.peak_threshold", "0.002"};
-  if (!options.masks.empty()) {
-    feature_args.insert(feature_args.end(), {"--ImageReader.mask_path", fs::absolute(options.masks).string()});
+  // Features: one COLMAP camera per group of photos from one body, focal length and size,
+  // started from the EXIF focal length where there is one.
+  const std::string model_name = options.camera_model == "auto" ? "SIMPLE_RADIAL" : options.camera_model;
+  std::vector<std::vector<std::string>> feature_runs;
+  for (size_t g = 0; g < survey.groups.size(); ++g) {
+    const CameraGroup& group = survey.groups[g];
+    const fs::path list = workspace / StrCat("camera_", g + 1, "_photos.txt");
+    std::ofstream(list) << Join(group.photos);
+    std::vector<std::string> args = {
+        "--database_path", database.string(), "--image_path", fs::absolute(options.photos).string(),
+        "--image_list_path", list.string(), "--ImageReader.camera_model", model_name,
+        "--ImageReader.single_camera", "1", "--SiftExtraction.use_gpu", "0", "--SiftExtraction.num_threads",
+        threads,
+        // Small or low-contrast photos give few features at COLMAP's default threshold.
+        "--SiftExtraction.peak_threshold", "0.002"};
+    if (group.focal_length_px > 0 && model_name == "SIMPLE_RADIAL") {
+      args.insert(args.end(), {"--ImageReader.camera_params",
+                               StrCat(group.focal_length_px, ",", 0.5 * group.width, ",", 0.5 * group.height, ",0")});
+    }
+    if (options.mask_features) {
+      args.insert(args.end(), {"--ImageReader.mask_path", fs::absolute(options.masks).string()});
+    }
+    feature_runs.push_back(std::move(args));
   }
-  Stage features(workspace, "features", Join(feature_args) + Join(photos), summary.stages);
+  std::string feature_inputs;
+  for (size_t g = 0; g < feature_runs.size(); ++g) feature_inputs += Join(feature_runs[g]) + Join(survey.groups[g].photos);
+  Stage features(workspace, "features", feature_inputs, summary.stages);
   const bool features_done = features.Done() && fs::exists(database);
   if (!features_done) {
-    for (const char* stale : {"matching.done", "mapping.done", "proxy.done"}) fs::remove(workspace / stale);
+    for (const char* stale : {"matching.done", "mapping.done", "intrinsics.done", "proxy.done"}) {
+      fs::remove(workspace / stale);
+    }
     fs::remove(database);
-    RunColmap(colmap, "feature_extractor", feature_args, workspace / "feature_extractor.log");
+    fs::remove(workspace / "feature_extractor.log");
+    for (size_t g = 0; g < feature_runs.size(); ++g) {
+      const LogProgress progress = FeatureExtractionProgress(survey.groups[g].photos.size());
+      RunColmap(colmap, "feature_extractor", feature_runs[g], workspace / "feature_extractor.log", &progress);
+    }
   }
   features.Finish(features_done);
 
   // Matching.
-  if (photos.size() > kMaxExhaustivePhotos) {
-    throw Error(StrCat("reconstruct: ", photos.size(), " photos; matching more than ", kMaxExhaustivePhotos,
-                       " is not supported yet (exhaustive matching only)"));
+  const std::vector<std::string> sift_args = {"--database_path", database.string(), "--SiftMatching.use_gpu", "0",
+                                              "--SiftMatching.guided_matching", "1",
+                                              "--SiftMatching.num_threads", threads};
+  const bool exhaustive = photos.size() <= kMaxExhaustivePhotos;
+  const fs::path vocab_tree = workspace / "vocab_tree.bin";
+  std::vector<std::string> match_args = sift_args;
+  if (exhaustive) {
+    // Small blocks: the same pairs, but progress in finer steps.
+    match_args.insert(match_args.end(), {"--ExhaustiveMatching.block_size", "10"});
+  } else {
+    match_args.insert(match_args.end(), {"--VocabTreeMatching.vocab_tree_path", vocab_tree.string(),
+                                         "--VocabTreeMatching.num_images", std::to_string(kVocabTreeNeighbours)});
   }
-  const std::vector<std::string> match_args = {"--database_path", database.string(),
-                                               "--SiftMatching.use_gpu", "0",
-                                               "--SiftMatching.guided_matching", "1",
-                                               "--SiftMatching.num_threads", threads};
+  summary.matcher = exhaustive ? StrCat("exhaustive (", photos.size() * (photos.size() - 1) / 2, " pairs), guided")
+                               : StrCat("vocabulary tree from the photos, ", kVocabTreeNeighbours,
+                                        " nearest per photo, guided");
   Stage matching(workspace, "matching", Join(match_args), summary.stages);
   const bool matching_done = matching.Done();
   if (!matching_done) {
     fs::remove(workspace / "mapping.done");
-    RunColmap(colmap, "exhaustive_matcher", match_args, workspace / "exhaustive_matcher.log");
+    if (exhaustive) {
+      const size_t blocks = (photos.size() + 9) / 10;
+      const LogProgress progress = MatchingProgress("matching (blocks)", blocks * blocks);
+      RunColmap(colmap, "exhaustive_matcher", match_args, workspace / "exhaustive_matcher.log", &progress);
+    } else {
+      // About 100 visual words per photo's worth of features keeps retrieval selective.
+      RunColmap(colmap, "vocab_tree_builder",
+                {"--database_path", database.string(), "--vocab_tree_path", vocab_tree.string(),
+                 "--num_visual_words", std::to_string(std::clamp<size_t>(photos.size() * 100, 1000, 65536))},
+                workspace / "vocab_tree_builder.log");
+      const LogProgress progress = MatchingProgress("matching (photos)", photos.size());
+      RunColmap(colmap, "vocab_tree_matcher", match_args, workspace / "vocab_tree_matcher.log", &progress);
+    }
   }
   matching.Finish(matching_done);
 
   // Mapping, with a relaxed retry.
   const fs::path sparse = workspace / "sparse";
   const fs::path relaxed = workspace / "sparse_relaxed";
-  Stage mapping(workspace, "mapping", "mapper v1\n", summary.stages);
+  const std::string filter = std::to_string(options.max_reprojection_error);
+  Stage mapping(workspace, "mapping", "mapper v2\n" + filter, summary.stages);
   const bool mapping_done = mapping.Done();
   if (!mapping_done) {
+    fs::remove(workspace / "intrinsics.done");
     fs::remove(workspace / "proxy.done");
     const auto map = [&](const fs::path& out, std::vector<std::string> extra, const char* log) {
       fs::remove_all(out);
       fs::create_directories(out);
       std::vector<std::string> args = {"--database_path", database.string(), "--image_path",
                                        fs::absolute(options.photos).string(), "--output_path", out.string(),
-                                       "--Mapper.num_threads", threads};
+                                       "--Mapper.num_threads", threads,
+                                       // Reflections give matches that fit no single 3-D point;
+                                       // COLMAP's 4 px lets them bend the poses.
+                                       "--Mapper.filter_max_reproj_error", filter};
       args.insert(args.end(), extra.begin(), extra.end());
       try {
-        RunColmap(colmap, "mapper", args, workspace / log);
+        const LogProgress progress = MappingProgress(photos.size());
+        RunColmap(colmap, "mapper", args, workspace / log, &progress);
       } catch (const Error& e) {
         std::fprintf(stderr, "reconstruct: %s\n", e.what());  // a relaxed retry may still succeed
       }
@@ -231,8 +354,39 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
                        "); try more overlap, masks, or fewer reflective views"));
   }
 
+  if (!summary.unregistered.empty()) {
+    std::string names;
+    for (size_t i = 0; i < summary.unregistered.size() && i < 10; ++i) names += " " + summary.unregistered[i];
+    std::fprintf(stderr, "reconstruct: %zu photos not registered:%s%s\n", summary.unregistered.size(),
+                 names.c_str(), summary.unregistered.size() > 10 ? " ..." : "");
+  }
+
+  // Intrinsics: the simplest camera model the residuals ask for.
+  const fs::path final_model = workspace / "sparse_final";
+  Stage intrinsics(workspace, "intrinsics", "select v1\n" + options.camera_model, summary.stages);
+  const bool intrinsics_done = intrinsics.Done() && fs::exists(final_model / "cameras.bin") &&
+                               fs::exists(workspace / "camera_model.txt");
+  if (intrinsics_done) {
+    model = ReadColmapModel(final_model);
+    std::ifstream in(workspace / "camera_model.txt");
+    std::getline(in, summary.camera_model);
+  } else {
+    fs::remove(workspace / "proxy.done");
+    if (options.camera_model == "auto") {
+      summary.camera_model = SelectCameraModel(model, colmap, workspace).Reason();
+    } else {
+      summary.camera_model = options.camera_model + ": as asked (--camera-model)";
+    }
+    fs::remove_all(final_model);
+    WriteColmapBinary(model, final_model);
+    std::ofstream(workspace / "camera_model.txt") << summary.camera_model << "\n";
+  }
+  if (!Progress::Quiet()) std::fprintf(stderr, "reconstruct: camera model %s\n", summary.camera_model.c_str());
+  intrinsics.Finish(intrinsics_done);
+
   // Proxy mesh.
-  Stage proxy(workspace, "proxy", options.mesh.empty() ? "poisson v1\n" : "mesh " + options.mesh.string(),
+  Stage proxy(workspace, "proxy",
+              options.mesh.empty() ? "poisson v2\n" + options.masks.string() : "mesh " + options.mesh.string(),
               summary.stages);
   TriangleMesh mesh;
   bool proxy_reused = options.mesh.empty();  // until poisson_mesher has to run
@@ -241,7 +395,16 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
     summary.proxy_route = "--mesh " + options.mesh.string();
   } else {
     const fs::path points = workspace / "proxy_points.ply";
-    const TriangleMesh cloud = OrientedSparsePoints(model);
+    std::vector<uint64_t> ids = ReliablePoints(model);
+    std::string selection;
+    if (!options.masks.empty()) {
+      const size_t before = ids.size();
+      ids = PointsInsideMasks(model, ids, options.masks);
+      selection = StrCat("kept ", ids.size(), " of ", before, " points inside the masks");
+    } else if (!CropToWhereCamerasLook(model, ids, &selection)) {
+      selection = "all points (the cameras do not converge on one place)";
+    }
+    const TriangleMesh cloud = OrientedPoints(model, ids);
     if (cloud.vertices.size() < 100) {
       throw Error(StrCat("reconstruct: only ", cloud.vertices.size(),
                          " reliable sparse points: too few for a proxy mesh; pass --mesh"));
@@ -266,8 +429,8 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
       // the first trim whose mesh still covers 90% of the points, else the untrimmed one.
       const Aabb box = BoundingBox(cloud);
       const double coverage = PointCoverage(cloud, mesh, 0.025 * (box.max - box.min).norm());
-      summary.proxy_route = StrCat("sparse points (", cloud.vertices.size(), ") + poisson_mesher (depth 8, trim ",
-                                   trim, "; covers ", static_cast<int>(100 * coverage), "% of the points)");
+      summary.proxy_route = StrCat("sparse points (", selection, ") + poisson_mesher (depth 8, trim ", trim,
+                                   "; covers ", static_cast<int>(100 * coverage), "% of the points)");
       if (coverage >= 0.9 && !mesh.faces.empty()) break;
     }
     if (mesh.faces.empty()) throw Error("reconstruct: poisson_mesher produced no surface; pass --mesh");
@@ -281,8 +444,10 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
   provenance.ulr_version = ULR_VERSION;
   provenance.inputs = {options.photos.string()};
   provenance.versions = {{"colmap", colmap.version + (colmap.cuda ? " (CUDA)" : " (no CUDA)")}};
-  provenance.options_json = nlohmann::json{{"camera_model", options.camera_model},
-                                           {"matcher", "exhaustive, guided"},
+  provenance.options_json = nlohmann::json{{"camera_model", summary.camera_model},
+                                           {"matcher", summary.matcher},
+                                           {"max_reprojection_error_px", options.max_reprojection_error},
+                                           {"cameras", survey.groups.size()},
                                            {"proxy", summary.proxy_route},
                                            {"registered", summary.registered},
                                            {"photos", summary.photos},

@@ -2,12 +2,19 @@
 //
 // Stages (each skipped when its stamp in the workspace says it already ran with the
 // same inputs and options; each COLMAP call's log kept there):
-//   features  feature_extractor, SIMPLE_RADIAL, one camera, CPU SIFT (no CUDA needed)
-//   matching  exhaustive_matcher with guided matching (sets of up to 250 photos)
-//   mapping   mapper; when it registers under 95% of the photos, again with relaxed
-//             initial-pair settings, keeping the better model (the largest)
-//   proxy     sparse points (track >= 3, error < 2 px) with normals towards the cameras
-//             that see them -> poisson_mesher (depth 8, trim 5; lower trims if empty)
+//   photos     every photo decoded, copies left out, grouped by camera (EXIF body,
+//              focal length, size): photo_survey.h
+//   features   feature_extractor per camera group, CPU SIFT (no CUDA needed)
+//   matching   exhaustive (guided) up to 120 photos, else a vocabulary tree built
+//              from the photos themselves
+//   mapping    mapper (observations beyond 1.5 px dropped); when it registers under
+//              95% of the photos, again with relaxed initial-pair settings, keeping
+//              the larger model
+//   intrinsics the simplest camera model the residuals need (camera_model_selection.h)
+//   proxy     sparse points (track >= 3, error < 2 px; inside the masks in most photos
+//             that see them, else within the median camera distance of where the
+//             cameras look) with normals towards their cameras -> poisson_mesher
+//             (depth 8, trim 5; lower trims while the mesh covers < 90% of the points)
 //   bundle    undistortion with exact maps, re-centring, packing (as import-colmap)
 #pragma once
 
@@ -21,9 +28,19 @@ struct ReconstructOptions {
   std::filesystem::path photos;     // folder of photos
   std::filesystem::path output;     // bundle directory to create
   std::filesystem::path workspace;  // COLMAP's files and logs; default: OUTPUT.workspace beside it
-  std::filesystem::path masks;      // optional object masks, NAME.png (COLMAP's mask_path)
+  // Optional object masks, NAME.png (COLMAP's mask_path layout): the proxy is built from
+  // points inside them, and they go into the bundle for blending and scoring.
+  std::filesystem::path masks;
+  // Also hide the background from COLMAP's features. Right for a turntable (the room
+  // does not turn with the object); wrong for a walk-around, where the room's features
+  // are what calibrates the lens.
+  bool mask_features = false;
   std::filesystem::path mesh;       // optional: your own proxy mesh in the reconstruction's frame
-  std::string camera_model = "SIMPLE_RADIAL";  // COLMAP camera model shared by all photos
+  // COLMAP camera model; "auto": SIMPLE_RADIAL, then OPENCV and FULL_OPENCV while they
+  // lower the reprojection error by 1% with physical parameters (camera_model_selection.h)
+  std::string camera_model = "auto";
+  double max_reprojection_error = 1.5;  // px: mapper drops observations beyond this
+  bool skip_bad_photos = false;     // leave out photos that do not decode (else an error)
   int holdout_every = 0;            // every Nth photo held out for `ulr eval` (0: none)
   int threads = 0;                  // COLMAP threads; 0: all cores
   bool force = false;               // replace an existing bundle
@@ -43,6 +60,8 @@ struct ReconstructSummary {
   std::vector<std::string> unregistered;  // photo names COLMAP left out
   std::string proxy_route;                // "sparse points + poisson_mesher (trim 5)" or "--mesh"
   std::string colmap_version;
+  std::string camera_model;               // chosen model and why (RMS of each tried)
+  std::string matcher;                    // matching route and its size
   std::vector<StageTime> stages;
 };
 

@@ -15,6 +15,7 @@
 #include "io/error.h"
 #include "io/ply.h"
 #include "pipeline/eval.h"
+#include "pipeline/pose_comparison.h"
 #include "pipeline/progress.h"
 #include "pipeline/synth.h"
 #include "tests/temp_dir.h"
@@ -41,11 +42,16 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
   synth.output = tmp / "scene";
   synth.preset = "ci";
   synth.distortion = "opencv";
+  // Photos are taken in a room, not in a void: with a black surround the features sit
+  // in the middle of the frame only and the lens (principal point, distortion) cannot
+  // be calibrated from them.
+  synth.background = "cluttered";
   RunSynth(synth);
 
   ReconstructOptions options;
   options.photos = tmp / "scene/photos";
   options.output = tmp / "bundle";
+  options.masks = tmp / "scene/photo_masks";  // the proxy is of the object, not the room
   const ReconstructSummary summary = RunReconstruct(options);
   const Bundle rec = ReadBundle(tmp / "bundle");
   const Bundle truth = ReadBundle(tmp / "scene/bundle");
@@ -53,41 +59,23 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
             << summary.proxy_route << "\n";
   EXPECT_GE(summary.registered * 100, summary.photos * 95);
 
-  // Similarity from the reconstruction's frame to the ground truth's, on camera centres.
-  std::map<std::string, const BundleView*> truth_views;
-  for (const BundleView& v : truth.views) truth_views[v.name] = &v;
-  Eigen::Matrix3Xd from(3, static_cast<int>(rec.views.size())), to(3, static_cast<int>(rec.views.size()));
-  for (size_t i = 0; i < rec.views.size(); ++i) {
-    from.col(static_cast<int>(i)) = CameraCenter(rec.views[i].cam_from_local) + rec.origin;
-    to.col(static_cast<int>(i)) = CameraCenter(truth_views.at(rec.views[i].name)->cam_from_local);
-  }
-  const Eigen::Matrix4d sim = Eigen::umeyama(from, to, true);
-  const Eigen::Matrix3d sR = sim.topLeftCorner<3, 3>();
-  const double scale = std::cbrt(sR.determinant());
-  const Eigen::Matrix3d R = sR / scale;
-  const Vector3d t = sim.topRightCorner<3, 1>();
-  double worst_rotation_deg = 0.0, worst_center = 0.0;
-  std::vector<double> rotation_errors;  // for the median
-  for (size_t i = 0; i < rec.views.size(); ++i) {
-    const BundleView& gt = *truth_views.at(rec.views[i].name);
-    const Eigen::Matrix3d rotation_in_gt = rec.views[i].cam_from_local.rotation * R.transpose();
-    const double rotation_error =
-        Eigen::AngleAxisd(gt.cam_from_local.rotation * rotation_in_gt.transpose()).angle() * 180 / M_PI;
-    rotation_errors.push_back(rotation_error);
-    worst_rotation_deg = std::max(worst_rotation_deg, rotation_error);
-    const Vector3d center = scale * R * from.col(static_cast<int>(i)) + t;
-    worst_center = std::max(worst_center, (center - to.col(static_cast<int>(i))).norm() / truth.scene.radius);
-  }
-  std::nth_element(rotation_errors.begin(), rotation_errors.begin() + rotation_errors.size() / 2,
-                   rotation_errors.end());
-  std::cout << "poses after alignment: median rotation " << rotation_errors[rotation_errors.size() / 2]
-            << " deg, worst " << worst_rotation_deg << " deg, worst centre " << 100 * worst_center
-            << "% of the radius\n";
-  // Today's accuracy, guarded so it cannot get worse. Issue 4's target is 0.2 degrees
-  // and 0.5% of the radius: COLMAP's focal length comes out ~7% short on these small,
-  // EXIF-less photos (278 vs 300 px), and the poses follow.
-  EXPECT_LE(worst_rotation_deg, 5.0);
-  EXPECT_LE(worst_center, 0.25);
+  const PoseComparison poses =
+      ComparePoses(ReadCameraPoses(tmp / "bundle").cam_from_world, ReadCameraPoses(tmp / "scene/bundle").cam_from_world);
+  const Similarity3& sim = poses.reference_from_model;
+  const double scale = sim.scale;
+  const Eigen::Matrix3d R = sim.rotation;
+  const Vector3d t = sim.translation;
+  std::cout << "camera model " << summary.camera_model << "\n"
+            << FormatPoseComparison(poses, truth.scene.radius);
+  // Issue 4's targets are 0.2 degrees and 0.5% of the radius. Over runs (COLMAP's mapper
+  // is not deterministic on 2 threads) the worst rotation was 0.09-0.19 degrees, the
+  // median centre error 0.34-0.50% and the worst 1.1-1.6%: the bounds leave room for
+  // that spread, and would catch a lens model gone wrong (SIMPLE_RADIAL alone: 0.48
+  // degrees) or the 4 px filter (0.66 degrees).
+  EXPECT_LE(poses.worst_rotation_deg, 0.3);
+  EXPECT_LE(poses.median_center_error, 0.008 * truth.scene.radius);
+  EXPECT_LE(poses.worst_center_error, 0.025 * truth.scene.radius);
+  EXPECT_NE(summary.camera_model.find("OPENCV 0"), std::string::npos) << "an OPENCV lens needs OPENCV";
 
   // Proxy mesh against the ground-truth mesh: symmetric mean nearest-vertex distance.
   std::vector<Vector3d> rec_vertices, gt_vertices;
@@ -100,7 +88,7 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
                                 to_rec / std::ceil(static_cast<double>(gt_vertices.size()) / 4.0));
   std::cout << "proxy: symmetric chamfer " << 100 * chamfer / truth.scene.radius << "% of the radius ("
             << rec.mesh.faces.size() << " triangles)\n";
-  EXPECT_LE(chamfer / truth.scene.radius, 0.15);  // today ~9%; the target is 1%
+  EXPECT_LE(chamfer / truth.scene.radius, 0.10);  // today ~5%; the target is 1%
 
   // The test views, moved into the reconstruction's frame, scored on both bundles.
   ColmapModel test = ReadColmapModel(tmp / "scene/test/colmap");
@@ -125,7 +113,7 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
             << rec_psnr << " dB\n";
   // Scored after the imperfect alignment above, so the pose error shows here too; the
   // issue's target is within 2 dB of the ground-truth geometry.
-  EXPECT_GT(rec_psnr, 12.0);
+  EXPECT_GT(rec_psnr, 15.0);  // today ~17.6 dB
   for (const StageTime& s : summary.stages) std::cout << "  stage " << s.stage << ": " << s.seconds << " s\n";
 }
 
@@ -143,6 +131,64 @@ TEST(Reconstruct, TooFewPhotosIsAClearError) {
     EXPECT_NE(std::string(e.what()).find("found 0 photos"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(tmp / "bundle"));
+}
+
+}  // namespace
+}  // namespace ulr
+
+namespace ulr {
+namespace {
+
+// Middlebury's templeR_par.txt: "name.png k11..k33 r11..r33 t1 t2 t3", P = K [R t], world
+// to camera as in COLMAP. Keyed by the photo's stem, as bundles name views.
+std::map<std::string, Rigid3> ReadMiddleburyPoses(const fs::path& file) {
+  std::ifstream in(file);
+  size_t count = 0;
+  in >> count;
+  std::map<std::string, Rigid3> poses;
+  for (size_t i = 0; i < count; ++i) {
+    std::string name;
+    double k[9];
+    Rigid3 pose;
+    in >> name;
+    for (double& v : k) in >> v;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) in >> pose.rotation(r, c);
+    in >> pose.translation.x() >> pose.translation.y() >> pose.translation.z();
+    if (!in) throw Error(StrCat(file.string(), ": bad line ", i + 2));
+    poses[fs::path(name).stem().string()] = pose;
+  }
+  return poses;
+}
+
+// A real capture with measured cameras: 47 photos (640x480) on a ring around a plaster
+// temple, on a black background.
+TEST(Reconstruct, MiddleburyTempleRingAgainstItsMeasuredCameras) {
+  const fs::path data = fs::path(ULR_SOURCE_DIR) / "../shared/data/middlebury-templeRing";
+  if (!fs::exists(data / "templeR_par.txt")) GTEST_SKIP() << "no " << data << " (optional test data)";
+  if (!HaveColmap()) GTEST_SKIP() << "colmap is not installed (Debian package colmap)";
+  Progress::SetQuiet(true);
+  testing::TempDir tmp;
+  ReconstructOptions options;
+  options.photos = data;  // its .txt files are ignored
+  options.output = tmp / "bundle";
+  const ReconstructSummary summary = RunReconstruct(options);
+  const std::map<std::string, Rigid3> reference = ReadMiddleburyPoses(data / "templeR_par.txt");
+  const PoseComparison c = ComparePoses(ReadCameraPoses(tmp / "bundle").cam_from_world, reference);
+  // Errors relative to the ring's radius (mean camera distance from the ring's centre).
+  Vector3d mean = Vector3d::Zero();
+  for (const auto& [name, pose] : reference) mean += CameraCenter(pose);
+  mean /= static_cast<double>(reference.size());
+  double ring = 0;
+  for (const auto& [name, pose] : reference) ring += (CameraCenter(pose) - mean).norm();
+  ring /= static_cast<double>(reference.size());
+  std::cout << "templeRing: registered " << summary.registered << " of " << summary.photos << "; camera model "
+            << summary.camera_model << "\n" << FormatPoseComparison(c, ring) << "(centre errors relative to the "
+            << "ring radius " << ring << ")\n";
+  for (const StageTime& s : summary.stages) std::cout << "  stage " << s.stage << ": " << s.seconds << " s\n";
+  EXPECT_GE(summary.registered * 100, summary.photos * 95);
+  EXPECT_LE(c.median_rotation_deg, 1.0);
+  EXPECT_LE(c.median_center_error, 0.02 * ring);
 }
 
 }  // namespace

@@ -8,6 +8,9 @@
 #include <fstream>
 #include <string>
 
+#include <random>
+
+#include "io/image.h"
 #include "tests/temp_dir.h"
 
 namespace {
@@ -21,8 +24,9 @@ struct CommandResult {
 };
 
 // Runs `ulr ARGS` with DISPLAY unset: everything but `ulr view` must work headless.
-CommandResult Ulr(const std::string& args) {
-  const std::string command = "env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(ULR_EXECUTABLE) +
+// `env` adds variables (NAME=value ...).
+CommandResult Ulr(const std::string& args, const std::string& env = "") {
+  const std::string command = "env -u DISPLAY -u WAYLAND_DISPLAY " + env + " " + std::string(ULR_EXECUTABLE) +
                               " " + args + " 2>&1";
   FILE* pipe = ::popen(command.c_str(), "r");
   if (pipe == nullptr) return {-1, "popen failed"};
@@ -68,6 +72,14 @@ TEST(Cli, SynthInfoPreviewChainHeadless) {
   ASSERT_EQ(info.exit_code, 0) << info.output;
   EXPECT_NE(info.output.find("9 in the blend set, 1 held out"), std::string::npos) << info.output;
   EXPECT_NE(info.output.find("2048 px"), std::string::npos);
+
+  // The ground-truth bundle against the ground-truth COLMAP model of the same photos:
+  // the same cameras (re-centred), so no error; the held-out test view is not in it.
+  const CommandResult poses = Ulr("eval " + scene + "/bundle --poses " + scene + "/colmap_gt");
+  ASSERT_EQ(poses.exit_code, 0) << poses.output;
+  EXPECT_NE(poses.output.find("9 cameras compared"), std::string::npos) << poses.output;
+  EXPECT_NE(poses.output.find("scale 1"), std::string::npos) << poses.output;
+  EXPECT_NE(poses.output.find("rotation: median 0"), std::string::npos) << poses.output;
 
   const CommandResult info_json = Ulr("info --json " + scene + "/bundle");
   EXPECT_EQ(info_json.exit_code, 0);
@@ -202,3 +214,97 @@ TEST(Cli, ViewerScreenshotMatchesTheHeadlessRender) {
 }
 
 }  // namespace
+
+namespace {
+
+void WriteNoisePhotos(const fs::path& folder, int count, int width, int height) {
+  fs::create_directories(folder);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  for (int i = 0; i < count; ++i) {
+    ulr::Image image(width, height, 3);
+    for (float& v : image.data) v = unit(rng);
+    ulr::WriteImage(folder / ("noise_" + std::to_string(i) + ".png"), image);
+  }
+}
+
+// A failed reconstruct leaves neither a bundle nor a half-made one behind.
+void ExpectNothingWritten(const fs::path& out) {
+  EXPECT_FALSE(fs::exists(out)) << out;
+  for (const auto& entry : fs::directory_iterator(out.parent_path())) {
+    EXPECT_EQ(entry.path().filename().string().find(".partial"), std::string::npos) << entry.path();
+  }
+}
+
+}  // namespace
+
+TEST(Cli, ReconstructRefusesBadPhotoFolders) {
+  TempDir tmp;
+  fs::create_directories(tmp / "empty");
+  CommandResult r = Ulr("reconstruct " + (tmp / "empty").string() + " " + (tmp / "out").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("no photos here"), std::string::npos) << r.output;
+  ExpectNothingWritten(tmp / "out");
+
+  r = Ulr("reconstruct " + (tmp / "missing").string() + " " + (tmp / "out").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("not a folder of photos"), std::string::npos) << r.output;
+
+  WriteNoisePhotos(tmp / "two", 2, 64, 48);
+  r = Ulr("reconstruct " + (tmp / "two").string() + " " + (tmp / "out").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("found 2 usable photos"), std::string::npos) << r.output;
+  ExpectNothingWritten(tmp / "out");
+  EXPECT_FALSE(fs::exists(tmp / "out.workspace"));
+}
+
+TEST(Cli, ReconstructNeedsAWorkingColmap) {
+  TempDir tmp;
+  WriteNoisePhotos(tmp / "photos", 3, 64, 48);
+  const std::string args = "reconstruct " + (tmp / "photos").string() + " " + (tmp / "out").string();
+  CommandResult r = Ulr(args, "ULR_COLMAP=" + (tmp / "no-such-colmap").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("colmap not found"), std::string::npos) << r.output;
+  // A COLMAP older than the options ulr uses.
+  const fs::path old = tmp / "colmap-3.6";
+  std::ofstream(old) << "#!/bin/sh\necho 'COLMAP 3.6 -- Structure-from-Motion and Multi-View Stereo'\n"
+                        "echo '(Commit Unknown on Unknown without CUDA)'\n";
+  fs::permissions(old, fs::perms::owner_all);
+  r = Ulr(args, "ULR_COLMAP=" + old.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("COLMAP 3.6; ulr needs 3.8"), std::string::npos) << r.output;
+  // Something else on that path.
+  std::ofstream(old) << "#!/bin/sh\necho 'hello'\n";
+  r = Ulr(args, "ULR_COLMAP=" + old.string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("does not look like COLMAP"), std::string::npos) << r.output;
+  ExpectNothingWritten(tmp / "out");
+}
+
+TEST(Cli, ReconstructNeverReplacesABundleWithoutForce) {
+  if (std::system("command -v colmap > /dev/null 2>&1") != 0) GTEST_SKIP() << "colmap is not installed";
+  TempDir tmp;
+  WriteNoisePhotos(tmp / "photos", 3, 64, 48);
+  fs::create_directories(tmp / "out");
+  std::ofstream(tmp / "out/keep.txt") << "precious";
+  const CommandResult r = Ulr("reconstruct " + (tmp / "photos").string() + " " + (tmp / "out").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("exists"), std::string::npos) << r.output;
+  std::ifstream in(tmp / "out/keep.txt");
+  std::string kept;
+  std::getline(in, kept);
+  EXPECT_EQ(kept, "precious");
+}
+
+TEST(Cli, ReconstructSaysWhichPhotosFailedToRegister) {
+  if (std::system("command -v colmap > /dev/null 2>&1") != 0) GTEST_SKIP() << "colmap is not installed";
+  TempDir tmp;
+  // Unrelated photos: features everywhere, but no two photos show the same scene.
+  WriteNoisePhotos(tmp / "photos", 5, 96, 72);
+  const CommandResult r = Ulr("reconstruct " + (tmp / "photos").string() + " " + (tmp / "out").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(r.output.find("registered none of the 5 photos") != std::string::npos ||
+              r.output.find("registered only") != std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("try"), std::string::npos) << r.output;
+  ExpectNothingWritten(tmp / "out");
+}

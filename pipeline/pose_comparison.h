@@ -1,0 +1,64 @@
+// Camera poses of a reconstruction against a reference (ground truth, or a measured
+// calibration such as Middlebury's): the similarity that best maps the model's camera
+// centres onto the reference's (Umeyama, least squares), then per-camera rotation and
+// centre errors in the reference frame.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "io/rigid3.h"
+
+namespace ulr {
+
+// x_reference = scale * rotation * x_model + translation.
+struct Similarity3 {
+  double scale = 1.0;
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  Eigen::Vector3d Apply(const Eigen::Vector3d& x) const { return scale * (rotation * x) + translation; }
+  // A model camera expressed in the reference frame (same image, same projection up to
+  // the depth scale).
+  Rigid3 CamFromReference(const Rigid3& cam_from_model) const;
+};
+
+struct PoseError {
+  std::string name;
+  double rotation_deg = 0.0;   // angle of R_reference * R_aligned^T
+  double center_error = 0.0;   // |c_reference - S(c_model)|, reference units
+};
+
+struct PoseComparison {
+  Similarity3 reference_from_model;
+  std::vector<PoseError> views;           // cameras present in both, by name
+  std::vector<std::string> only_in_reference;  // e.g. photos the reconstruction left out
+  double common_rotation_deg = 0.0;  // the rotation shared by all errors (see .cpp)
+  double median_rotation_deg = 0.0;
+  double worst_rotation_deg = 0.0;
+  double median_center_error = 0.0;
+  double worst_center_error = 0.0;
+};
+
+// Both maps: image name -> cam_from_world in their own frames. Needs 3 cameras in common
+// whose centres are not collinear; throws ulr::Error otherwise.
+PoseComparison ComparePoses(const std::map<std::string, Rigid3>& model,
+                            const std::map<std::string, Rigid3>& reference);
+
+// Poses read from a bundle directory (its views and held-out views, in world
+// coordinates: local + origin) or a COLMAP model directory (text or binary).
+struct CameraPoses {
+  std::map<std::string, Rigid3> cam_from_world;
+  double scene_radius = 0.0;  // a bundle's scene radius; 0 for a COLMAP model
+};
+CameraPoses ReadCameraPoses(const std::filesystem::path& bundle_or_model);
+
+// `ulr eval BUNDLE --poses REFERENCE`: errors relative to the scene radius (the
+// reference bundle's, else the model bundle's carried through the similarity; 0:
+// reference units).
+std::string FormatPoseComparison(const PoseComparison& comparison, double reference_radius);
+
+}  // namespace ulr

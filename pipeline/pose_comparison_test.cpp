@@ -1,0 +1,81 @@
+#include "pipeline/pose_comparison.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <random>
+
+#include "io/error.h"
+
+namespace ulr {
+namespace {
+
+using Eigen::Vector3d;
+
+// Cameras on a ring looking at the origin.
+std::map<std::string, Rigid3> Ring(int count) {
+  std::map<std::string, Rigid3> ring;
+  for (int i = 0; i < count; ++i) {
+    const double a = 2 * M_PI * i / count;
+    ring["v" + std::to_string(i)] = LookAt(Vector3d(3 * std::cos(a), 3 * std::sin(a), 0.3 * (i % 3)),
+                                         Vector3d::Zero(), Vector3d::UnitZ());
+  }
+  return ring;
+}
+
+// The same cameras in a frame where x_model = (R^T (x_ref - t)) / s.
+std::map<std::string, Rigid3> InOtherFrame(const std::map<std::string, Rigid3>& ref, double s,
+                                           const Eigen::Matrix3d& r, const Vector3d& t) {
+  std::map<std::string, Rigid3> out;
+  for (const auto& [name, cam_from_ref] : ref) {
+    // x_cam = R_c x_ref + t_c = R_c (s R x_model + t) + t_c; depth scale 1/s.
+    out[name] = {cam_from_ref.rotation * r, (cam_from_ref.rotation * t + cam_from_ref.translation) / s};
+  }
+  return out;
+}
+
+TEST(PoseComparison, RecoversASimilarityExactly) {
+  const auto reference = Ring(12);
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(0.7, Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const auto model = InOtherFrame(reference, 0.25, r, Vector3d(100, -50, 7));
+  const PoseComparison c = ComparePoses(model, reference);
+  EXPECT_EQ(c.views.size(), 12u);
+  EXPECT_NEAR(c.reference_from_model.scale, 0.25, 1e-12);
+  EXPECT_LT(c.worst_rotation_deg, 1e-9);
+  EXPECT_LT(c.worst_center_error, 1e-9);
+  EXPECT_LT(c.common_rotation_deg, 1e-9);
+}
+
+TEST(PoseComparison, FindsTheOneBadCameraAndTheCommonTilt) {
+  const auto reference = Ring(12);
+  auto model = reference;
+  const Eigen::Matrix3d tilt = Eigen::AngleAxisd(0.5 * M_PI / 180, Vector3d::UnitX()).toRotationMatrix();
+  model["v3"].rotation = tilt * model["v3"].rotation;
+  model["v3"].translation = tilt * model["v3"].translation;  // same centre, turned 0.5 deg
+  PoseComparison c = ComparePoses(model, reference);
+  EXPECT_NEAR(c.worst_rotation_deg, 0.5, 1e-9);
+  EXPECT_LT(c.median_rotation_deg, 1e-9);
+  EXPECT_LT(c.worst_center_error, 1e-9);
+  // Every camera turned the same way (a principal point that is off does this).
+  for (auto& [name, pose] : model) {
+    pose = {tilt * reference.at(name).rotation, tilt * reference.at(name).translation};
+  }
+  c = ComparePoses(model, reference);
+  EXPECT_NEAR(c.common_rotation_deg, 0.5, 1e-9);
+  EXPECT_NEAR(c.median_rotation_deg, 0.5, 1e-9);
+}
+
+TEST(PoseComparison, ReportsMissingCamerasAndRefusesDegenerateSets) {
+  auto reference = Ring(6);
+  auto model = reference;
+  model.erase("v2");
+  EXPECT_EQ(ComparePoses(model, reference).only_in_reference, std::vector<std::string>{"v2"});
+  std::map<std::string, Rigid3> line;
+  for (int i = 0; i < 4; ++i) line["c" + std::to_string(i)] = {Eigen::Matrix3d::Identity(), Vector3d(i, 0, 0)};
+  EXPECT_THROW(ComparePoses(line, line), Error);
+  std::map<std::string, Rigid3> two(reference.begin(), std::next(reference.begin(), 2));
+  EXPECT_THROW(ComparePoses(two, reference), Error);
+}
+
+}  // namespace
+}  // namespace ulr
