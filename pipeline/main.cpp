@@ -229,6 +229,9 @@ void AddReconstructCommand(CLI::App& app, ulr::ReconstructOptions& o) {
                   "auto (SIMPLE_RADIAL, then OPENCV / FULL_OPENCV where the residuals need them) or a "
                   "COLMAP camera model for every camera")
       ->capture_default_str();
+  cmd->add_option("--matcher", o.matcher,
+                  "auto (exhaustive up to 120 photos, else vocab-tree), exhaustive or vocab-tree")
+      ->capture_default_str();
   cmd->add_option("--max-reprojection-error", o.max_reprojection_error,
                   "Pixels: the mapper drops observations beyond this")->capture_default_str();
   cmd->add_flag("--skip-bad-photos", o.skip_bad_photos,

@@ -93,8 +93,18 @@ PoseComparison ComparePoses(const std::map<std::string, Rigid3>& model,
     common = svd.matrixU() * flip * svd.matrixV().transpose();
   }
   out.common_rotation_deg = RotationAngleDeg(common);
+  std::vector<double> beyond_common;
+  for (int i = 0; i < n; ++i) {
+    const PoseError& e = out.views[static_cast<size_t>(i)];
+    const Eigen::Matrix3d residual =
+        reference.at(e.name).rotation * s.CamFromReference(model.at(e.name)).rotation.transpose();
+    beyond_common.push_back(RotationAngleDeg(common.transpose() * residual));
+  }
+  out.median_rotation_beyond_common_deg = Median(beyond_common);
   out.median_rotation_deg = Median(rotations);
-  out.worst_rotation_deg = *std::max_element(rotations.begin(), rotations.end());
+  const auto worst_rotation = std::max_element(rotations.begin(), rotations.end());
+  out.worst_rotation_deg = *worst_rotation;
+  out.worst_rotation_view = names[static_cast<size_t>(worst_rotation - rotations.begin())];
   out.median_center_error = Median(centers);
   out.worst_center_error = *std::max_element(centers.begin(), centers.end());
   return out;
@@ -131,7 +141,8 @@ std::string FormatPoseComparison(const PoseComparison& c, double radius) {
   std::string s = StrCat(c.views.size(), " cameras compared after a similarity alignment (scale ",
                          fixed(c.reference_from_model.scale, 6), ")\n");
   s += StrCat("  rotation: median ", fixed(c.median_rotation_deg, 4), " deg, worst ", fixed(c.worst_rotation_deg, 4),
-              " deg (common to all: ", fixed(c.common_rotation_deg, 4), " deg)\n");
+              " deg (", c.worst_rotation_view, "); common to all ", fixed(c.common_rotation_deg, 4),
+              " deg, median beyond it ", fixed(c.median_rotation_beyond_common_deg, 4), " deg\n");
   if (radius > 0) {
     s += StrCat("  centre:   median ", fixed(100.0 * c.median_center_error / radius, 3), "%, worst ",
                 fixed(100.0 * c.worst_center_error / radius, 3), "% of the scene radius\n");

@@ -37,6 +37,8 @@ struct PoseComparison {
   std::vector<PoseError> views;           // cameras present in both, by name
   std::vector<std::string> only_in_reference;  // e.g. photos the reconstruction left out
   double common_rotation_deg = 0.0;  // the rotation shared by all errors (see .cpp)
+  double median_rotation_beyond_common_deg = 0.0;  // errors once that shared part is removed
+  std::string worst_rotation_view;
   double median_rotation_deg = 0.0;
   double worst_rotation_deg = 0.0;
   double median_center_error = 0.0;

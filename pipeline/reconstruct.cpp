@@ -196,13 +196,18 @@ void ReconstructOptions::Check() const {
     throw Error(StrCat("--camera-model: '", camera_model, "' is not a COLMAP camera model (or auto)"));
   }
   if (!(max_reprojection_error > 0)) throw Error("--max-reprojection-error: must be > 0");
+  if (matcher != "auto" && matcher != "exhaustive" && matcher != "vocab-tree") {
+    throw Error(StrCat("--matcher: '", matcher, "' (choose auto, exhaustive or vocab-tree)"));
+  }
 }
 
 ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
   options.Check();
   const ColmapInstallation colmap = FindColmap();
   CheckColmapVersion(colmap);
+  const auto survey_start = std::chrono::steady_clock::now();
   const PhotoSurvey survey = SurveyPhotos(options.photos, options.skip_bad_photos);
+  const double survey_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - survey_start).count();
   for (const std::string& w : SurveyWarnings(survey)) std::fprintf(stderr, "reconstruct: %s\n", w.c_str());
   const std::vector<std::string>& photos = survey.photos;
   if (photos.size() < 3) {
@@ -220,6 +225,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
   ReconstructSummary summary;
   summary.photos = static_cast<int>(photos.size());
   summary.colmap_version = colmap.version;
+  summary.stages.push_back({"photos", survey_seconds, false});
 
   // Features: one COLMAP camera per group of photos from one body, focal length and size,
   // started from the EXIF focal length where there is one.
@@ -266,7 +272,8 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
   const std::vector<std::string> sift_args = {"--database_path", database.string(), "--SiftMatching.use_gpu", "0",
                                               "--SiftMatching.guided_matching", "1",
                                               "--SiftMatching.num_threads", threads};
-  const bool exhaustive = photos.size() <= kMaxExhaustivePhotos;
+  const bool exhaustive = options.matcher == "exhaustive" ||
+                          (options.matcher == "auto" && photos.size() <= kMaxExhaustivePhotos);
   const fs::path vocab_tree = workspace / "vocab_tree.bin";
   std::vector<std::string> match_args = sift_args;
   if (exhaustive) {

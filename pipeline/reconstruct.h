@@ -40,6 +40,9 @@ struct ReconstructOptions {
   // lower the reprojection error by 1% with physical parameters (camera_model_selection.h)
   std::string camera_model = "auto";
   double max_reprojection_error = 1.5;  // px: mapper drops observations beyond this
+  // auto: exhaustive up to 120 photos, else vocab-tree (a tree built from the photos,
+  // 30 candidates per photo); or either one by name
+  std::string matcher = "auto";
   bool skip_bad_photos = false;     // leave out photos that do not decode (else an error)
   int holdout_every = 0;            // every Nth photo held out for `ulr eval` (0: none)
   int threads = 0;                  // COLMAP threads; 0: all cores

@@ -187,8 +187,19 @@ TEST(Reconstruct, MiddleburyTempleRingAgainstItsMeasuredCameras) {
             << "ring radius " << ring << ")\n";
   for (const StageTime& s : summary.stages) std::cout << "  stage " << s.stage << ": " << s.seconds << " s\n";
   EXPECT_GE(summary.registered * 100, summary.photos * 95);
-  EXPECT_LE(c.median_rotation_deg, 1.0);
-  EXPECT_LE(c.median_center_error, 0.02 * ring);
+  // Measured: median 0.90 deg, of which 0.85 deg is common to all cameras: the true
+  // principal point is 18 px off centre, and on one ring of a black-background capture it
+  // cannot be told from a tilt, so SIMPLE_RADIAL keeps the centre (OPENCV moved it the
+  // wrong way and was rejected). Beyond that shared tilt, and in the centres, the poses
+  // agree closely. One view is 180 degrees off about its axis with its centre right: the
+  // data's note on views stored turned; see the printout for its name.
+  EXPECT_LE(c.median_rotation_deg, 1.5);
+  EXPECT_LE(c.median_rotation_beyond_common_deg, 0.5);
+  EXPECT_LE(c.median_center_error, 0.01 * ring);
+  EXPECT_LE(c.worst_center_error, 0.02 * ring);
+  int badly_turned = 0;
+  for (const PoseError& e : c.views) badly_turned += e.rotation_deg > 5.0;
+  EXPECT_LE(badly_turned, 1);
 }
 
 }  // namespace
