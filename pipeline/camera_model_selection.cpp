@@ -44,11 +44,15 @@ bool IntrinsicsArePhysical(const CameraIntrinsics& c, std::string* why) {
   const double w = c.width, h = c.height;
   const double dx = PrincipalX(c) - 0.5 * w, dy = PrincipalY(c) - 0.5 * h;
   if (std::abs(dx) > 0.05 * w || std::abs(dy) > 0.05 * h) {
-    *why = StrCat("principal point (", PrincipalX(c), ", ", PrincipalY(c), ") is off centre by more than 5%");
+    char point[64];
+    std::snprintf(point, sizeof point, "(%.1f, %.1f)", PrincipalX(c), PrincipalY(c));
+    *why = StrCat("principal point ", point, " is off centre by more than 5%");
     return false;
   }
   if (std::abs(FocalX(c) / FocalY(c) - 1.0) > 0.02) {
-    *why = StrCat("fx/fy = ", FocalX(c) / FocalY(c), ": pixels are not that far from square");
+    char ratio[32];
+    std::snprintf(ratio, sizeof ratio, "%.4f", FocalX(c) / FocalY(c));
+    *why = StrCat("fx/fy = ", ratio, ": pixels are not that far from square");
     return false;
   }
   // Along the direction to the farthest corner, the distorted radius must grow with

@@ -232,6 +232,9 @@ void AddReconstructCommand(CLI::App& app, ulr::ReconstructOptions& o) {
   cmd->add_option("--matcher", o.matcher,
                   "auto (exhaustive up to 120 photos, else vocab-tree), exhaustive or vocab-tree")
       ->capture_default_str();
+  cmd->add_option("--proxy", o.proxy,
+                  "Proxy points: auto (dense stereo where COLMAP has CUDA, else sparse), sparse or dense")
+      ->capture_default_str();
   cmd->add_option("--max-reprojection-error", o.max_reprojection_error,
                   "Pixels: the mapper drops observations beyond this")->capture_default_str();
   cmd->add_flag("--skip-bad-photos", o.skip_bad_photos,

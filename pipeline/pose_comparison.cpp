@@ -106,7 +106,9 @@ PoseComparison ComparePoses(const std::map<std::string, Rigid3>& model,
   out.worst_rotation_deg = *worst_rotation;
   out.worst_rotation_view = names[static_cast<size_t>(worst_rotation - rotations.begin())];
   out.median_center_error = Median(centers);
-  out.worst_center_error = *std::max_element(centers.begin(), centers.end());
+  const auto worst_center = std::max_element(centers.begin(), centers.end());
+  out.worst_center_error = *worst_center;
+  out.worst_center_view = names[static_cast<size_t>(worst_center - centers.begin())];
   return out;
 }
 
@@ -145,10 +147,19 @@ std::string FormatPoseComparison(const PoseComparison& c, double radius) {
               " deg, median beyond it ", fixed(c.median_rotation_beyond_common_deg, 4), " deg\n");
   if (radius > 0) {
     s += StrCat("  centre:   median ", fixed(100.0 * c.median_center_error / radius, 3), "%, worst ",
-                fixed(100.0 * c.worst_center_error / radius, 3), "% of the scene radius\n");
+                fixed(100.0 * c.worst_center_error / radius, 3), "% of the scene radius (", c.worst_center_view,
+                ")\n");
   } else {
-    s += StrCat("  centre:   median ", c.median_center_error, ", worst ", c.worst_center_error,
-                " (reference units)\n");
+    s += StrCat("  centre:   median ", c.median_center_error, ", worst ", c.worst_center_error, " (",
+                c.worst_center_view, "; reference units)\n");
+  }
+  std::vector<PoseError> off = c.views;
+  std::erase_if(off, [](const PoseError& e) { return e.rotation_deg <= 1.0; });
+  std::sort(off.begin(), off.end(), [](const PoseError& a, const PoseError& b) { return a.rotation_deg > b.rotation_deg; });
+  if (!off.empty()) {
+    s += StrCat("  ", off.size(), " views off by more than 1 deg:");
+    for (size_t i = 0; i < off.size() && i < 12; ++i) s += StrCat(" ", off[i].name, " (", fixed(off[i].rotation_deg, 2), ")");
+    s += off.size() > 12 ? " ...\n" : "\n";
   }
   if (!c.only_in_reference.empty()) {
     s += StrCat("  not in the model: ", c.only_in_reference.size(), " (", c.only_in_reference.front(),

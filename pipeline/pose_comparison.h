@@ -39,6 +39,7 @@ struct PoseComparison {
   double common_rotation_deg = 0.0;  // the rotation shared by all errors (see .cpp)
   double median_rotation_beyond_common_deg = 0.0;  // errors once that shared part is removed
   std::string worst_rotation_view;
+  std::string worst_center_view;
   double median_rotation_deg = 0.0;
   double worst_rotation_deg = 0.0;
   double median_center_error = 0.0;

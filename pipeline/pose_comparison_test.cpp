@@ -17,7 +17,7 @@ std::map<std::string, Rigid3> Ring(int count) {
   std::map<std::string, Rigid3> ring;
   for (int i = 0; i < count; ++i) {
     const double a = 2 * M_PI * i / count;
-    ring["v" + std::to_string(i)] = LookAt(Vector3d(3 * std::cos(a), 3 * std::sin(a), 0.3 * (i % 3)),
+    ring[StrCat("v", i)] = LookAt(Vector3d(3 * std::cos(a), 3 * std::sin(a), 0.3 * (i % 3)),
                                          Vector3d::Zero(), Vector3d::UnitZ());
   }
   return ring;
@@ -71,7 +71,7 @@ TEST(PoseComparison, ReportsMissingCamerasAndRefusesDegenerateSets) {
   model.erase("v2");
   EXPECT_EQ(ComparePoses(model, reference).only_in_reference, std::vector<std::string>{"v2"});
   std::map<std::string, Rigid3> line;
-  for (int i = 0; i < 4; ++i) line["c" + std::to_string(i)] = {Eigen::Matrix3d::Identity(), Vector3d(i, 0, 0)};
+  for (int i = 0; i < 4; ++i) line[StrCat("c", i)] = {Eigen::Matrix3d::Identity(), Vector3d(i, 0, 0)};
   EXPECT_THROW(ComparePoses(line, line), Error);
   std::map<std::string, Rigid3> two(reference.begin(), std::next(reference.begin(), 2));
   EXPECT_THROW(ComparePoses(two, reference), Error);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
+#include <unordered_map>
 
 #include <Eigen/Eigenvalues>
 #include <chrono>
@@ -17,10 +19,12 @@
 #include "io/image.h"
 #include "io/ply.h"
 #include "pipeline/colmap_cli.h"
+#include "pipeline/dense_stereo.h"
 #include "pipeline/camera_model_selection.h"
 #include "pipeline/import_colmap.h"
 #include "pipeline/photo_survey.h"
 #include "pipeline/progress.h"
+#include "pipeline/visual_hull.h"
 
 namespace ulr {
 namespace fs = std::filesystem;
@@ -119,7 +123,7 @@ std::vector<uint64_t> PointsInsideMasks(const ColmapModel& model, const std::vec
 // all optical axes. Points farther from it than the median camera distance (the room,
 // the far wall) are dropped. Returns false, keeping everything, when the axes are close
 // to parallel (a facade, a painting) and the point is not defined.
-bool CropToWhereCamerasLook(const ColmapModel& model, std::vector<uint64_t>& ids, std::string* note) {
+bool CropToWhereCamerasLook(const ColmapModel& model, TriangleMesh& cloud, std::string* note) {
   Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
   Eigen::Vector3d b = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> centers;
@@ -140,10 +144,16 @@ bool CropToWhereCamerasLook(const ColmapModel& model, std::vector<uint64_t>& ids
   std::nth_element(distances.begin(), distances.begin() + static_cast<std::ptrdiff_t>(distances.size() / 2),
                    distances.end());
   const double radius = distances[distances.size() / 2];
-  const size_t before = ids.size();
-  std::erase_if(ids, [&](uint64_t id) { return (model.points3D.at(id).xyz - target).norm() > radius; });
-  *note = StrCat("kept ", ids.size(), " of ", before, " points within the median camera distance of where the "
-                 "cameras look");
+  TriangleMesh kept;
+  for (size_t i = 0; i < cloud.vertices.size(); ++i) {
+    if ((cloud.vertices[i] - target).norm() > radius) continue;
+    kept.vertices.push_back(cloud.vertices[i]);
+    kept.normals.push_back(cloud.normals[i]);
+    if (!cloud.colors.empty()) kept.colors.push_back(cloud.colors[i]);
+  }
+  *note += StrCat("; ", kept.vertices.size(), " of ", cloud.vertices.size(),
+                  " within the median camera distance of where the cameras look");
+  cloud = std::move(kept);
   return true;
 }
 
@@ -167,20 +177,102 @@ TriangleMesh OrientedPoints(const ColmapModel& model, const std::vector<uint64_t
 }
 
 // Share of the sparse points that have a mesh vertex within `tolerance`: a trimmed
-// Poisson mesh full of holes leaves many points uncovered.
+// Poisson mesh full of holes leaves many points uncovered. Vertices are hashed into
+// cells of the tolerance's size, so each point looks at 27 cells, not every vertex.
 double PointCoverage(const TriangleMesh& cloud, const TriangleMesh& mesh, double tolerance) {
-  if (mesh.vertices.empty()) return 0.0;
+  if (mesh.vertices.empty() || cloud.vertices.empty()) return 0.0;
+  const auto cell_of = [&](const Eigen::Vector3d& p) {
+    return Eigen::Vector3i(static_cast<int>(std::floor(p.x() / tolerance)), static_cast<int>(std::floor(p.y() / tolerance)),
+                           static_cast<int>(std::floor(p.z() / tolerance)));
+  };
+  const auto key = [](const Eigen::Vector3i& c) {
+    return (static_cast<uint64_t>(static_cast<uint32_t>(c.x()) & 0x1fffff) << 42) |
+           (static_cast<uint64_t>(static_cast<uint32_t>(c.y()) & 0x1fffff) << 21) |
+           static_cast<uint64_t>(static_cast<uint32_t>(c.z()) & 0x1fffff);
+  };
+  std::unordered_map<uint64_t, std::vector<Eigen::Vector3d>> cells;
+  for (const Eigen::Vector3d& v : mesh.vertices) cells[key(cell_of(v))].push_back(v);
   size_t covered = 0;
   const double tolerance2 = tolerance * tolerance;
   for (const Eigen::Vector3d& p : cloud.vertices) {
-    for (const Eigen::Vector3d& v : mesh.vertices) {
-      if ((v - p).squaredNorm() < tolerance2) {
-        ++covered;
-        break;
-      }
-    }
+    const Eigen::Vector3i c = cell_of(p);
+    bool found = false;
+    for (int dz = -1; dz <= 1 && !found; ++dz)
+      for (int dy = -1; dy <= 1 && !found; ++dy)
+        for (int dx = -1; dx <= 1 && !found; ++dx) {
+          const auto cell = cells.find(key(c + Eigen::Vector3i(dx, dy, dz)));
+          if (cell == cells.end()) continue;
+          for (const Eigen::Vector3d& v : cell->second) {
+            if ((v - p).squaredNorm() < tolerance2) {
+              found = true;
+              break;
+            }
+          }
+        }
+    covered += found;
   }
   return static_cast<double>(covered) / static_cast<double>(cloud.vertices.size());
+}
+
+// The faces whose centroid lies within a voxel of the hull, and the vertices they use.
+TriangleMesh ClipToHull(const TriangleMesh& mesh, const VoxelGrid& hull) {
+  TriangleMesh out;
+  std::vector<int> remap(mesh.vertices.size(), -1);
+  for (const auto& face : mesh.faces) {
+    const Eigen::Vector3d centroid =
+        (mesh.vertices[face[0]] + mesh.vertices[face[1]] + mesh.vertices[face[2]]) / 3.0;
+    if (!hull.Near(centroid, 1)) continue;
+    auto kept = face;
+    for (int k = 0; k < 3; ++k) {
+      int& index = remap[static_cast<size_t>(face[k])];
+      if (index < 0) {
+        index = static_cast<int>(out.vertices.size());
+        out.vertices.push_back(mesh.vertices[face[k]]);
+        if (!mesh.colors.empty()) out.colors.push_back(mesh.colors[face[k]]);
+      }
+      kept[k] = static_cast<uint32_t>(index);
+    }
+    out.faces.push_back(kept);
+  }
+  return out;
+}
+
+// With masks: the visual hull fills where the sparse points leave gaps (hull samples
+// farther than 2 voxels from any sparse point join the cloud), and sparse points outside
+// the hull (mismatches) leave it. Returns the hull for clipping the mesh.
+VoxelGrid AddVisualHull(const ColmapModel& model, const fs::path& masks, int threads, TriangleMesh& cloud,
+                        std::string* note) {
+  Aabb box = BoundingBox(cloud);
+  const Eigen::Vector3d margin = 0.25 * (box.max - box.min);
+  box.min -= margin;
+  box.max += margin;
+  constexpr int kResolution = 128;
+  const VoxelGrid hull = CarveVisualHull(model, masks, box, kResolution, threads);
+  VoxelGrid sparse = hull;  // same lattice, marking voxels with sparse points
+  std::fill(sparse.occupied.begin(), sparse.occupied.end(), 0);
+  TriangleMesh kept;
+  for (size_t i = 0; i < cloud.vertices.size(); ++i) {
+    if (!hull.Near(cloud.vertices[i], 1)) continue;
+    kept.vertices.push_back(cloud.vertices[i]);
+    kept.normals.push_back(cloud.normals[i]);
+    kept.colors.push_back(cloud.colors[i]);
+    const Eigen::Vector3i v = ((cloud.vertices[i] - hull.origin) / hull.voxel_size).array().floor().cast<int>();
+    if ((v.array() >= 0).all() && (v.array() < hull.size.array()).all()) sparse.occupied[sparse.Index(v.x(), v.y(), v.z())] = 1;
+  }
+  const size_t outside = cloud.vertices.size() - kept.vertices.size();
+  const TriangleMesh samples = HullSurfaceSamples(hull);
+  size_t filled = 0;
+  for (size_t i = 0; i < samples.vertices.size(); ++i) {
+    if (sparse.Near(samples.vertices[i], 2)) continue;
+    kept.vertices.push_back(samples.vertices[i]);
+    kept.normals.push_back(samples.normals[i]);
+    kept.colors.push_back(samples.colors[i]);
+    ++filled;
+  }
+  *note += StrCat("; visual hull ", hull.size.x(), "x", hull.size.y(), "x", hull.size.z(), ": ", outside,
+                  " points outside it dropped, ", filled, " hull samples fill the gaps, mesh clipped to it");
+  cloud = std::move(kept);
+  return hull;
 }
 
 }  // namespace
@@ -196,6 +288,9 @@ void ReconstructOptions::Check() const {
     throw Error(StrCat("--camera-model: '", camera_model, "' is not a COLMAP camera model (or auto)"));
   }
   if (!(max_reprojection_error > 0)) throw Error("--max-reprojection-error: must be > 0");
+  if (proxy != "auto" && proxy != "sparse" && proxy != "dense") {
+    throw Error(StrCat("--proxy: '", proxy, "' (choose auto, sparse or dense)"));
+  }
   if (matcher != "auto" && matcher != "exhaustive" && matcher != "vocab-tree") {
     throw Error(StrCat("--matcher: '", matcher, "' (choose auto, exhaustive or vocab-tree)"));
   }
@@ -393,7 +488,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
 
   // Proxy mesh.
   Stage proxy(workspace, "proxy",
-              options.mesh.empty() ? "poisson v2\n" + options.masks.string() : "mesh " + options.mesh.string(),
+              options.mesh.empty() ? "poisson v3\n" + options.masks.string() + "\n" + options.proxy : "mesh " + options.mesh.string(),
               summary.stages);
   TriangleMesh mesh;
   bool proxy_reused = options.mesh.empty();  // until poisson_mesher has to run
@@ -402,20 +497,31 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
     summary.proxy_route = "--mesh " + options.mesh.string();
   } else {
     const fs::path points = workspace / "proxy_points.ply";
-    std::vector<uint64_t> ids = ReliablePoints(model);
+    const bool dense = options.proxy == "dense" || (options.proxy == "auto" && colmap.cuda);
     std::string selection;
-    if (!options.masks.empty()) {
-      const size_t before = ids.size();
-      ids = PointsInsideMasks(model, ids, options.masks);
-      selection = StrCat("kept ", ids.size(), " of ", before, " points inside the masks");
-    } else if (!CropToWhereCamerasLook(model, ids, &selection)) {
-      selection = "all points (the cameras do not converge on one place)";
+    TriangleMesh sparse_cloud;  // the measured points (sparse or dense), for meshing and coverage
+    if (dense) {
+      sparse_cloud = DenseStereoPoints(colmap, final_model, fs::absolute(options.photos), workspace, 2000);
+      selection = StrCat("dense stereo: ", sparse_cloud.vertices.size(), " fused points");
+    } else {
+      std::vector<uint64_t> ids = ReliablePoints(model);
+      selection = StrCat("sparse: ", ids.size(), " reliable points");
+      if (!options.masks.empty()) {
+        ids = PointsInsideMasks(model, ids, options.masks);
+        selection += StrCat(", ", ids.size(), " inside the masks");
+      }
+      sparse_cloud = OrientedPoints(model, ids);
     }
-    const TriangleMesh cloud = OrientedPoints(model, ids);
-    if (cloud.vertices.size() < 100) {
-      throw Error(StrCat("reconstruct: only ", cloud.vertices.size(),
-                         " reliable sparse points: too few for a proxy mesh; pass --mesh"));
+    if ((options.masks.empty() || dense) && !CropToWhereCamerasLook(model, sparse_cloud, &selection)) {
+      selection += "; all kept (the cameras do not converge on one place)";
     }
+    if (sparse_cloud.vertices.size() < 100) {
+      throw Error(StrCat("reconstruct: only ", sparse_cloud.vertices.size(),
+                         " reliable points: too few for a proxy mesh; pass --mesh"));
+    }
+    TriangleMesh cloud = sparse_cloud;
+    std::optional<VoxelGrid> hull;
+    if (!options.masks.empty()) hull = AddVisualHull(model, options.masks, std::stoi(threads), cloud, &selection);
     WritePly(points, cloud, PlyFormat::kBinaryFloatPoints);
     for (const char* trim : {"5", "3", "0"}) {
       const fs::path mesh_file = workspace / StrCat("proxy_mesh_trim", trim, ".ply");
@@ -432,11 +538,12 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
         throw Error(StrCat("reconstruct: poisson_mesher wrote no mesh; see ", (workspace / "poisson_mesher.log").string()));
       }
       mesh = ReadPly(mesh_file);
+      if (hull) mesh = ClipToHull(mesh, *hull);
       // Too high a trim empties or fragments the mesh (holes render as nothing): keep
       // the first trim whose mesh still covers 90% of the points, else the untrimmed one.
-      const Aabb box = BoundingBox(cloud);
-      const double coverage = PointCoverage(cloud, mesh, 0.025 * (box.max - box.min).norm());
-      summary.proxy_route = StrCat("sparse points (", selection, ") + poisson_mesher (depth 8, trim ", trim,
+      const Aabb box = BoundingBox(sparse_cloud);
+      const double coverage = PointCoverage(sparse_cloud, mesh, 0.025 * (box.max - box.min).norm());
+      summary.proxy_route = StrCat("points (", selection, ") + poisson_mesher (depth 8, trim ", trim,
                                    "; covers ", static_cast<int>(100 * coverage), "% of the points)");
       if (coverage >= 0.9 && !mesh.faces.empty()) break;
     }

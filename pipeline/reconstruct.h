@@ -11,11 +11,12 @@
 //              95% of the photos, again with relaxed initial-pair settings, keeping
 //              the larger model
 //   intrinsics the simplest camera model the residuals need (camera_model_selection.h)
-//   proxy     sparse points (track >= 3, error < 2 px; inside the masks in most photos
-//             that see them, else within the median camera distance of where the
-//             cameras look) with normals towards their cameras -> poisson_mesher
-//             (depth 8, trim 5; lower trims while the mesh covers < 90% of the points)
-//   bundle    undistortion with exact maps, re-centring, packing (as import-colmap)
+//   proxy      dense stereo with CUDA (dense_stereo.h), else the reliable sparse points
+//              (track >= 3, error < 2 px) with normals towards their cameras; with
+//              masks: points inside them, gaps filled and the mesh clipped by the
+//              visual hull (visual_hull.h); without: points near where the cameras
+//              look -> poisson_mesher (depth 8, trim 5; lower while it covers < 90%)
+//   bundle     undistortion with exact maps, re-centring, packing (as import-colmap)
 #pragma once
 
 #include <filesystem>
@@ -43,6 +44,8 @@ struct ReconstructOptions {
   // auto: exhaustive up to 120 photos, else vocab-tree (a tree built from the photos,
   // 30 candidates per photo); or either one by name
   std::string matcher = "auto";
+  // Proxy points: auto = dense stereo where COLMAP has CUDA, else sparse; or by name
+  std::string proxy = "auto";
   bool skip_bad_photos = false;     // leave out photos that do not decode (else an error)
   int holdout_every = 0;            // every Nth photo held out for `ulr eval` (0: none)
   int threads = 0;                  // COLMAP threads; 0: all cores

@@ -1,0 +1,94 @@
+#include "pipeline/visual_hull.h"
+
+#include <gtest/gtest.h>
+
+#include "io/error.h"
+#include "io/image.h"
+#include "pipeline/progress.h"
+#include "tests/temp_dir.h"
+
+namespace ulr {
+namespace {
+
+namespace fs = std::filesystem;
+using Eigen::Vector3d;
+
+// Photos of a unit sphere at the origin from a ring and the poles; its exact masks.
+ColmapModel SphereCapture(const fs::path& masks) {
+  ColmapModel model;
+  model.cameras[1] = {1, {CameraModelId::kSimpleRadial, 64, 64, {64.0, 32.0, 32.0, 0.05}}};
+  fs::create_directories(masks);
+  std::vector<Vector3d> eyes;
+  for (int i = 0; i < 12; ++i) eyes.emplace_back(4 * std::cos(i * M_PI / 6), 4 * std::sin(i * M_PI / 6), 1.0);
+  eyes.emplace_back(0.3, 0, 4);
+  eyes.emplace_back(0, 0.3, -4);
+  for (size_t i = 0; i < eyes.size(); ++i) {
+    const Rigid3 cam = LookAt(eyes[i], Vector3d::Zero(), Vector3d::UnitZ());
+    ColmapImage image;
+    image.image_id = static_cast<uint32_t>(i + 1);
+    image.camera_id = 1;
+    image.name = "view" + std::to_string(i) + ".png";
+    image.cam_from_world_rotation = Eigen::Quaterniond(cam.rotation);
+    image.cam_from_world_translation = cam.translation;
+    Image mask(64, 64, 1);
+    const Vector3d center = CameraCenter(cam);
+    for (int y = 0; y < 64; ++y)
+      for (int x = 0; x < 64; ++x) {
+        const Eigen::Vector2d ray = CameraFromImage(model.cameras[1].intrinsics, Eigen::Vector2d(x + 0.5, y + 0.5));
+        const Vector3d d = (cam.rotation.transpose() * Vector3d(ray.x(), ray.y(), 1.0)).normalized();
+        const double miss = (center - center.dot(d) * d).norm();  // ray's distance from the origin
+        mask.at(x, y, 0) = miss < 1.0 ? 1.0f : 0.0f;
+      }
+    WriteImage(masks / (image.name + ".png"), mask);
+    model.images[image.image_id] = image;
+  }
+  return model;
+}
+
+TEST(VisualHull, CarvesASphereFromItsMasks) {
+  Progress::SetQuiet(true);
+  testing::TempDir tmp;
+  const ColmapModel model = SphereCapture(tmp / "masks");
+  const VoxelGrid hull = CarveVisualHull(model, tmp / "masks", {Vector3d(-1.5, -1.5, -1.5), Vector3d(1.5, 1.5, 1.5)},
+                                         48, 2);
+  EXPECT_EQ(hull.size, Eigen::Vector3i(48, 48, 48));
+  int inside_kept = 0, inside = 0, outside_kept = 0, outside = 0;
+  for (int z = 0; z < 48; ++z)
+    for (int y = 0; y < 48; ++y)
+      for (int x = 0; x < 48; ++x) {
+        const double r = hull.Center(x, y, z).norm();
+        if (r < 0.9) inside_kept += hull.Occupied(x, y, z), ++inside;
+        if (r > 1.35) outside_kept += hull.Occupied(x, y, z), ++outside;
+      }
+  EXPECT_EQ(inside_kept, inside);  // a visual hull never cuts into the object
+  EXPECT_LT(outside_kept, outside / 50) << "the hull of 14 views hugs a sphere";
+
+  const TriangleMesh samples = HullSurfaceSamples(hull);
+  ASSERT_GT(samples.vertices.size(), 1000u);
+  for (size_t i = 0; i < samples.vertices.size(); ++i) {
+    // Boundary samples sit near the sphere and their normals point out of it.
+    EXPECT_GT(samples.vertices[i].norm(), 0.85);
+    EXPECT_GT(samples.normals[i].dot(samples.vertices[i].normalized()), 0.0);
+  }
+  EXPECT_TRUE(hull.Near(Vector3d(0, 0, 0.95), 0));
+  EXPECT_FALSE(hull.Near(Vector3d(1.45, 1.45, 1.45), 1));
+}
+
+TEST(VisualHull, MissingOrMisSizedMasksAreNamed) {
+  Progress::SetQuiet(true);
+  testing::TempDir tmp;
+  const ColmapModel model = SphereCapture(tmp / "masks");
+  const Aabb box{Vector3d(-1, -1, -1), Vector3d(1, 1, 1)};
+  fs::remove(tmp / "masks/view3.png.png");
+  try {
+    CarveVisualHull(model, tmp / "masks", box, 8, 1);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no mask for view3.png"), std::string::npos) << e.what();
+  }
+  WriteImage(tmp / "masks/view3.png.png", Image(32, 32, 1));
+  EXPECT_THROW(CarveVisualHull(model, tmp / "masks", box, 8, 1), Error);
+}
+
+}  // namespace
+}  // namespace ulr
