@@ -6,7 +6,7 @@ add_library(ulr_io STATIC ${ULR_IO_SOURCES})
 target_include_directories(ulr_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ulr_io
   PUBLIC Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
+  PRIVATE nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO pugixml::pugixml PkgConfig::LIBZIP)
 target_compile_definitions(ulr_io PUBLIC ULR_VERSION="${PROJECT_VERSION}")
 
 if(ULR_BUILD_TESTS)
@@ -14,7 +14,9 @@ if(ULR_BUILD_TESTS)
   if(ULR_IO_TESTS)
     add_executable(ulr_io_test ${ULR_IO_TESTS})
     target_link_libraries(ulr_io_test PRIVATE ulr_io nlohmann_json::nlohmann_json
-                          OpenImageIO::OpenImageIO GTest::gtest_main)
+                          OpenImageIO::OpenImageIO PkgConfig::LIBZIP GTest::gtest_main)
+    target_include_directories(ulr_io_test PRIVATE ${PROJECT_SOURCE_DIR})
+    target_compile_definitions(ulr_io_test PRIVATE ULR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     gtest_discover_tests(ulr_io_test DISCOVERY_TIMEOUT 60)
   endif()
 endif()

@@ -8,6 +8,7 @@
 #include <Eigen/LU>
 
 #include "io/error.h"
+#include "io/lens_inverse.h"
 
 namespace ulr {
 namespace {
@@ -252,72 +253,14 @@ Eigen::Vector2d UndistortNormalized(const CameraIntrinsics& camera,
                        ") is not finite"));
   }
 
-  // Newton on D(x) = y with a central-difference Jacobian and backtracking, so the
-  // residual never grows (plain Newton can jump into the non-monotonic outer part
-  // of a polynomial lens and converge to a wrong preimage, or diverge).
-  //
-  // Two tolerances: `kTolerance` is the goal, reached in a few iterations for
-  // smooth models. COLMAP's own formulas are not everywhere smooth: FOV switches
-  // to a Taylor series at r = 0.01 with a small jump, and targets inside the jump
-  // have no preimage; there we accept the seam point. `kAcceptance` bounds what
-  // else is accepted when the iteration stalls at the rounding floor.
-  constexpr int kMaxIterations = 100;
-  constexpr int kMaxHalvings = 40;
-  constexpr double kTolerance = 1e-12;
-  constexpr double kAcceptance = 1e-9;
-  constexpr double kRelStep = 1e-6;
-
-  const double scale = std::max(1.0, xy_distorted.cwiseAbs().maxCoeff());
-  const double tolerance = kTolerance * scale;
-  double acceptance = kAcceptance * scale;
-  if (camera.model == CameraModelId::kFOV) {
-    acceptance += FovSeamGap(camera.params[ExtraBegin(camera.model)]);
-  }
-
-  auto residual_of = [&](const Eigen::Vector2d& x) {
-    return Eigen::Vector2d(DistortNormalized(camera, x) - xy_distorted);
-  };
-  // NaN compares false everywhere below, so a NaN residual is never "better".
-  auto norm_of = [](const Eigen::Vector2d& r) { return r.cwiseAbs().maxCoeff(); };
-
-  Eigen::Vector2d x = xy_distorted;
-  Eigen::Vector2d residual = residual_of(x);
-  double error = norm_of(residual);
-  for (int iteration = 0; iteration < kMaxIterations && !(error <= tolerance); ++iteration) {
-    Eigen::Matrix2d jacobian;
-    for (int i = 0; i < 2; ++i) {
-      const double h = kRelStep * std::max(1.0, std::abs(x[i]));
-      Eigen::Vector2d forward = x;
-      Eigen::Vector2d backward = x;
-      forward[i] += h;
-      backward[i] -= h;
-      jacobian.col(i) =
-          (DistortNormalized(camera, forward) - DistortNormalized(camera, backward)) / (2.0 * h);
-    }
-    // A singular Jacobian (fold of the lens polynomial) falls back to a
-    // fixed-point step; the line search keeps it safe.
-    Eigen::Vector2d step = residual;
-    const double det = jacobian.determinant();
-    if (std::isfinite(det) && std::abs(det) > 1e-12) step = jacobian.inverse() * residual;
-
-    bool improved = false;
-    double t = 1.0;
-    for (int halving = 0; halving < kMaxHalvings; ++halving, t *= 0.5) {
-      const Eigen::Vector2d x_try = x - t * step;
-      const Eigen::Vector2d residual_try = residual_of(x_try);
-      const double error_try = norm_of(residual_try);
-      if (error_try < error) {
-        x = x_try;
-        residual = residual_try;
-        error = error_try;
-        improved = true;
-        break;
-      }
-    }
-    if (!improved) break;  // at the rounding floor, or stuck: judged below
-  }
-
-  if (error <= acceptance) return x;
+  // COLMAP's own formulas are not everywhere smooth: FOV switches to a Taylor series at
+  // r = 0.01 with a small jump, and targets inside the jump have no preimage; there the
+  // seam point is accepted.
+  const double seam = camera.model == CameraModelId::kFOV ? FovSeamGap(camera.params[ExtraBegin(camera.model)]) : 0.0;
+  double error = 0.0;
+  const std::optional<Eigen::Vector2d> x = InvertLensMap(
+      [&](const Eigen::Vector2d& p) { return DistortNormalized(camera, p); }, xy_distorted, seam, &error);
+  if (x) return *x;
   throw Error(StrCat("UndistortNormalized: ", CameraModelName(camera.model),
                      " did not converge for distorted point (", xy_distorted.x(), ", ",
                      xy_distorted.y(), "): residual ", error,

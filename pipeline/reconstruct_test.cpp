@@ -88,7 +88,7 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
                                 to_rec / std::ceil(static_cast<double>(gt_vertices.size()) / 4.0));
   std::cout << "proxy: symmetric chamfer " << 100 * chamfer / truth.scene.radius << "% of the radius ("
             << rec.mesh.faces.size() << " triangles)\n";
-  EXPECT_LE(chamfer / truth.scene.radius, 0.10);  // today ~5%; the target is 1%
+  EXPECT_LE(chamfer / truth.scene.radius, 0.05);  // today 2.6% (5.3% before the visual hull); the aim is 1%
 
   // The test views, moved into the reconstruction's frame, scored on both bundles.
   ColmapModel test = ReadColmapModel(tmp / "scene/test/colmap");
@@ -113,7 +113,7 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
             << rec_psnr << " dB\n";
   // Scored after the imperfect alignment above, so the pose error shows here too; the
   // issue's target is within 2 dB of the ground-truth geometry.
-  EXPECT_GT(rec_psnr, 15.0);  // today ~17.6 dB
+  EXPECT_GT(rec_psnr, 17.5);  // today 19.3 dB (17.6 before the visual hull), ground truth 22.9
   for (const StageTime& s : summary.stages) std::cout << "  stage " << s.stage << ": " << s.seconds << " s\n";
 }
 
