@@ -299,6 +299,26 @@ AgisoftDocument ParseAgisoftDocument(const std::string& xml, const std::string& 
   return out;
 }
 
+std::map<int, std::string> ParseAgisoftFramePhotos(const std::string& xml, const std::string& source) {
+  const pugi::xml_document doc = ParseXml(xml, source);
+  const pugi::xml_node frame = doc.child("frame");
+  if (!frame) throw Error(StrCat(source, ": no <frame> element"));
+  std::map<int, std::string> photos;
+  for (const pugi::xml_node c : frame.child("cameras").children("camera")) {
+    photos[c.attribute("camera_id").as_int(-1)] = c.child("photo").attribute("path").as_string();
+  }
+  return photos;
+}
+
+std::string ParsePsxStub(const std::string& xml, const std::string& source, const std::string& project_name) {
+  const pugi::xml_document doc = ParseXml(xml, source);
+  std::string path = doc.child("document").attribute("path").as_string();
+  if (path.empty()) throw Error(StrCat(source, ": not a Metashape .psx (no <document path>)"));
+  const std::string key = "{projectname}";
+  for (size_t at = path.find(key); at != std::string::npos; at = path.find(key)) path.replace(at, key.size(), project_name);
+  return path;
+}
+
 std::vector<AgisoftTiePoint> ParseAgisoftPoints(const std::string& ply, const std::string& source) {
   std::vector<AgisoftTiePoint> points;
   for (const auto& row : VertexTable(ply, source, {"x", "y", "z", "id"})) {

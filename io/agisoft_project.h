@@ -82,6 +82,14 @@ struct AgisoftDocument {
 // ulr::Error naming `source` for malformed XML or missing required fields.
 AgisoftDocument ParseAgisoftDocument(const std::string& xml, const std::string& source);
 
+// A nested layout's frame.zip doc.xml (<frame><cameras><camera camera_id><photo path>):
+// photo paths by camera id, as stored (relative to the frame.zip's folder).
+std::map<int, std::string> ParseAgisoftFramePhotos(const std::string& xml, const std::string& source);
+
+// A .psx stub (<document path="{projectname}.files/project.zip"/>): the path, with
+// {projectname} replaced by `project_name`.
+std::string ParsePsxStub(const std::string& xml, const std::string& source, const std::string& project_name);
+
 // Agisoft's tie point tables (binary little-endian PLY): points (x, y, z, id) in chunk
 // coordinates and projections (x, y, size, id) per camera.
 struct AgisoftTiePoint {

@@ -47,85 +47,96 @@ fs::path FindMask(const fs::path& masks, const std::string& image_name) {
 
 namespace {
 
-// A photographer holds the camera upright on average: the scene's up is the mean of
-// the cameras' up directions (-y in the camera frame).
-Eigen::Vector3d MeanCameraUp(const ColmapModel& model) {
-  Eigen::Vector3d up = Eigen::Vector3d::Zero();
-  for (const auto& [id, image] : model.images) up -= image.CamFromWorld().rotation.row(1).transpose();
-  return up.norm() > 1e-9 ? up.normalized() : Eigen::Vector3d::UnitZ();
-}
 
 }  // namespace
 
-Bundle WriteBundleFromColmap(const ColmapBundleInputs& in, const fs::path& directory,
+Bundle WriteBundleFromPhotos(const std::vector<DistortedPhoto>& photos, const TriangleMesh& mesh,
+                             const PhotoBundleOptions& options, const fs::path& directory,
                              const Provenance& provenance) {
-  const ColmapModel& model = *in.model;
-  if (model.images.empty()) throw Error("the COLMAP model has no registered images");
-  if (in.mesh.faces.empty()) throw Error("the proxy mesh has no faces");
+  if (photos.empty()) throw Error("no registered photos to make a bundle of");
+  if (mesh.faces.empty()) throw Error("the proxy mesh has no faces");
 
   // Everything re-centred on the mesh, in double, before anything becomes float.
-  const Aabb box = BoundingBox(in.mesh);
+  const Aabb box = BoundingBox(mesh);
   const Eigen::Vector3d origin = 0.5 * (box.min + box.max);
   Bundle bundle;
   bundle.origin = origin;
-  bundle.mesh = in.mesh;
+  bundle.mesh = mesh;
   for (Eigen::Vector3d& v : bundle.mesh.vertices) v -= origin;
   bundle.scene.center = Eigen::Vector3d::Zero();
   bundle.scene.radius = 0.0;
   for (const Eigen::Vector3d& v : bundle.mesh.vertices) bundle.scene.radius = std::max(bundle.scene.radius, v.norm());
-  bundle.scene.up = MeanCameraUp(model);
+  // A photographer holds the camera upright on average: the scene's up is the mean of
+  // the cameras' up directions (-y in the camera frame).
+  Eigen::Vector3d up = Eigen::Vector3d::Zero();
+  for (const DistortedPhoto& p : photos) up -= p.cam_from_world.rotation.row(1).transpose();
+  bundle.scene.up = up.norm() > 1e-9 ? up.normalized() : Eigen::Vector3d::UnitZ();
   bundle.provenance = provenance;
 
   fs::create_directories(directory / "images");
   fs::create_directories(directory / "masks");
-  std::map<uint32_t, std::unique_ptr<Undistorter>> undistorters;
-  Progress progress("bundle: undistorting photos", model.images.size());
+  std::map<std::string, std::unique_ptr<Undistorter>> undistorters;  // one per lens
+  Progress progress("bundle: undistorting photos", photos.size());
   size_t index = 0;
-  for (const auto& [id, image] : model.images) {
-    const ColmapCamera& camera = model.cameras.at(image.camera_id);
-    const PinholeCamera pinhole = UndistortedCamera(camera.intrinsics, in.max_size);
-    std::unique_ptr<Undistorter>& undistorter = undistorters[image.camera_id];
-    if (!undistorter) undistorter = std::make_unique<Undistorter>(camera.intrinsics, pinhole);
-
-    const fs::path photo_path = in.images / image.name;
-    if (!fs::exists(photo_path)) ThrowIn(photo_path, "photo of the model is missing");
-    const Image photo = ReadImage(photo_path);
-    if (photo.width != camera.intrinsics.width || photo.height != camera.intrinsics.height) {
-      ThrowIn(photo_path, StrCat("is ", photo.width, "x", photo.height, " but camera ", image.camera_id,
-                                 " is ", camera.intrinsics.width, "x", camera.intrinsics.height));
+  for (const DistortedPhoto& p : photos) {
+    const PinholeCamera pinhole = UndistortedCamera(p.lens, options.max_size);
+    std::unique_ptr<Undistorter>& undistorter = undistorters[p.lens_key];
+    if (!undistorter) undistorter = std::make_unique<Undistorter>(p.lens, pinhole);
+    if (!fs::exists(p.photo)) ThrowIn(p.photo, "photo is missing");
+    const Image photo = ReadImage(p.photo);
+    if (photo.width != p.lens.ideal.width || photo.height != p.lens.ideal.height) {
+      ThrowIn(p.photo, StrCat("is ", photo.width, "x", photo.height, " but its camera is ", p.lens.ideal.width, "x",
+                              p.lens.ideal.height));
     }
-    // COLMAP names are unique paths below the image folder: flatten them.
-    std::string name = fs::path(image.name).replace_extension().generic_string();
-    std::replace(name.begin(), name.end(), '/', '_');
     BundleView view;
-    view.name = name;
-    view.image = fs::path("images") / (name + ".png");
+    view.name = p.name;
+    view.image = fs::path("images") / (p.name + ".png");
     view.camera = pinhole;
-    view.cam_from_local = image.CamFromWorld();
+    view.cam_from_local = p.cam_from_world;
     view.cam_from_local.translation += view.cam_from_local.rotation * origin;
     WriteImage(directory / view.image, undistorter->UndistortPhoto(photo));
 
     // Masks: the user's, through the same maps; else only the lens's valid region,
     // so black borders of a strong lens never blend in.
-    const fs::path mask_path = in.masks.empty() ? fs::path() : FindMask(in.masks, image.name);
-    if (!in.masks.empty() && mask_path.empty()) {
-      ThrowIn(in.masks, StrCat("no mask for ", image.name, " (expected ", image.name, ".png)"));
-    }
     const bool lens_clips = std::any_of(undistorter->valid().data.begin(), undistorter->valid().data.end(),
                                         [](float v) { return v == 0.0f; });
-    if (!mask_path.empty() || lens_clips) {
-      view.mask = fs::path("masks") / (name + ".png");
-      const Image mask = mask_path.empty() ? undistorter->valid() : undistorter->UndistortMask(ReadImage(mask_path));
+    if (!p.mask.empty() || lens_clips) {
+      view.mask = fs::path("masks") / (p.name + ".png");
+      const Image mask = p.mask.empty() ? undistorter->valid() : undistorter->UndistortMask(ReadImage(p.mask));
       WriteImage(directory / view.mask, mask);
     }
-    const bool heldout = in.holdout_every >= 2 &&
-                         index % static_cast<size_t>(in.holdout_every) == static_cast<size_t>(in.holdout_every - 1);
+    const bool heldout = options.holdout_every >= 2 &&
+                         index % static_cast<size_t>(options.holdout_every) ==
+                             static_cast<size_t>(options.holdout_every - 1);
     (heldout ? bundle.heldout_views : bundle.views).push_back(view);
     ++index;
     progress.Advance();
   }
   WriteBundle(bundle, directory);
   return bundle;
+}
+
+Bundle WriteBundleFromColmap(const ColmapBundleInputs& in, const fs::path& directory,
+                             const Provenance& provenance) {
+  const ColmapModel& model = *in.model;
+  if (model.images.empty()) throw Error("the COLMAP model has no registered images");
+  std::vector<DistortedPhoto> photos;
+  for (const auto& [id, image] : model.images) {
+    DistortedPhoto p;
+    // COLMAP names are unique paths below the image folder: flatten them.
+    p.name = fs::path(image.name).replace_extension().generic_string();
+    std::replace(p.name.begin(), p.name.end(), '/', '_');
+    p.photo = in.images / image.name;
+    p.lens = LensOf(model.cameras.at(image.camera_id).intrinsics);
+    p.lens_key = std::to_string(image.camera_id);
+    p.cam_from_world = image.CamFromWorld();
+    if (!in.masks.empty()) {
+      p.mask = FindMask(in.masks, image.name);
+      if (p.mask.empty()) ThrowIn(in.masks, StrCat("no mask for ", image.name, " (expected ", image.name, ".png)"));
+    }
+    photos.push_back(std::move(p));
+  }
+  return WriteBundleFromPhotos(photos, in.mesh, {in.holdout_every, in.max_size}, directory, provenance);
 }
 
 ImportSummary RunImportColmap(const ImportColmapOptions& options) {

@@ -6,6 +6,7 @@
 
 #include "io/bundle.h"
 #include "io/colmap_model.h"
+#include "pipeline/undistortion.h"
 
 namespace ulr {
 
@@ -22,6 +23,28 @@ struct ColmapBundleInputs {
 // The mask of a photo: MASKS/NAME.png (COLMAP's mask_path layout, e.g. IMG_1.JPG.png) or
 // MASKS/STEM.png; empty when neither exists.
 std::filesystem::path FindMask(const std::filesystem::path& masks, const std::string& image_name);
+
+// One photo to undistort into a bundle, whatever it came from (COLMAP, Agisoft).
+struct DistortedPhoto {
+  std::string name;                  // the view's name (unique, no extension)
+  std::filesystem::path photo;       // the photo as taken
+  std::filesystem::path mask;        // its object mask, or empty
+  Lens lens;
+  std::string lens_key;              // photos with the same key share one lens (and maps)
+  Rigid3 cam_from_world;
+};
+
+struct PhotoBundleOptions {
+  int holdout_every = 0;  // every Nth photo held out (0: none)
+  int max_size = 0;       // longest side of undistorted images (0: keep)
+};
+
+// Undistorts every photo (and mask) into `directory`, re-centres poses and mesh (in
+// double) on the mesh, and writes the bundle there. Throws ulr::Error naming a missing or
+// mis-sized photo.
+Bundle WriteBundleFromPhotos(const std::vector<DistortedPhoto>& photos, const TriangleMesh& mesh,
+                             const PhotoBundleOptions& options, const std::filesystem::path& directory,
+                             const Provenance& provenance);
 
 // Undistorts every photo (and mask) into `directory`, re-centres poses and mesh on
 // the mesh, and writes the bundle there. Throws ulr::Error naming a missing or

@@ -11,6 +11,7 @@
 #include "pipeline/image_metrics.h"
 #include "pipeline/progress.h"
 #include "pipeline/synth.h"
+#include "tests/lens_scene.h"
 #include "tests/temp_dir.h"
 
 namespace ulr {
@@ -22,16 +23,8 @@ using testing::TempDir;
 class ImportColmapTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    Progress::SetQuiet(true);
     tmp_ = new TempDir();
-    SynthOptions o;
-    o.output = *tmp_ / "scene";
-    o.preset = "sparse";
-    o.width = 256;
-    o.noise = 0.0;
-    o.distortion = "opencv";  // the photos are distorted; the ground-truth bundle is not
-    o.test_views = 2;
-    RunSynth(o);
+    testing::MakeLensScene(*tmp_ / "scene");
   }
   static void TearDownTestSuite() { delete tmp_; }
   static fs::path Scene() { return *tmp_ / "scene"; }
@@ -116,9 +109,9 @@ TEST_F(ImportColmapTest, BadInputIsAClearErrorAndWritesNothing) {
   fs::remove(out / "photos/photo_005.png");
   o = Options(out / "bundle");
   o.images = out / "photos";
-  expect_error(o, "photo_005.png: photo of the model is missing");
+  expect_error(o, "photo_005.png: photo is missing");
   WriteImage(out / "photos/photo_005.png", Image(10, 10, 3));
-  expect_error(o, "is 10x10 but camera 1 is 256x192");
+  expect_error(o, "photo_005.png: is 10x10 but its camera is 256x192");
   fs::create_directories(out / "masks");
   o = Options(out / "bundle");
   o.masks = out / "masks";

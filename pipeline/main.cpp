@@ -10,6 +10,7 @@
 #include "pipeline/eval.h"
 #include "pipeline/pose_comparison.h"
 #include "pipeline/import_colmap.h"
+#include "pipeline/import_psz.h"
 #include "pipeline/reconstruct.h"
 #include "pipeline/render_command.h"
 #include "pipeline/preview.h"
@@ -210,6 +211,24 @@ void AddImportColmapCommand(CLI::App& app, ulr::ImportColmapOptions& o) {
   cmd->add_flag("--force", o.force, "Replace an existing bundle");
 }
 
+void AddImportPszCommand(CLI::App& app, ulr::ImportPszOptions& o) {
+  CLI::App* cmd = app.add_subcommand(
+      "import-psz", "Make a lumigraph bundle from an Agisoft PhotoScan/Metashape project (.psz, .psx, or a "
+                    "cameras.xml export): photos undistorted with Agisoft's exact lens model, poses in the chunk's "
+                    "frame, a proxy from its tie points or --mesh.");
+  cmd->add_option("project", o.project, "The .psz, .psx or cameras .xml")->required();
+  cmd->add_option("output", o.output, "Bundle directory to create (must not exist, unless --force)")->required();
+  cmd->add_option("--chunk", o.chunk, "Chunk id (default: the active chunk)");
+  cmd->add_option("--photos", o.photos, "Also look for photos by file name in this folder");
+  cmd->add_option("--mesh", o.mesh, "Proxy mesh (PLY) in chunk coordinates (default: from the tie points)");
+  cmd->add_flag("--allow-missing-photos", o.allow_missing_photos,
+                "Import the cameras whose photos are found (else missing photos are an error)");
+  cmd->add_option("--holdout-every", o.holdout_every, "Hold out every Nth camera for `ulr eval` (0: none)")
+      ->capture_default_str();
+  cmd->add_option("--max-size", o.max_size, "Longest side of undistorted images (0: keep)")->capture_default_str();
+  cmd->add_flag("--force", o.force, "Replace an existing bundle");
+}
+
 void AddReconstructCommand(CLI::App& app, ulr::ReconstructOptions& o) {
   CLI::App* cmd = app.add_subcommand(
       "reconstruct", "Photos -> lumigraph bundle through COLMAP (CPU: SIFT, exhaustive matching, mapper, "
@@ -271,6 +290,8 @@ int main(int argc, char** argv) {
   AddImportColmapCommand(app, import_colmap);
   ulr::ReconstructOptions reconstruct;
   AddReconstructCommand(app, reconstruct);
+  ulr::ImportPszOptions import_psz;
+  AddImportPszCommand(app, import_psz);
 
   try {
     app.parse(argc, argv);
@@ -317,6 +338,12 @@ int main(int argc, char** argv) {
       for (const ulr::StageTime& t : s.stages) {
         std::cout << "  " << t.stage << ": " << t.seconds << " s" << (t.reused ? " (reused)" : "") << "\n";
       }
+    } else if (app.got_subcommand("import-psz")) {
+      const ulr::ImportPszSummary s = ulr::RunImportPsz(import_psz);
+      std::cout << "wrote " << s.output.string() << " from a " << s.layout << ": " << s.imported << " of " << s.cameras
+                << " cameras (" << s.heldout << " held out; skipped " << s.not_aligned << " not aligned, " << s.disabled
+                << " disabled, " << s.missing_photos.size() << " without photos) in " << s.seconds << " s; proxy: "
+                << s.proxy_route << "\n";
     } else if (app.got_subcommand("import-colmap")) {
       const ulr::ImportSummary s = ulr::RunImportColmap(import_colmap);
       std::cout << "wrote " << s.output.string() << ": " << s.views << " views, " << s.heldout

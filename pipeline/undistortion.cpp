@@ -9,9 +9,22 @@
 
 namespace ulr {
 
+Lens LensOf(const CameraIntrinsics& camera) {
+  return {[camera](const Eigen::Vector3d& x) { return ImageFromCamera(camera, x); },
+          {camera.width, camera.height, FocalX(camera), FocalY(camera), PrincipalX(camera), PrincipalY(camera)}};
+}
+
+Lens LensOf(const AgisoftCalibration& c) {
+  return {[c](const Eigen::Vector3d& x) { return AgisoftImageFromCamera(c, x); },
+          {c.width, c.height, c.f + c.b1, c.f, 0.5 * c.width + c.cx, 0.5 * c.height + c.cy}};
+}
+
 PinholeCamera UndistortedCamera(const CameraIntrinsics& distorted, int max_size) {
-  PinholeCamera c{distorted.width, distorted.height, FocalX(distorted), FocalY(distorted),
-                  PrincipalX(distorted), PrincipalY(distorted)};
+  return UndistortedCamera(LensOf(distorted), max_size);
+}
+
+PinholeCamera UndistortedCamera(const Lens& lens, int max_size) {
+  PinholeCamera c = lens.ideal;
   if (max_size > 0 && std::max(c.width, c.height) > max_size) {
     const double s = static_cast<double>(max_size) / std::max(c.width, c.height);
     const int w = std::max(1, static_cast<int>(std::lround(c.width * s)));
@@ -22,8 +35,9 @@ PinholeCamera UndistortedCamera(const CameraIntrinsics& distorted, int max_size)
   return c;
 }
 
-Undistorter::Undistorter(const CameraIntrinsics& distorted, const PinholeCamera& undistorted)
-    : distorted_(distorted), undistorted_(undistorted), valid_(undistorted.width, undistorted.height, 1) {
+Undistorter::Undistorter(const Lens& distorted, const PinholeCamera& undistorted)
+    : distorted_width_(distorted.ideal.width), distorted_height_(distorted.ideal.height),
+      undistorted_(undistorted), valid_(undistorted.width, undistorted.height, 1) {
   const int w = undistorted.width, h = undistorted.height;
   map_x_.resize(static_cast<size_t>(w) * h);
   map_y_.resize(map_x_.size());
@@ -31,12 +45,12 @@ Undistorter::Undistorter(const CameraIntrinsics& distorted, const PinholeCamera&
     for (int x = 0; x < w; ++x) {
       // The undistorted pixel centre's ray, through the lens model, to the photo.
       const Eigen::Vector3d ray = undistorted.Unproject({x + 0.5, y + 0.5});
-      const Eigen::Vector2d pixel = ImageFromCamera(distorted, ray);
+      const Eigen::Vector2d pixel = distorted.image_from_camera(ray);
       const size_t i = static_cast<size_t>(y) * w + x;
       map_x_[i] = static_cast<float>(pixel.x() - 0.5);  // OpenCV: centres at integers
       map_y_[i] = static_cast<float>(pixel.y() - 0.5);
       const bool inside = std::isfinite(pixel.x()) && std::isfinite(pixel.y()) && pixel.x() >= 0 &&
-                          pixel.y() >= 0 && pixel.x() <= distorted.width && pixel.y() <= distorted.height;
+                          pixel.y() >= 0 && pixel.x() <= distorted_width_ && pixel.y() <= distorted_height_;
       valid_.at(x, y, 0) = inside ? 1.0f : 0.0f;
     }
   }
@@ -58,9 +72,9 @@ Image Remap(const Image& in, const std::vector<float>& map_x, const std::vector<
 }  // namespace
 
 Image Undistorter::UndistortPhoto(const Image& photo) const {
-  if (photo.width != distorted_.width || photo.height != distorted_.height) {
+  if (photo.width != distorted_width_ || photo.height != distorted_height_) {
     throw Error(StrCat("undistort: photo is ", photo.width, "x", photo.height, " but its camera is ",
-                       distorted_.width, "x", distorted_.height));
+                       distorted_width_, "x", distorted_height_));
   }
   // Lanczos: sharp resampling of already band-limited photos.
   Image out = Remap(photo, map_x_, map_y_, undistorted_.width, undistorted_.height, cv::INTER_LANCZOS4);
@@ -69,7 +83,7 @@ Image Undistorter::UndistortPhoto(const Image& photo) const {
 }
 
 Image Undistorter::UndistortMask(const Image& mask) const {
-  if (mask.width != distorted_.width || mask.height != distorted_.height) {
+  if (mask.width != distorted_width_ || mask.height != distorted_height_) {
     throw Error("undistort: mask size differs from its camera's");
   }
   Image out = Remap(mask, map_x_, map_y_, undistorted_.width, undistorted_.height, cv::INTER_NEAREST);

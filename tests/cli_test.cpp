@@ -308,3 +308,13 @@ TEST(Cli, ReconstructSaysWhichPhotosFailedToRegister) {
   EXPECT_NE(r.output.find("try"), std::string::npos) << r.output;
   ExpectNothingWritten(tmp / "out");
 }
+
+TEST(Cli, ImportPszRefusesWhatIsNotAProject) {
+  TempDir tmp;
+  std::ofstream(tmp / "scan.psz") << "not a zip";
+  const CommandResult r = Ulr("import-psz " + (tmp / "scan.psz").string() + " " + (tmp / "out").string());
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("scan.psz: not a readable zip archive"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(tmp / "out"));
+  EXPECT_EQ(Ulr("import-psz --help").exit_code, 0);
+}

@@ -1,0 +1,354 @@
+#include "pipeline/import_psz.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "io/atomic_directory.h"
+#include "io/error.h"
+#include "io/image.h"
+#include "io/ply.h"
+#include "io/zip_archive.h"
+#include "pipeline/colmap_cli.h"
+#include "pipeline/import_colmap.h"
+#include "pipeline/poisson_proxy.h"
+
+namespace ulr {
+namespace fs = std::filesystem;
+namespace {
+
+std::string Lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
+}
+
+// The file name of a stored path written on any system ("C:\\x\\a.jpg", "//host/a.jpg").
+std::string StoredFileName(const std::string& stored) {
+  const size_t slash = stored.find_last_of("/\\");
+  return slash == std::string::npos ? stored : stored.substr(slash + 1);
+}
+
+// A member path inside an archive, relative to another member's folder, kept inside.
+std::string MemberBeside(const std::string& member, const std::string& relative, const std::string& archive) {
+  const std::string joined = (fs::path(member).parent_path() / relative).lexically_normal().generic_string();
+  if (!IsSafeMemberName(joined)) {
+    throw Error(StrCat(archive, ": path '", relative, "' leaves the archive (from ", member, ")"));
+  }
+  return joined;
+}
+
+const AgisoftChunk& ChooseChunk(const std::vector<AgisoftChunk>& chunks, int wanted, int active, const std::string& source) {
+  const int id = wanted >= 0 ? wanted : active;
+  for (const AgisoftChunk& c : chunks) {
+    if (c.id == id) return c;
+  }
+  if (wanted >= 0) throw Error(StrCat(source, ": no chunk with id ", wanted));
+  return chunks.front();
+}
+
+int ChooseChunkId(const std::map<int, std::string>& paths, int wanted, int active, const std::string& source) {
+  const int id = wanted >= 0 ? wanted : active;
+  if (paths.count(id)) return id;
+  if (wanted >= 0) throw Error(StrCat(source, ": no chunk with id ", wanted));
+  return paths.begin()->first;
+}
+
+// Tie points and their projections of a flat project, read from its zip.
+void ReadTiePoints(const ZipArchive& zip, AgisoftProject& p) {
+  if (p.chunk.tie_points_path.empty() || !zip.Has(p.chunk.tie_points_path)) return;
+  p.tie_points = ParseAgisoftPoints(zip.Read(p.chunk.tie_points_path), zip.name() + ":" + p.chunk.tie_points_path);
+  for (const auto& [camera, path] : p.chunk.projections_paths) {
+    if (zip.Has(path)) p.projections[camera] = ParseAgisoftProjections(zip.Read(path), zip.name() + ":" + path);
+  }
+}
+
+// A nested tree (project.zip's doc.xml -> chunk.zip -> frame.zip), each read by `open`
+// from a path relative to the tree's root.
+template <typename OpenZip>
+void LoadNested(const AgisoftDocument& doc, int chunk_id, const std::string& source, const fs::path& root_folder,
+                OpenZip open, AgisoftProject& p) {
+  const int id = ChooseChunkId(doc.chunk_paths, chunk_id, doc.active_chunk_id, source);
+  const std::string chunk_path = doc.chunk_paths.at(id);
+  const ZipArchive chunk_zip = open(chunk_path);
+  p.chunk = ParseAgisoftChunk(chunk_zip.Read("doc.xml"), chunk_zip.name() + ":doc.xml");
+  p.chunk.id = id;
+  p.photo_bases.assign(p.chunk.cameras.size(), root_folder);
+  for (const auto& [frame_id, frame_path] : p.chunk.frame_paths) {
+    const std::string frame_member = MemberBeside(chunk_path, frame_path, source);
+    const ZipArchive frame_zip = open(frame_member);
+    const std::map<int, std::string> photos =
+        ParseAgisoftFramePhotos(frame_zip.Read("doc.xml"), frame_zip.name() + ":doc.xml");
+    for (size_t i = 0; i < p.chunk.cameras.size(); ++i) {
+      const auto photo = photos.find(p.chunk.cameras[i].id);
+      if (photo == photos.end()) continue;
+      p.chunk.cameras[i].photo_path = photo->second;
+      p.photo_bases[i] = root_folder / fs::path(frame_member).parent_path();  // paths are relative to frame.zip
+    }
+  }
+}
+
+}  // namespace
+
+AgisoftProject LoadAgisoftProject(const fs::path& project, int chunk_id) {
+  if (!fs::is_regular_file(project)) ThrowIn(project, "no such project file");
+  const std::string ext = Lower(project.extension().string());
+  const fs::path folder = project.parent_path();
+  AgisoftProject p;
+  if (ext == ".psz") {
+    const ZipArchive zip = ZipArchive::Open(project);
+    if (!zip.Has("doc.xml")) ThrowIn(project, "holds no doc.xml: not a PhotoScan/Metashape project");
+    const AgisoftDocument doc = ParseAgisoftDocument(zip.Read("doc.xml"), project.string() + ":doc.xml");
+    if (!doc.chunks.empty()) {
+      p.layout = "psz (flat doc.xml)";
+      p.chunk = ChooseChunk(doc.chunks, chunk_id, doc.active_chunk_id, project.string());
+      p.photo_bases.assign(p.chunk.cameras.size(), folder);  // stored paths are relative to the .psz
+      ReadTiePoints(zip, p);
+    } else {
+      p.layout = "psz (nested archives)";
+      LoadNested(doc, chunk_id, project.string(), folder,
+                 [&](const std::string& member) {
+                   return ZipArchive::FromBytes(zip.Read(member), project.string() + ":" + member);
+                 },
+                 p);
+    }
+  } else if (ext == ".psx") {
+    std::ifstream in(project);
+    const std::string stub((std::istreambuf_iterator<char>(in)), {});
+    const fs::path project_zip = folder / ParsePsxStub(stub, project.string(), project.stem().string());
+    const fs::path files = project_zip.parent_path();
+    const ZipArchive zip = ZipArchive::Open(project_zip);
+    const AgisoftDocument doc = ParseAgisoftDocument(zip.Read("doc.xml"), project_zip.string() + ":doc.xml");
+    if (doc.chunk_paths.empty()) ThrowIn(project_zip, "lists no chunk archives");
+    p.layout = "psx (nested archives)";
+    LoadNested(doc, chunk_id, project_zip.string(), files,
+               [&](const std::string& member) {
+                 if (!IsSafeMemberName(member)) ThrowIn(project_zip, StrCat("path '", member, "' leaves the project"));
+                 return ZipArchive::Open(files / member);
+               },
+               p);
+  } else if (ext == ".xml") {
+    std::ifstream in(project);
+    const std::string xml((std::istreambuf_iterator<char>(in)), {});
+    const AgisoftDocument doc = ParseAgisoftDocument(xml, project.string());
+    if (doc.chunks.empty()) ThrowIn(project, "has no <chunk>");
+    p.layout = "cameras.xml";
+    p.chunk = ChooseChunk(doc.chunks, chunk_id, doc.active_chunk_id, project.string());
+    p.photo_bases.assign(p.chunk.cameras.size(), folder);
+  } else {
+    ThrowIn(project, "not an Agisoft project (expected .psz, .psx or cameras .xml)");
+  }
+  return p;
+}
+
+void ImportPszOptions::Check() const {
+  if (project.empty() || output.empty()) throw Error("import-psz: a project and an output are required");
+  if (!photos.empty() && !fs::is_directory(photos)) ThrowIn(photos, "not a folder of photos");
+  if (!mesh.empty() && !fs::is_regular_file(mesh)) ThrowIn(mesh, "no such mesh file");
+  if (holdout_every < 0 || holdout_every == 1) throw Error("--holdout-every: 0 or at least 2");
+  if (max_size < 0) throw Error("--max-size: must be >= 0");
+}
+
+namespace {
+
+// Where a camera's photo is: its stored path (relative to the archive that stores it),
+// else its file name beside the project, else in --photos; cameras.xml stores only a
+// label, with or without the extension.
+fs::path FindPhoto(const AgisoftCamera& camera, const fs::path& base, const fs::path& project_folder,
+                   const fs::path& photos) {
+  std::vector<fs::path> candidates;
+  const std::string& stored = camera.photo_path;
+  if (!stored.empty()) {
+    const fs::path path(stored);
+    candidates.push_back(path.is_absolute() ? path : base / path);
+  }
+  const std::string name = StoredFileName(stored.empty() ? camera.label : stored);
+  for (const fs::path& folder : {project_folder, photos}) {
+    if (folder.empty()) continue;
+    candidates.push_back(folder / name);
+    for (const char* ext : {".jpg", ".JPG", ".jpeg", ".png", ".tif", ".tiff", ".JPEG", ".PNG", ".TIF"}) {
+      candidates.push_back(folder / (name + ext));
+    }
+  }
+  for (const fs::path& c : candidates) {
+    std::error_code ec;
+    if (fs::is_regular_file(c, ec)) return c;
+  }
+  return {};
+}
+
+// The calibration for a photo of another size than the one calibrated (resized since
+// alignment): every pixel quantity scales; the aspect must agree.
+AgisoftCalibration ScaledTo(const AgisoftCalibration& c, int width, int height, const fs::path& photo) {
+  if (width == c.width && height == c.height) return c;
+  const double s = static_cast<double>(width) / c.width;
+  if (std::abs(s * c.height - height) > 1.0) {
+    ThrowIn(photo, StrCat("is ", width, "x", height, " but its camera was calibrated at ", c.width, "x", c.height,
+                          " (another aspect: cropped, not resized?)"));
+  }
+  AgisoftCalibration out = c;
+  out.width = width;
+  out.height = height;
+  out.f *= s;
+  out.cx *= s;
+  out.cy *= s;
+  out.b1 *= s;
+  out.b2 *= s;
+  return out;
+}
+
+// Tie points seen by 3 or more imported cameras, within 2 px of where those cameras put
+// them, with normals towards the cameras (as reconstruct does with COLMAP's points).
+TriangleMesh OrientedTiePoints(const AgisoftProject& p, const std::map<int, AgisoftCalibration>& calibrations,
+                               const std::map<int, Rigid3>& chunk_from_camera) {
+  std::map<int64_t, Eigen::Vector3d> xyz;
+  for (const AgisoftTiePoint& t : p.tie_points) xyz[t.id] = t.xyz;
+  std::map<int64_t, std::pair<int, Eigen::Vector3d>> seen;  // id -> (cameras, sum of unit vectors)
+  for (const auto& [camera_id, observations] : p.projections) {
+    const auto pose = chunk_from_camera.find(camera_id);
+    if (pose == chunk_from_camera.end()) continue;
+    const AgisoftCalibration& c = calibrations.at(camera_id);
+    for (const AgisoftProjection& o : observations) {
+      const auto point = xyz.find(o.id);
+      if (point == xyz.end()) continue;
+      const Eigen::Vector3d x = pose->second.rotation.transpose() * (point->second - pose->second.translation);
+      if (!(x.z() > 0) || (AgisoftImageFromCamera(c, x) - o.xy).norm() > 2.0) continue;
+      // Eigen leaves a default vector uninitialized: start the sum at zero explicitly.
+      auto& s = seen.try_emplace(o.id, 0, Eigen::Vector3d::Zero()).first->second;
+      s.first += 1;
+      s.second += (pose->second.translation - point->second).normalized();
+    }
+  }
+  TriangleMesh cloud;
+  for (const auto& [id, s] : seen) {
+    if (s.first < 3 || s.second.norm() < 1e-9) continue;
+    cloud.vertices.push_back(xyz.at(id));
+    cloud.normals.push_back(s.second.normalized());
+    cloud.colors.push_back({128, 128, 128});
+  }
+  return cloud;
+}
+
+}  // namespace
+
+ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  options.Check();
+  const AgisoftProject project = LoadAgisoftProject(options.project, options.chunk);
+  { AtomicDirectory probe(options.output, {options.force, {kBundleFileName}}); }  // refuse early
+  ImportPszSummary summary;
+  summary.layout = project.layout;
+  summary.cameras = static_cast<int>(project.chunk.cameras.size());
+
+  std::vector<DistortedPhoto> photos;
+  std::map<int, AgisoftCalibration> calibrations;
+  std::map<int, Rigid3> chunk_from_camera;
+  std::vector<std::string> missing;
+  for (size_t i = 0; i < project.chunk.cameras.size(); ++i) {
+    const AgisoftCamera& camera = project.chunk.cameras[i];
+    if (!camera.enabled) {
+      ++summary.disabled;
+      continue;
+    }
+    if (!camera.chunk_from_camera) {
+      ++summary.not_aligned;
+      continue;
+    }
+    const AgisoftSensor* sensor = project.chunk.FindSensor(camera.sensor_id);
+    if (!sensor) ThrowIn(options.project, StrCat("camera '", camera.label, "' names sensor ", camera.sensor_id, ", which does not exist"));
+    if (sensor->type != "frame") {
+      ThrowIn(options.project, StrCat("sensor '", sensor->label, "' is of type '", sensor->type,
+                                      "': not supported (only frame cameras; no fisheye or spherical)"));
+    }
+    if (!sensor->has_calibration) ThrowIn(options.project, StrCat("sensor '", sensor->label, "' has no calibration"));
+    const fs::path photo = FindPhoto(camera, project.photo_bases[i], options.project.parent_path(), options.photos);
+    if (photo.empty()) {
+      missing.push_back(camera.photo_path.empty() ? camera.label : camera.photo_path);
+      continue;
+    }
+    const ImageInfo info = ReadImageInfo(photo);
+    const AgisoftCalibration calibration = ScaledTo(sensor->calibration, info.width, info.height, photo);
+    DistortedPhoto p;
+    p.name = fs::path(StoredFileName(camera.label)).replace_extension().string();
+    p.photo = photo;
+    p.lens = LensOf(calibration);
+    p.lens_key = StrCat(sensor->id, "@", info.width, "x", info.height);
+    const Rigid3& pose = *camera.chunk_from_camera;
+    p.cam_from_world = {pose.rotation.transpose(), -(pose.rotation.transpose() * pose.translation)};
+    calibrations[camera.id] = calibration;
+    chunk_from_camera[camera.id] = pose;
+    photos.push_back(std::move(p));
+  }
+  if (!missing.empty()) {
+    std::string list;
+    for (size_t i = 0; i < missing.size() && i < 8; ++i) list += "\n  " + missing[i];
+    if (missing.size() > 8) list += StrCat("\n  ... and ", missing.size() - 8, " more");
+    if (!options.allow_missing_photos || photos.empty()) {
+      ThrowIn(options.project, StrCat(missing.size(), " of ", missing.size() + photos.size(),
+                                      " aligned cameras have no photo (looked at the stored paths, beside the "
+                                      "project and in --photos):", list,
+                                      photos.empty() ? "" : "\npass --photos DIR, or --allow-missing-photos to import the rest"));
+    }
+    summary.missing_photos = missing;
+  }
+  if (photos.empty()) ThrowIn(options.project, "has no aligned, enabled camera to import");
+
+  // Proxy: the user's mesh (chunk coordinates), else the project's tie points.
+  TriangleMesh mesh;
+  if (!options.mesh.empty()) {
+    mesh = ReadPly(options.mesh);
+    summary.proxy_route = "--mesh " + options.mesh.string();
+  } else {
+    const TriangleMesh cloud = OrientedTiePoints(project, calibrations, chunk_from_camera);
+    if (cloud.vertices.size() < 100) {
+      ThrowIn(options.project, StrCat("has ", cloud.vertices.size(), " usable tie points (seen by 3 cameras within "
+                                      "2 px): too few for a proxy mesh; pass --mesh FILE (chunk coordinates)"));
+    }
+    const fs::path workspace = fs::absolute(options.output).lexically_normal().string() + ".workspace";
+    fs::create_directories(workspace);
+    const std::string threads = std::to_string(options.threads > 0 ? options.threads
+                                                                   : std::max(1u, std::thread::hardware_concurrency()));
+    const PoissonProxy poisson = MeshWithPoisson(FindColmap(), cloud, cloud, nullptr, workspace, threads, false);
+    mesh = poisson.mesh;
+    summary.proxy_route = StrCat("the project's tie points (", cloud.vertices.size(), " seen by 3+ cameras) + ",
+                                 poisson.route);
+  }
+
+  Provenance provenance;
+  provenance.command = "ulr import-psz";
+  provenance.ulr_version = ULR_VERSION;
+  provenance.inputs = {options.project.string()};
+  nlohmann::json world = nullptr;
+  if (project.chunk.world_from_chunk) {
+    const AgisoftSimilarity& s = *project.chunk.world_from_chunk;
+    world = {{"rotation", {s.rotation(0, 0), s.rotation(0, 1), s.rotation(0, 2), s.rotation(1, 0), s.rotation(1, 1),
+                           s.rotation(1, 2), s.rotation(2, 0), s.rotation(2, 1), s.rotation(2, 2)}},
+             {"translation", {s.translation.x(), s.translation.y(), s.translation.z()}},
+             {"scale", s.scale}};
+  }
+  provenance.options_json = nlohmann::json{{"layout", project.layout},
+                                           {"chunk", project.chunk.id},
+                                           {"proxy", summary.proxy_route},
+                                           // world = scale * rotation * chunk + translation; the
+                                           // bundle's frame is the chunk's (plus its origin)
+                                           {"world_from_chunk", world},
+                                           {"not_aligned", summary.not_aligned},
+                                           {"disabled", summary.disabled},
+                                           {"missing_photos", summary.missing_photos.size()}}
+                                .dump();
+  AtomicDirectory out(options.output, {options.force, {kBundleFileName}});
+  const Bundle bundle = WriteBundleFromPhotos(photos, mesh, {options.holdout_every, options.max_size}, out.staging(),
+                                              provenance);
+  out.Commit();
+  summary.output = out.destination();
+  summary.imported = static_cast<int>(bundle.views.size() + bundle.heldout_views.size());
+  summary.heldout = static_cast<int>(bundle.heldout_views.size());
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace ulr

@@ -1,0 +1,25 @@
+// The small synthetic scene the importer tests share: 12 photos (256 px) of the jug on
+// one ring through an OPENCV lens, noise-free, 2 test views. The photos are distorted;
+// the ground-truth bundle beside them is not.
+#pragma once
+
+#include <filesystem>
+
+#include "pipeline/progress.h"
+#include "pipeline/synth.h"
+
+namespace ulr::testing {
+
+inline void MakeLensScene(const std::filesystem::path& output) {
+  Progress::SetQuiet(true);
+  SynthOptions o;
+  o.output = output;
+  o.preset = "sparse";
+  o.width = 256;
+  o.noise = 0.0;
+  o.distortion = "opencv";
+  o.test_views = 2;
+  RunSynth(o);
+}
+
+}  // namespace ulr::testing
