@@ -164,7 +164,8 @@ fs::path FindPhoto(const AgisoftCamera& camera, const fs::path& base, const fs::
   const std::string& stored = camera.photo_path;
   if (!stored.empty()) {
     const fs::path path(stored);
-    candidates.push_back(path.is_absolute() ? path : base / path);
+    // Lexically: inside a .psz the folders of inner archives do not exist on disk.
+    candidates.push_back(path.is_absolute() ? path : (base / path).lexically_normal());
   }
   const std::string name = StoredFileName(stored.empty() ? camera.label : stored);
   for (const fs::path& folder : {project_folder, photos}) {
@@ -297,6 +298,36 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
   }
   if (photos.empty()) ThrowIn(options.project, "has no aligned, enabled camera to import");
 
+  // Cameras of components with different transforms live in different internal frames:
+  // then everything goes to world coordinates (re-centred in double when packed).
+  bool world_frame = false;
+  {
+    std::optional<AgisoftSimilarity> first;
+    for (const AgisoftCamera& camera : project.chunk.cameras) {
+      if (!chunk_from_camera.count(camera.id)) continue;
+      const AgisoftSimilarity s = project.chunk.WorldFromChunkFor(camera);
+      if (!first) first = s;
+      world_frame = world_frame || s.scale != first->scale || s.rotation != first->rotation ||
+                    s.translation != first->translation;
+    }
+  }
+  if (world_frame) {
+    if (options.mesh.empty()) {
+      ThrowIn(options.project, "its components have different transforms, so cameras are imported in world "
+                               "coordinates; pass --mesh FILE in world coordinates");
+    }
+    size_t i = 0;
+    for (const AgisoftCamera& camera : project.chunk.cameras) {
+      if (!chunk_from_camera.count(camera.id) || i >= photos.size()) continue;
+      const AgisoftSimilarity s = project.chunk.WorldFromChunkFor(camera);
+      const Rigid3& pose = chunk_from_camera.at(camera.id);
+      const Eigen::Matrix3d world_from_camera = s.rotation * pose.rotation;
+      const Eigen::Vector3d center = s.scale * (s.rotation * pose.translation) + s.translation;
+      photos[i].cam_from_world = {world_from_camera.transpose(), -(world_from_camera.transpose() * center)};
+      ++i;
+    }
+  }
+
   // Proxy: the user's mesh (chunk coordinates), else the project's tie points.
   TriangleMesh mesh;
   if (!options.mesh.empty()) {
@@ -332,6 +363,7 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
   }
   provenance.options_json = nlohmann::json{{"layout", project.layout},
                                            {"chunk", project.chunk.id},
+                                           {"frame", world_frame ? "world" : "chunk"},
                                            {"proxy", summary.proxy_route},
                                            // world = scale * rotation * chunk + translation; the
                                            // bundle's frame is the chunk's (plus its origin)

@@ -44,8 +44,13 @@ enum class Dialect { kCurrent, kLegacy };
 
 // The scene's ground-truth cameras (OPENCV lens) as Agisoft writes them. Two extra
 // cameras: one disabled, one not aligned (no transform).
+// With `components`, odd cameras belong to a component whose transform to world is a
+// scaled turn (their poses written in its internal frame), even ones to an identity one.
 std::string ChunkXml(const ColmapModel& model, Dialect dialect, const std::string& photo_prefix, bool frames,
-                     const std::string& sensor_type = "frame") {
+                     const std::string& sensor_type = "frame", bool components = false) {
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(0.3, Eigen::Vector3d(0, 0, 1)).toRotationMatrix();
+  const double scale = 2.0;
+  const Eigen::Vector3d shift(5, -2, 1);
   const CameraIntrinsics& c = model.cameras.begin()->second.intrinsics;
   const std::vector<double>& p = c.params;  // fx fy cx cy k1 k2 p1 p2
   std::ostringstream x;
@@ -63,12 +68,26 @@ std::string ChunkXml(const ColmapModel& model, Dialect dialect, const std::strin
     x << "<fx>" << p[0] << "</fx><fy>" << p[1] << "</fy><cx>" << p[2] << "</cx><cy>" << p[3] << "</cy><k1>" << p[4]
       << "</k1><k2>" << p[5] << "</k2><p1>" << p[6] << "</p1><p2>" << p[7] << "</p2>";
   }
-  x << "</calibration></sensor></sensors><cameras>";
+  x << "</calibration></sensor></sensors>";
+  if (components) {
+    x << "<components><component id=\"0\"><transform><rotation>1 0 0 0 1 0 0 0 1</rotation><translation>0 0 0"
+         "</translation><scale>1</scale></transform></component><component id=\"1\"><transform><rotation>";
+    for (int i = 0; i < 9; ++i) x << turn(i / 3, i % 3) << " ";
+    x << "</rotation><translation>" << shift.x() << " " << shift.y() << " " << shift.z() << "</translation><scale>"
+      << scale << "</scale></transform></component></components>";
+  }
+  x << "<cameras>";
   for (const auto& [id, image] : model.images) {
     const Rigid3 cam = image.CamFromWorld();
-    const Eigen::Matrix3d r = cam.rotation.transpose();
-    const Eigen::Vector3d t = -(r * cam.translation);
-    x << "<camera id=\"" << id << "\" label=\"" << image.name << "\" sensor_id=\"0\"><transform>";
+    Eigen::Matrix3d r = cam.rotation.transpose();
+    Eigen::Vector3d t = -(r * cam.translation);
+    const bool turned = components && id % 2 == 1;
+    if (turned) {  // world = scale * turn * internal + shift
+      r = turn.transpose() * r;
+      t = turn.transpose() * (t - shift) / scale;
+    }
+    x << "<camera id=\"" << id << "\" label=\"" << image.name << "\" sensor_id=\"0\""
+      << (components ? (turned ? " component_id=\"1\"" : " component_id=\"0\"") : "") << "><transform>";
     for (int i = 0; i < 3; ++i) x << r(i, 0) << " " << r(i, 1) << " " << r(i, 2) << " " << t(i) << " ";
     x << "0 0 0 1</transform></camera>";
   }
@@ -153,6 +172,68 @@ TEST_F(ImportPszTest, FlatPszInBothDialectsEqualsTheGroundTruth) {
     EXPECT_EQ(s.imported, static_cast<int>(model_->images.size()));
     ExpectGroundTruth(out / "bundle");
   }
+}
+
+// Metashape's nested layout: project.zip -> 0/chunk.zip -> 0/0/frame.zip, photo paths
+// relative to the frame.zip's folder; as a .psx with NAME.files/ and as a .psz holding
+// the same tree.
+TEST_F(ImportPszTest, NestedLayoutsEqualTheGroundTruth) {
+  TempDir out;
+  std::string chunk = ChunkXml(*model_, Dialect::kCurrent, "", false);
+  chunk.insert(chunk.rfind("</chunk>"), "<frames next_id=\"1\"><frame id=\"0\" path=\"0/frame.zip\"/></frames>");
+  chunk = "<?xml version=\"1.0\"?>" + chunk;
+  const std::string project = "<?xml version=\"1.0\"?><document version=\"1.2.0\"><chunks next_id=\"4\" "
+                              "active_id=\"3\"><chunk id=\"3\" path=\"3/chunk.zip\"/></chunks></document>";
+  const auto frame = [&](const fs::path& frame_folder) {
+    const std::string prefix = fs::relative(Scene() / "photos", frame_folder).generic_string() + "/";
+    std::string xml = "<?xml version=\"1.0\"?><frame version=\"1.2.0\"><cameras>";
+    for (const auto& [id, image] : model_->images) {
+      xml += "<camera camera_id=\"" + std::to_string(id) + "\"><photo path=\"" + prefix + image.name + "\"/></camera>";
+    }
+    return xml + "</cameras></frame>";
+  };
+  // .psx + scan.files/
+  const fs::path files = out / "psx/scan.files";
+  fs::create_directories(files / "3/0");
+  std::ofstream(out / "psx/scan.psx") << "<?xml version=\"1.0\"?><document version=\"1.2.0\" "
+                                         "path=\"{projectname}.files/project.zip\"/>";
+  WriteZip(files / "project.zip", {{"doc.xml", project}});
+  WriteZip(files / "3/chunk.zip", {{"doc.xml", chunk}});
+  WriteZip(files / "3/0/frame.zip", {{"doc.xml", frame(files / "3/0")}});
+  ImportPszOptions o;
+  o.project = out / "psx/scan.psx";
+  o.output = out / "bundle_psx";
+  o.mesh = Scene() / "mesh_gt.ply";
+  EXPECT_EQ(RunImportPsz(o).layout, "psx (nested archives)");
+  ExpectGroundTruth(out / "bundle_psx");
+
+  // The same tree inside one .psz: inner archives are members, photos beside the .psz.
+  fs::create_directories(out / "psz");
+  auto read = [](const fs::path& f) {
+    std::ifstream in(f, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+  };
+  const fs::path frame_zip = out / "frame.zip";
+  WriteZip(frame_zip, {{"doc.xml", frame(out / "psz/3/0")}});
+  WriteZip(out / "psz/scan.psz", {{"doc.xml", project},
+                                  {"3/chunk.zip", read(files / "3/chunk.zip")},
+                                  {"3/0/frame.zip", read(frame_zip)}});
+  o.project = out / "psz/scan.psz";
+  o.output = out / "bundle_psz";
+  EXPECT_EQ(RunImportPsz(o).layout, "psz (nested archives)");
+  ExpectGroundTruth(out / "bundle_psz");
+}
+
+TEST_F(ImportPszTest, ComponentsWithDifferentTransformsMeetInWorldCoordinates) {
+  TempDir out;
+  const std::string prefix = fs::relative(Scene() / "photos", out.path()).generic_string() + "/";
+  WriteZip(out / "scan.psz", {{"doc.xml", FlatDocument(ChunkXml(*model_, Dialect::kLegacy, prefix, true, "frame", true))}});
+  ImportPszOptions o;
+  o.project = out / "scan.psz";
+  o.output = out / "bundle";
+  o.mesh = Scene() / "mesh_gt.ply";  // the ground truth's world
+  RunImportPsz(o);
+  ExpectGroundTruth(out / "bundle");
 }
 
 TEST_F(ImportPszTest, CamerasXmlWithPhotosFolder) {
