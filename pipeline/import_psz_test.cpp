@@ -14,6 +14,7 @@
 #include "io/bundle.h"
 #include "io/colmap_model.h"
 #include "io/error.h"
+#include "io/image.h"
 #include "pipeline/eval.h"
 #include "pipeline/pose_comparison.h"
 #include "pipeline/progress.h"
@@ -234,6 +235,43 @@ TEST_F(ImportPszTest, ComponentsWithDifferentTransformsMeetInWorldCoordinates) {
   o.mesh = Scene() / "mesh_gt.ply";  // the ground truth's world
   RunImportPsz(o);
   ExpectGroundTruth(out / "bundle");
+}
+
+// Photos shrunk to half since the alignment: the calibration scales with them; a crop
+// (another aspect) is refused.
+TEST_F(ImportPszTest, ResizedPhotosScaleTheCalibration) {
+  TempDir out;
+  fs::create_directories(out / "half");
+  for (const auto& [id, image] : model_->images) {
+    const Image photo = ReadImage(Scene() / "photos" / image.name);
+    WriteImage(out / "half" / image.name, ResizeImage(photo, photo.width / 2, photo.height / 2));
+  }
+  WriteZip(out / "scan.psz", {{"doc.xml", FlatDocument(ChunkXml(*model_, Dialect::kCurrent, "", true))}});
+  ImportPszOptions o;
+  o.project = out / "scan.psz";
+  o.output = out / "bundle";
+  o.photos = out / "half";
+  o.mesh = Scene() / "mesh_gt.ply";
+  RunImportPsz(o);
+  const Bundle imported = ReadBundle(out / "bundle");
+  const Bundle truth = ReadBundle(Scene() / "bundle");
+  ASSERT_EQ(imported.views.size(), truth.views.size());
+  for (size_t i = 0; i < truth.views.size(); ++i) {
+    EXPECT_EQ(imported.views[i].camera.width * 2, truth.views[i].camera.width);
+    EXPECT_NEAR(imported.views[i].camera.fx * 2, truth.views[i].camera.fx, 1e-9);
+    EXPECT_NEAR(imported.views[i].camera.cy * 2, truth.views[i].camera.cy, 1e-9);
+  }
+  const auto& first = model_->images.begin()->second;
+  const Image photo = ReadImage(Scene() / "photos" / first.name);
+  WriteImage(out / "half" / first.name, ResizeImage(photo, photo.width / 2, photo.height / 3));
+  o.output = out / "bundle2";
+  try {
+    RunImportPsz(o);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("another aspect"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out / "bundle2"));
 }
 
 TEST_F(ImportPszTest, CamerasXmlWithPhotosFolder) {
