@@ -1,16 +1,14 @@
 #include "pipeline/reconstruct.h"
 
 #include <algorithm>
-#include <map>
-#include <optional>
-#include <unordered_map>
-
-#include <Eigen/Eigenvalues>
 #include <chrono>
 #include <fstream>
+#include <map>
+#include <optional>
 #include <set>
 #include <thread>
 
+#include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
 #include "io/atomic_directory.h"
@@ -18,9 +16,9 @@
 #include "io/error.h"
 #include "io/image.h"
 #include "io/ply.h"
+#include "pipeline/camera_model_selection.h"
 #include "pipeline/colmap_cli.h"
 #include "pipeline/dense_stereo.h"
-#include "pipeline/camera_model_selection.h"
 #include "pipeline/import_colmap.h"
 #include "pipeline/photo_survey.h"
 #include "pipeline/poisson_proxy.h"
@@ -31,9 +29,9 @@ namespace ulr {
 namespace fs = std::filesystem;
 namespace {
 
-// Exhaustive matching costs n^2/2 pairs (~20 ms each at 320x240 on 2 cores, ~60 ms at
-// 640x480); above this a vocabulary tree built from the photos themselves picks the
-// pairs worth matching.
+// Exhaustive matching costs n^2/2 pairs (measured on 2 cores: 23-46 ms each at 320x240,
+// 225 ms at 640x480); above this a vocabulary tree built from the photos themselves
+// picks the pairs worth matching.
 constexpr size_t kMaxExhaustivePhotos = 120;
 constexpr int kVocabTreeNeighbours = 30;
 
@@ -49,7 +47,6 @@ class Stage {
     const std::string previous((std::istreambuf_iterator<char>(in)), {});
     return previous == inputs_;
   }
-  void Invalidate() const { fs::remove(stamp_); }
   void Finish(bool reused) {
     if (!reused) std::ofstream(stamp_) << inputs_;
     times_.push_back({name_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(),
