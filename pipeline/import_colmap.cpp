@@ -45,6 +45,12 @@ fs::path FindMask(const fs::path& masks, const std::string& image_name) {
   return {};
 }
 
+fs::path RequireMask(const fs::path& masks, const std::string& image_name) {
+  fs::path file = FindMask(masks, image_name);
+  if (file.empty()) ThrowIn(masks, StrCat("no mask for ", image_name, " (expected ", image_name, ".png)"));
+  return file;
+}
+
 namespace {
 
 
@@ -130,10 +136,7 @@ Bundle WriteBundleFromColmap(const ColmapBundleInputs& in, const fs::path& direc
     p.lens = LensOf(model.cameras.at(image.camera_id).intrinsics);
     p.lens_key = std::to_string(image.camera_id);
     p.cam_from_world = image.CamFromWorld();
-    if (!in.masks.empty()) {
-      p.mask = FindMask(in.masks, image.name);
-      if (p.mask.empty()) ThrowIn(in.masks, StrCat("no mask for ", image.name, " (expected ", image.name, ".png)"));
-    }
+    if (!in.masks.empty()) p.mask = RequireMask(in.masks, image.name);
     photos.push_back(std::move(p));
   }
   return WriteBundleFromPhotos(photos, in.mesh, {in.holdout_every, in.max_size}, directory, provenance);

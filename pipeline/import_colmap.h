@@ -23,6 +23,8 @@ struct ColmapBundleInputs {
 // The mask of a photo: MASKS/NAME.png (COLMAP's mask_path layout, e.g. IMG_1.JPG.png) or
 // MASKS/STEM.png; empty when neither exists.
 std::filesystem::path FindMask(const std::filesystem::path& masks, const std::string& image_name);
+// FindMask, or ulr::Error naming the mask folder and the file expected there.
+std::filesystem::path RequireMask(const std::filesystem::path& masks, const std::string& image_name);
 
 // One photo to undistort into a bundle, whatever it came from (COLMAP, Agisoft).
 struct DistortedPhoto {

@@ -98,8 +98,7 @@ std::vector<uint64_t> PointsInsideMasks(const ColmapModel& model, const std::vec
   std::map<uint64_t, std::pair<int, int>> votes;  // id -> (inside, seen)
   for (const uint64_t id : ids) votes[id] = {0, 0};
   for (const auto& [image_id, image] : model.images) {
-    const fs::path file = FindMask(masks, image.name);
-    if (file.empty()) ThrowIn(masks, StrCat("no mask for ", image.name, " (expected ", image.name, ".png)"));
+    const fs::path file = RequireMask(masks, image.name);
     const Image mask = ReadImage(file);
     for (const ColmapPoint2D& p : image.points2D) {
       const auto vote = votes.find(p.point3D_id);

@@ -40,8 +40,7 @@ VoxelGrid CarveVisualHull(const ColmapModel& model, const std::filesystem::path&
 
   Progress progress("visual hull (photos carved)", model.images.size());
   for (const auto& [id, image] : model.images) {
-    const std::filesystem::path file = FindMask(masks, image.name);
-    if (file.empty()) ThrowIn(masks, StrCat("no mask for ", image.name, " (expected ", image.name, ".png)"));
+    const std::filesystem::path file = RequireMask(masks, image.name);
     const Image mask = ReadImage(file);
     const CameraIntrinsics& camera = model.cameras.at(image.camera_id).intrinsics;
     if (mask.width != camera.width || mask.height != camera.height) {
