@@ -1,6 +1,7 @@
 #include "pipeline/eval.h"
 
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <memory>
 #include <sstream>
@@ -156,6 +157,39 @@ std::string FormatEvalReport(const EvalReport& report) {
   out.precision(2);
   out << "  " << report.ms_per_frame << " ms/frame (" << report.views.size() << " views)\n";
   return out.str();
+}
+
+GeometryComparison CompareGeometry(const fs::path& bundle, const fs::path& reference) {
+  const CameraPoses model = ReadCameraPoses(bundle);
+  const CameraPoses truth = ReadCameraPoses(reference);
+  GeometryComparison out;
+  out.poses = ComparePoses(model.cam_from_world, truth.cam_from_world);
+  const Similarity3& s = out.poses.reference_from_model;
+  out.reference_radius = truth.scene_radius > 0 ? truth.scene_radius : model.scene_radius * s.scale;
+  if (fs::exists(reference / kBundleFileName) && fs::exists(bundle / kBundleFileName)) {
+    const Bundle ours = ReadBundle(bundle), theirs = ReadBundle(reference);
+    TriangleMesh proxy = ours.mesh, truth_mesh = theirs.mesh;
+    for (Eigen::Vector3d& v : proxy.vertices) v = s.Apply(v + ours.origin);
+    for (Eigen::Vector3d& v : truth_mesh.vertices) v += theirs.origin;
+    out.proxy = MeasureChamfer(proxy, truth_mesh);
+  }
+  return out;
+}
+
+std::string FormatGeometryComparison(const GeometryComparison& c) {
+  std::string s = FormatPoseComparison(c.poses, c.reference_radius);
+  if (c.proxy) {
+    const double unit = c.reference_radius > 0 ? c.reference_radius : 1.0;
+    const auto percent = [&](double v) {
+      char buffer[32];
+      std::snprintf(buffer, sizeof buffer, "%.3f%%", 100.0 * v / unit);
+      return std::string(buffer);
+    };
+    s += StrCat("  proxy:    chamfer ", percent(c.proxy->Symmetric()), " of the scene radius (proxy to reference ",
+                percent(c.proxy->a_to_b), ", 90% within ", percent(c.proxy->a_to_b_p90), "; reference to proxy ",
+                percent(c.proxy->b_to_a), ", 90% within ", percent(c.proxy->b_to_a_p90), ")\n");
+  }
+  return s;
 }
 
 }  // namespace ulr

@@ -2,10 +2,13 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "pipeline/image_metrics.h"
+#include "pipeline/pose_comparison.h"
+#include "pipeline/surface_distance.h"
 #include "render/lumigraph_renderer.h"
 
 namespace ulr {
@@ -22,6 +25,7 @@ struct EvalOptions {
   bool force = false;               // replace an earlier pictures directory
   // Compare camera poses with this reference (a bundle or a COLMAP model, matched by
   // image name) instead of rendering: after a similarity alignment, see pose_comparison.h.
+  // A reference bundle's mesh is compared with the proxy too (chamfer distance).
   std::filesystem::path poses;
 };
 
@@ -44,6 +48,17 @@ struct EvalReport {
 };
 
 EvalReport RunEval(const EvalOptions& options);
+
+// `ulr eval BUNDLE --poses REFERENCE`: the bundle's cameras against the reference's and,
+// where the reference is a bundle (e.g. `ulr synth`'s ground truth), its proxy mesh
+// against the reference mesh, carried through the same similarity.
+struct GeometryComparison {
+  PoseComparison poses;
+  double reference_radius = 0.0;         // errors are reported relative to this
+  std::optional<ChamferDistance> proxy;  // reference units
+};
+GeometryComparison CompareGeometry(const std::filesystem::path& bundle, const std::filesystem::path& reference);
+std::string FormatGeometryComparison(const GeometryComparison& comparison);
 std::string EvalReportJson(const EvalReport& report);
 std::string FormatEvalReport(const EvalReport& report);
 

@@ -318,12 +318,7 @@ int main(int argc, char** argv) {
     } else if (app.got_subcommand("eval")) {
       eval.blend.Apply(eval.options.blend);
       if (!eval.options.poses.empty()) {
-        const ulr::CameraPoses model = ulr::ReadCameraPoses(eval.options.bundle);
-        const ulr::CameraPoses reference = ulr::ReadCameraPoses(eval.options.poses);
-        const ulr::PoseComparison c = ulr::ComparePoses(model.cam_from_world, reference.cam_from_world);
-        const double radius = reference.scene_radius > 0 ? reference.scene_radius
-                                                         : model.scene_radius * c.reference_from_model.scale;
-        std::cout << ulr::FormatPoseComparison(c, radius);
+        std::cout << ulr::FormatGeometryComparison(ulr::CompareGeometry(eval.options.bundle, eval.options.poses));
         return 0;
       }
       const ulr::EvalReport report = ulr::RunEval(eval.options);

@@ -78,7 +78,9 @@ PoseComparison ComparePoses(const std::map<std::string, Rigid3>& model,
     const Eigen::Matrix3d residual = reference.at(name).rotation * aligned.rotation.transpose();
     residual_sum += residual;
     e.rotation_deg = RotationAngleDeg(residual);
-    e.center_error = (s.Apply(from.col(i)) - to.col(i)).norm();
+    const Eigen::Vector3d center_offset = s.Apply(from.col(i)) - to.col(i);
+    e.center_error = center_offset.norm();
+    e.center_error_along_axis = std::abs(center_offset.dot(reference.at(name).rotation.row(2).transpose()));
     rotations.push_back(e.rotation_deg);
     centers.push_back(e.center_error);
     out.views.push_back(e);
@@ -109,6 +111,7 @@ PoseComparison ComparePoses(const std::map<std::string, Rigid3>& model,
   const auto worst_center = std::max_element(centers.begin(), centers.end());
   out.worst_center_error = *worst_center;
   out.worst_center_view = names[static_cast<size_t>(worst_center - centers.begin())];
+  out.worst_center_error_along_axis = out.views[static_cast<size_t>(worst_center - centers.begin())].center_error_along_axis;
   return out;
 }
 
@@ -147,11 +150,11 @@ std::string FormatPoseComparison(const PoseComparison& c, double radius) {
               " deg, median beyond it ", fixed(c.median_rotation_beyond_common_deg, 4), " deg\n");
   if (radius > 0) {
     s += StrCat("  centre:   median ", fixed(100.0 * c.median_center_error / radius, 3), "%, worst ",
-                fixed(100.0 * c.worst_center_error / radius, 3), "% of the scene radius (", c.worst_center_view,
-                ")\n");
+                fixed(100.0 * c.worst_center_error / radius, 3), "% of the scene radius (", c.worst_center_view, ", ",
+                fixed(100.0 * c.worst_center_error_along_axis / radius, 3), "% along its optical axis)\n");
   } else {
     s += StrCat("  centre:   median ", c.median_center_error, ", worst ", c.worst_center_error, " (",
-                c.worst_center_view, "; reference units)\n");
+                c.worst_center_view, ", ", c.worst_center_error_along_axis, " along its optical axis; reference units)\n");
   }
   std::vector<PoseError> off = c.views;
   std::erase_if(off, [](const PoseError& e) { return e.rotation_deg <= 1.0; });

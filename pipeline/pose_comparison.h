@@ -30,6 +30,9 @@ struct PoseError {
   std::string name;
   double rotation_deg = 0.0;   // angle of R_reference * R_aligned^T
   double center_error = 0.0;   // |c_reference - S(c_model)|, reference units
+  // Its part along the reference camera's optical axis: a camera's distance to what it
+  // sees is its least constrained coordinate (features spread over a small angle).
+  double center_error_along_axis = 0.0;
 };
 
 struct PoseComparison {
@@ -40,6 +43,7 @@ struct PoseComparison {
   double median_rotation_beyond_common_deg = 0.0;  // errors once that shared part is removed
   std::string worst_rotation_view;
   std::string worst_center_view;
+  double worst_center_error_along_axis = 0.0;
   double median_rotation_deg = 0.0;
   double worst_rotation_deg = 0.0;
   double median_center_error = 0.0;

@@ -65,6 +65,24 @@ TEST(PoseComparison, FindsTheOneBadCameraAndTheCommonTilt) {
   EXPECT_NEAR(c.median_rotation_deg, 0.5, 1e-9);
 }
 
+TEST(PoseComparison, SplitsTheWorstCentreErrorAlongTheOpticalAxis) {
+  const auto reference = Ring(24);
+  for (const bool along : {true, false}) {
+    auto model = reference;
+    // Move v5 by 0.01: towards what it looks at, or sideways (the camera's x axis).
+    const Rigid3& v5 = reference.at("v5");
+    const Vector3d direction = along ? Vector3d(v5.rotation.row(2).transpose()) : Vector3d(v5.rotation.row(0).transpose());
+    const Vector3d center = CameraCenter(v5) + 0.01 * direction;
+    model["v5"].translation = -(v5.rotation * center);
+    const PoseComparison c = ComparePoses(model, reference);
+    ASSERT_EQ(c.worst_center_view, "v5");
+    // The alignment spreads a little of the offset over all 24 cameras.
+    EXPECT_NEAR(c.worst_center_error, 0.01, 0.001);
+    EXPECT_NEAR(c.worst_center_error_along_axis, along ? 0.01 : 0.0, 0.001);
+    EXPECT_NE(FormatPoseComparison(c, 1.0).find("along its optical axis"), std::string::npos);
+  }
+}
+
 TEST(PoseComparison, ReportsMissingCamerasAndRefusesDegenerateSets) {
   auto reference = Ring(6);
   auto model = reference;

@@ -176,8 +176,8 @@ TriangleMesh OrientedPoints(const ColmapModel& model, const std::vector<uint64_t
 // With masks: the visual hull fills where the sparse points leave gaps (hull samples
 // farther than 2 voxels from any sparse point join the cloud), and sparse points outside
 // the hull (mismatches) leave it. Returns the hull for clipping the mesh.
-VoxelGrid AddVisualHull(const ColmapModel& model, const fs::path& masks, int threads, TriangleMesh& cloud,
-                        std::string* note) {
+VoxelGrid AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& point_ids, const fs::path& masks,
+                        int threads, TriangleMesh& cloud, std::string* note) {
   Aabb box = BoundingBox(cloud);
   const Eigen::Vector3d margin = 0.25 * (box.max - box.min);
   box.min -= margin;
@@ -196,7 +196,11 @@ VoxelGrid AddVisualHull(const ColmapModel& model, const fs::path& masks, int thr
     if ((v.array() >= 0).all() && (v.array() < hull.size.array()).all()) sparse.occupied[sparse.Index(v.x(), v.y(), v.z())] = 1;
   }
   const size_t outside = cloud.vertices.size() - kept.vertices.size();
-  const TriangleMesh samples = HullSurfaceSamples(hull);
+  const TriangleMesh outline = SilhouetteSurfaceSamples(hull, model, masks, threads);
+  // 3 voxels of depth and 4 px: behind the sample by more than the hull's own slack,
+  // and about the spacing of sparse points in a photo.
+  const TriangleMesh samples = SamplesNotHidingPoints(outline, model, point_ids, 3 * hull.voxel_size, 4.0);
+  const size_t opened = outline.vertices.size() - samples.vertices.size();
   size_t filled = 0;
   for (size_t i = 0; i < samples.vertices.size(); ++i) {
     if (sparse.Near(samples.vertices[i], 2)) continue;
@@ -205,8 +209,9 @@ VoxelGrid AddVisualHull(const ColmapModel& model, const fs::path& masks, int thr
     kept.colors.push_back(samples.colors[i]);
     ++filled;
   }
-  *note += StrCat("; visual hull ", hull.size.x(), "x", hull.size.y(), "x", hull.size.z(), ": ", outside,
-                  " points outside it dropped, ", filled, " hull samples fill the gaps, mesh clipped to it");
+  *note += StrCat("; visual hull ", hull.size.x(), "x", hull.size.y(), "x", hull.size.z(), ": ", opened,
+                  " of its samples hid points the photos see past them, ", outside, " points outside it dropped, ", filled,
+                  " samples of its outline fill the gaps, mesh clipped to it");
   cloud = std::move(kept);
   return hull;
 }
@@ -424,7 +429,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
 
   // Proxy mesh.
   Stage proxy(workspace, "proxy",
-              options.mesh.empty() ? "poisson v3\n" + options.masks.string() + "\n" + options.proxy : "mesh " + options.mesh.string(),
+              options.mesh.empty() ? "poisson v4\n" + options.masks.string() + "\n" + options.proxy : "mesh " + options.mesh.string(),
               summary.stages);
   TriangleMesh mesh;
   bool proxy_reused = options.mesh.empty();  // until poisson_mesher has to run
@@ -435,11 +440,12 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
     const bool dense = options.proxy == "dense" || (options.proxy == "auto" && colmap.cuda);
     std::string selection;
     TriangleMesh sparse_cloud;  // the measured points (sparse or dense), for meshing and coverage
+    std::vector<uint64_t> ids;  // the sparse points among them (dense points have no tracks)
     if (dense) {
       sparse_cloud = DenseStereoPoints(colmap, final_model, fs::absolute(options.photos), workspace, 2000);
       selection = StrCat("dense stereo: ", sparse_cloud.vertices.size(), " fused points");
     } else {
-      std::vector<uint64_t> ids = ReliablePoints(model);
+      ids = ReliablePoints(model);
       selection = StrCat("sparse: ", ids.size(), " reliable points");
       if (!options.masks.empty()) {
         ids = PointsInsideMasks(model, ids, options.masks);
@@ -456,7 +462,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
     }
     TriangleMesh cloud = sparse_cloud;
     std::optional<VoxelGrid> hull;
-    if (!options.masks.empty()) hull = AddVisualHull(model, options.masks, std::stoi(threads), cloud, &selection);
+    if (!options.masks.empty()) hull = AddVisualHull(model, ids, options.masks, std::stoi(threads), cloud, &selection);
     PoissonProxy poisson = MeshWithPoisson(colmap, cloud, sparse_cloud, hull ? &*hull : nullptr, workspace, threads,
                                            proxy.Done());
     proxy_reused = !poisson.ran;

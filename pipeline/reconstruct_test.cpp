@@ -17,6 +17,7 @@
 #include "pipeline/eval.h"
 #include "pipeline/pose_comparison.h"
 #include "pipeline/progress.h"
+#include "pipeline/surface_distance.h"
 #include "pipeline/synth.h"
 #include "tests/temp_dir.h"
 
@@ -27,12 +28,6 @@ namespace fs = std::filesystem;
 using Eigen::Vector3d;
 
 bool HaveColmap() { return std::system("command -v colmap > /dev/null 2>&1") == 0; }
-
-double NearestDistance(const Vector3d& p, const std::vector<Vector3d>& points) {
-  double best = 1e300;
-  for (const Vector3d& q : points) best = std::min(best, (q - p).squaredNorm());
-  return std::sqrt(best);
-}
 
 TEST(Reconstruct, SyntheticCaptureThroughALens) {
   if (!HaveColmap()) GTEST_SKIP() << "colmap is not installed (Debian package colmap)";
@@ -77,18 +72,17 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
   EXPECT_LE(poses.worst_center_error, 0.025 * truth.scene.radius);
   EXPECT_NE(summary.camera_model.find("OPENCV 0"), std::string::npos) << "an OPENCV lens needs OPENCV";
 
-  // Proxy mesh against the ground-truth mesh: symmetric mean nearest-vertex distance.
-  std::vector<Vector3d> rec_vertices, gt_vertices;
-  for (const Vector3d& v : rec.mesh.vertices) rec_vertices.push_back(scale * R * (v + rec.origin) + t);
-  for (const Vector3d& v : truth.mesh.vertices) gt_vertices.push_back(v + truth.origin);
-  double to_gt = 0, to_rec = 0;
-  for (const Vector3d& v : rec_vertices) to_gt += NearestDistance(v, gt_vertices);
-  for (size_t i = 0; i < gt_vertices.size(); i += 4) to_rec += NearestDistance(gt_vertices[i], rec_vertices);
-  const double chamfer = 0.5 * (to_gt / static_cast<double>(rec_vertices.size()) +
-                                to_rec / std::ceil(static_cast<double>(gt_vertices.size()) / 4.0));
-  std::cout << "proxy: symmetric chamfer " << 100 * chamfer / truth.scene.radius << "% of the radius ("
-            << rec.mesh.faces.size() << " triangles)\n";
-  EXPECT_LE(chamfer / truth.scene.radius, 0.05);  // today 2.6% (5.3% before the visual hull); the aim is 1%
+  // Proxy mesh against the ground-truth mesh: symmetric chamfer distance to the surfaces.
+  TriangleMesh aligned = rec.mesh, gt_mesh = truth.mesh;
+  for (Vector3d& v : aligned.vertices) v = scale * R * (v + rec.origin) + t;
+  for (Vector3d& v : gt_mesh.vertices) v += truth.origin;
+  const ChamferDistance chamfer = MeasureChamfer(aligned, gt_mesh);
+  std::cout << "proxy: symmetric chamfer " << 100 * chamfer.Symmetric() / truth.scene.radius
+            << "% of the radius (proxy to truth " << 100 * chamfer.a_to_b / truth.scene.radius << "%, truth to proxy "
+            << 100 * chamfer.b_to_a / truth.scene.radius << "%; " << rec.mesh.faces.size() << " triangles)\n";
+  // Today 0.84% (the aim is 1%); 1.22% with the hull's voxel centres and its lid on the
+  // jug's mouth.
+  EXPECT_LE(chamfer.Symmetric() / truth.scene.radius, 0.012);
 
   // The test views, moved into the reconstruction's frame, scored on both bundles.
   ColmapModel test = ReadColmapModel(tmp / "scene/test/colmap");
@@ -111,9 +105,11 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
   const double rec_psnr = RunEval(eval).mean_psnr_db;
   std::cout << "held-out test views: ground-truth geometry " << truth_psnr << " dB, reconstructed "
             << rec_psnr << " dB\n";
-  // Scored after the imperfect alignment above, so the pose error shows here too; the
-  // issue's target is within 2 dB of the ground-truth geometry.
-  EXPECT_GT(rec_psnr, 17.5);  // today 19.3 dB (17.6 before the visual hull), ground truth 22.9
+  // Scored after the imperfect alignment above, so the pose error shows here too (the
+  // ground-truth mesh on the reconstructed poses scores within 0.2 dB of the truth: the
+  // gap is the proxy's). The target is within 2 dB of the ground-truth geometry:
+  // today 1.9 dB (3.5 dB with voxel-centre hull samples and the lid on the jug's mouth).
+  EXPECT_GT(rec_psnr, truth_psnr - 2.5);
   for (const StageTime& s : summary.stages) std::cout << "  stage " << s.stage << ": " << s.seconds << " s\n";
 }
 

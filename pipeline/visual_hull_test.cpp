@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 #include "io/error.h"
 #include "io/image.h"
 #include "pipeline/progress.h"
@@ -72,6 +74,77 @@ TEST(VisualHull, CarvesASphereFromItsMasks) {
   }
   EXPECT_TRUE(hull.Near(Vector3d(0, 0, 0.95), 0));
   EXPECT_FALSE(hull.Near(Vector3d(1.45, 1.45, 1.45), 1));
+}
+
+TEST(VisualHull, OutlineSamplesLieOnTheSphereWithItsNormals) {
+  Progress::SetQuiet(true);
+  testing::TempDir tmp;
+  const ColmapModel model = SphereCapture(tmp / "masks");
+  const VoxelGrid hull = CarveVisualHull(model, tmp / "masks", {Vector3d(-1.5, -1.5, -1.5), Vector3d(1.5, 1.5, 1.5)},
+                                         48, 2);
+  const TriangleMesh voxels = HullSurfaceSamples(hull);
+  const TriangleMesh outline = SilhouetteSurfaceSamples(hull, model, tmp / "masks", 2);
+  ASSERT_GT(outline.vertices.size(), voxels.vertices.size() / 2);
+  const auto mean_radial_error = [](const TriangleMesh& samples) {
+    double sum = 0;
+    for (const Vector3d& v : samples.vertices) sum += std::abs(v.norm() - 1.0);
+    return sum / static_cast<double>(samples.vertices.size());
+  };
+  double normal_alignment = 0;
+  for (size_t i = 0; i < outline.vertices.size(); ++i) {
+    normal_alignment += outline.normals[i].dot(outline.vertices[i].normalized());
+  }
+  normal_alignment /= static_cast<double>(outline.vertices.size());
+  // Voxel centres (1/16 of the radius apart) stand up to a voxel off, and their normals
+  // are one of 26 directions. On the outlines the samples are as good as 64 px masks
+  // from 14 views allow (one pixel spans 6% of the radius at 4 radii).
+  std::cout << "mean |r - 1|: voxel centres " << mean_radial_error(voxels) << ", on the outlines "
+            << mean_radial_error(outline) << "; mean normal . radial " << normal_alignment << "\n";
+  EXPECT_LT(mean_radial_error(outline), 0.5 * mean_radial_error(voxels));
+  EXPECT_LT(mean_radial_error(outline), 0.02);
+  EXPECT_GT(normal_alignment, 0.95);  // 0.973: 14 silhouette cones make a faceted hull
+}
+
+// Samples on the plane z = 0 over a deep point that two cameras see past them.
+TEST(VisualHull, SamplesHidingASeenPointAreDropped) {
+  ColmapModel model;
+  model.cameras[1] = {1, {CameraModelId::kSimpleRadial, 100, 100, {100.0, 50.0, 50.0, 0.0}}};
+  const Vector3d deep(0, 0, -1);
+  for (uint32_t i = 0; i < 3; ++i) {
+    const Rigid3 cam = LookAt(Vector3d(0.3 * i - 0.3, 0.1, 3), deep, Vector3d::UnitY());
+    ColmapImage image;
+    image.image_id = i + 1;
+    image.camera_id = 1;
+    image.name = "view" + std::to_string(i) + ".png";
+    image.cam_from_world_rotation = Eigen::Quaterniond(cam.rotation);
+    image.cam_from_world_translation = cam.translation;
+    model.images[image.image_id] = image;
+  }
+  TriangleMesh plane;
+  for (int y = -10; y <= 10; ++y)
+    for (int x = -10; x <= 10; ++x) {
+      plane.vertices.emplace_back(0.05 * x, 0.05 * y, 0.0);
+      plane.normals.emplace_back(0, 0, 1);
+      plane.colors.push_back({128, 128, 128});
+    }
+  const auto with_point = [&](const Vector3d& xyz, std::vector<uint32_t> seen_by) {
+    ColmapModel m = model;
+    ColmapPoint3D point;
+    point.xyz = xyz;
+    for (const uint32_t id : seen_by) point.track.push_back({id, 0});
+    m.points3D[7] = point;
+    return SamplesNotHidingPoints(plane, m, {7}, 0.2, 4.0);
+  };
+  const TriangleMesh opened = with_point(deep, {1, 2, 3});
+  const size_t dropped = plane.vertices.size() - opened.vertices.size();
+  EXPECT_GT(dropped, 0u);
+  EXPECT_LT(dropped, 20u) << "only samples near the lines of sight";
+  for (const Vector3d& v : opened.vertices) EXPECT_GT(std::hypot(v.x(), v.y()), 0.05 - 1e-9);
+  // One camera is not enough, and a point in front of the samples hides nothing.
+  EXPECT_EQ(with_point(deep, {2}).vertices.size(), plane.vertices.size());
+  EXPECT_EQ(with_point(Vector3d(0, 0, 1), {1, 2, 3}).vertices.size(), plane.vertices.size());
+  // Nor does a point behind the samples by less than the margin.
+  EXPECT_EQ(with_point(Vector3d(0, 0, -0.1), {1, 2, 3}).vertices.size(), plane.vertices.size());
 }
 
 TEST(VisualHull, MissingOrMisSizedMasksAreNamed) {

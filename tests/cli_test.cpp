@@ -80,6 +80,11 @@ TEST(Cli, SynthInfoPreviewChainHeadless) {
   EXPECT_NE(poses.output.find("9 cameras compared"), std::string::npos) << poses.output;
   EXPECT_NE(poses.output.find("scale 1"), std::string::npos) << poses.output;
   EXPECT_NE(poses.output.find("rotation: median 0"), std::string::npos) << poses.output;
+  EXPECT_EQ(poses.output.find("proxy:"), std::string::npos) << "a COLMAP model has no mesh to compare";
+  // Against a bundle its proxy is compared too: the bundle with itself, no distance.
+  const CommandResult itself = Ulr("eval " + scene + "/bundle --poses " + scene + "/bundle");
+  ASSERT_EQ(itself.exit_code, 0) << itself.output;
+  EXPECT_NE(itself.output.find("proxy:    chamfer 0.000% of the scene radius"), std::string::npos) << itself.output;
 
   const CommandResult info_json = Ulr("info --json " + scene + "/bundle");
   EXPECT_EQ(info_json.exit_code, 0);
