@@ -343,7 +343,7 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
     fs::create_directories(workspace);
     const std::string threads = std::to_string(options.threads > 0 ? options.threads
                                                                    : std::max(1u, std::thread::hardware_concurrency()));
-    const PoissonProxy poisson = MeshWithPoisson(FindColmap(), cloud, cloud, nullptr, workspace, threads, false);
+    const PoissonProxy poisson = MeshWithPoisson(FindColmap(), cloud, cloud, {}, workspace, threads, false);
     mesh = poisson.mesh;
     summary.proxy_route = StrCat("the project's tie points (", cloud.vertices.size(), " seen by 3+ cameras) + ",
                                  poisson.route);

@@ -46,20 +46,24 @@ double PointCoverage(const TriangleMesh& cloud, const TriangleMesh& mesh, double
   return static_cast<double>(covered) / static_cast<double>(cloud.vertices.size());
 }
 
-TriangleMesh ClipToHull(const TriangleMesh& mesh, const VoxelGrid& hull) {
+TriangleMesh KeepFacesInside(const TriangleMesh& mesh, const InsideTest& inside) {
+  std::vector<Eigen::Vector3d> centroids;
+  centroids.reserve(mesh.faces.size());
+  for (const auto& face : mesh.faces) {
+    centroids.push_back((mesh.vertices[face[0]] + mesh.vertices[face[1]] + mesh.vertices[face[2]]) / 3.0);
+  }
+  const std::vector<bool> keep = inside(centroids);
   TriangleMesh out;
   std::vector<int> remap(mesh.vertices.size(), -1);
-  for (const auto& face : mesh.faces) {
-    const Eigen::Vector3d centroid =
-        (mesh.vertices[face[0]] + mesh.vertices[face[1]] + mesh.vertices[face[2]]) / 3.0;
-    if (!hull.Near(centroid, 1)) continue;
-    auto kept = face;
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    if (!keep[f]) continue;
+    auto kept = mesh.faces[f];
     for (int k = 0; k < 3; ++k) {
-      int& index = remap[static_cast<size_t>(face[k])];
+      int& index = remap[static_cast<size_t>(kept[k])];
       if (index < 0) {
         index = static_cast<int>(out.vertices.size());
-        out.vertices.push_back(mesh.vertices[face[k]]);
-        if (!mesh.colors.empty()) out.colors.push_back(mesh.colors[face[k]]);
+        out.vertices.push_back(mesh.vertices[kept[k]]);
+        if (!mesh.colors.empty()) out.colors.push_back(mesh.colors[kept[k]]);
       }
       kept[k] = static_cast<uint32_t>(index);
     }
@@ -69,7 +73,8 @@ TriangleMesh ClipToHull(const TriangleMesh& mesh, const VoxelGrid& hull) {
 }
 
 PoissonProxy MeshWithPoisson(const ColmapInstallation& colmap, const TriangleMesh& cloud, const TriangleMesh& measured,
-                             const VoxelGrid* hull, const fs::path& workspace, const std::string& threads, bool reuse) {
+                             const InsideTest& inside, const fs::path& workspace, const std::string& threads,
+                             bool reuse) {
   const fs::path points = workspace / "proxy_points.ply";
   WritePly(points, cloud, PlyFormat::kBinaryFloatPoints);
   PoissonProxy out;
@@ -87,7 +92,7 @@ PoissonProxy MeshWithPoisson(const ColmapInstallation& colmap, const TriangleMes
       throw Error(StrCat("poisson_mesher wrote no mesh; see ", (workspace / "poisson_mesher.log").string()));
     }
     out.mesh = ReadPly(mesh_file);
-    if (hull) out.mesh = ClipToHull(out.mesh, *hull);
+    if (inside) out.mesh = KeepFacesInside(out.mesh, inside);
     const Aabb box = BoundingBox(measured);
     const double coverage = PointCoverage(measured, out.mesh, 0.025 * (box.max - box.min).norm());
     out.route = StrCat("poisson_mesher (depth 8, trim ", trim, "; covers ", static_cast<int>(100 * coverage),

@@ -6,13 +6,19 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 
 #include "io/mesh.h"
 #include "pipeline/colmap_cli.h"
-#include "pipeline/visual_hull.h"
 
 namespace ulr {
+
+// Which of the given points lie inside the object; one flag per point, in order.
+using InsideTest = std::function<std::vector<bool>(const std::vector<Eigen::Vector3d>&)>;
+
+// The faces whose centroid `inside` keeps, and the vertices they use.
+TriangleMesh KeepFacesInside(const TriangleMesh& mesh, const InsideTest& inside);
 
 struct PoissonProxy {
   TriangleMesh mesh;
@@ -21,16 +27,14 @@ struct PoissonProxy {
 };
 
 // `cloud`: the points to mesh, with normals (and colours); `measured`: the points whose
-// coverage decides the trim (the cloud without any hull fill). With `hull`, faces outside
-// it are cut away. Work files in `workspace`; `reuse` lets earlier meshes stand.
+// coverage decides the trim (the cloud without any hull fill). Faces whose centroid
+// `inside` rejects are cut away (an empty test keeps all). Work files in `workspace`;
+// `reuse` lets earlier meshes stand.
 PoissonProxy MeshWithPoisson(const ColmapInstallation& colmap, const TriangleMesh& cloud, const TriangleMesh& measured,
-                             const VoxelGrid* hull, const std::filesystem::path& workspace, const std::string& threads,
-                             bool reuse);
+                             const InsideTest& inside, const std::filesystem::path& workspace,
+                             const std::string& threads, bool reuse);
 
 // Share of `points` with a mesh vertex within `tolerance` (hashed, 27 cells per point).
 double PointCoverage(const TriangleMesh& points, const TriangleMesh& mesh, double tolerance);
-
-// The faces whose centroid lies within a voxel of the hull, and the vertices they use.
-TriangleMesh ClipToHull(const TriangleMesh& mesh, const VoxelGrid& hull);
 
 }  // namespace ulr

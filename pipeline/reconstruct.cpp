@@ -197,9 +197,8 @@ VoxelGrid AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& p
   }
   const size_t outside = cloud.vertices.size() - kept.vertices.size();
   const TriangleMesh outline = SilhouetteSurfaceSamples(hull, model, masks, threads);
-  // 3 voxels of depth and 4 px: behind the sample by more than the hull's own slack,
-  // and about the spacing of sparse points in a photo.
-  const TriangleMesh samples = SamplesNotHidingPoints(outline, model, point_ids, 3 * hull.voxel_size, 4.0);
+  // 3 voxels: behind the sample by more than the hull's own slack.
+  const TriangleMesh samples = SamplesNotHidingPoints(outline, model, point_ids, 3 * hull.voxel_size);
   const size_t opened = outline.vertices.size() - samples.vertices.size();
   size_t filled = 0;
   for (size_t i = 0; i < samples.vertices.size(); ++i) {
@@ -429,7 +428,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
 
   // Proxy mesh.
   Stage proxy(workspace, "proxy",
-              options.mesh.empty() ? "poisson v4\n" + options.masks.string() + "\n" + options.proxy : "mesh " + options.mesh.string(),
+              options.mesh.empty() ? "poisson v5\n" + options.masks.string() + "\n" + options.proxy : "mesh " + options.mesh.string(),
               summary.stages);
   TriangleMesh mesh;
   bool proxy_reused = options.mesh.empty();  // until poisson_mesher has to run
@@ -463,8 +462,20 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
     TriangleMesh cloud = sparse_cloud;
     std::optional<VoxelGrid> hull;
     if (!options.masks.empty()) hull = AddVisualHull(model, ids, options.masks, std::stoi(threads), cloud, &selection);
-    PoissonProxy poisson = MeshWithPoisson(colmap, cloud, sparse_cloud, hull ? &*hull : nullptr, workspace, threads,
-                                           proxy.Done());
+    // With masks, faces must lie inside every silhouette, to 1.5 voxels: the Poisson
+    // surface wanders about half a percent of the radius around the true one, so a
+    // tighter clip cuts those faces out and punches holes (held-out PSNR on the CI
+    // scene: 15.4 dB at a quarter voxel, 19.3 at half, 21.1 at one, 21.4 at 1.5).
+    InsideTest inside;
+    if (hull) {
+      inside = [&, tolerance = 1.5 * hull->voxel_size](const std::vector<Eigen::Vector3d>& points) {
+        const std::vector<double> distance = SilhouetteDistance(points, model, options.masks, std::stoi(threads));
+        std::vector<bool> flags(points.size());
+        for (size_t i = 0; i < points.size(); ++i) flags[i] = std::isfinite(distance[i]) && distance[i] >= -tolerance;
+        return flags;
+      };
+    }
+    PoissonProxy poisson = MeshWithPoisson(colmap, cloud, sparse_cloud, inside, workspace, threads, proxy.Done());
     proxy_reused = !poisson.ran;
     mesh = std::move(poisson.mesh);
     summary.proxy_route = StrCat("points (", selection, ") + ", poisson.route);

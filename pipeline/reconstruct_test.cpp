@@ -80,8 +80,8 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
   std::cout << "proxy: symmetric chamfer " << 100 * chamfer.Symmetric() / truth.scene.radius
             << "% of the radius (proxy to truth " << 100 * chamfer.a_to_b / truth.scene.radius << "%, truth to proxy "
             << 100 * chamfer.b_to_a / truth.scene.radius << "%; " << rec.mesh.faces.size() << " triangles)\n";
-  // Today 0.84% (the aim is 1%); 1.22% with the hull's voxel centres and its lid on the
-  // jug's mouth.
+  // The aim is 1%: today 0.74-0.93% over runs; 1.22% with the hull's voxel centres and
+  // its lid on the jug's mouth.
   EXPECT_LE(chamfer.Symmetric() / truth.scene.radius, 0.012);
 
   // The test views, moved into the reconstruction's frame, scored on both bundles.
@@ -108,8 +108,9 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
   // Scored after the imperfect alignment above, so the pose error shows here too (the
   // ground-truth mesh on the reconstructed poses scores within 0.2 dB of the truth: the
   // gap is the proxy's). The target is within 2 dB of the ground-truth geometry:
-  // today 1.9 dB (3.5 dB with voxel-centre hull samples and the lid on the jug's mouth).
-  EXPECT_GT(rec_psnr, truth_psnr - 2.5);
+  // today 1.2-1.5 dB over runs (3.5 dB with voxel-centre hull samples and the lid on the
+  // jug's mouth).
+  EXPECT_GT(rec_psnr, truth_psnr - 2.0);
   for (const StageTime& s : summary.stages) std::cout << "  stage " << s.stage << ": " << s.seconds << " s\n";
 }
 

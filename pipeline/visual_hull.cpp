@@ -73,6 +73,23 @@ double Bilinear(const cv::Mat& field, const Eigen::Vector2d& pixel) {
   return (1 - ay) * top + ay * bottom;
 }
 
+struct Sighting {
+  Eigen::Vector2d pixel;
+  double depth;
+};
+
+// Half the spacing of the points one photo sees (their bounding box shared among them),
+// 2 to 20 px: a sample that near a point's projection is on its line of sight.
+double SightingRadius(const std::vector<Sighting>& sightings) {
+  Eigen::Vector2d lo = sightings.front().pixel, hi = lo;
+  for (const Sighting& s : sightings) {
+    lo = lo.cwiseMin(s.pixel);
+    hi = hi.cwiseMax(s.pixel);
+  }
+  const double area = (hi - lo).prod();
+  return std::clamp(0.5 * std::sqrt(area / static_cast<double>(sightings.size())), 2.0, 20.0);
+}
+
 }  // namespace
 
 bool VoxelGrid::Near(const Eigen::Vector3d& p, int dilation) const {
@@ -153,6 +170,28 @@ TriangleMesh HullSurfaceSamples(const VoxelGrid& grid) {
   return samples;
 }
 
+std::vector<double> SilhouetteDistance(const std::vector<Eigen::Vector3d>& points, const ColmapModel& model,
+                                       const std::filesystem::path& masks, int threads) {
+  std::vector<double> distance(points.size(), std::numeric_limits<double>::infinity());
+  Progress progress("visual hull (outlines)", model.images.size());
+  for (const auto& [id, image] : model.images) {
+    const CameraIntrinsics& camera = model.cameras.at(image.camera_id).intrinsics;
+    const cv::Mat outline = SignedOutlineDistance(ReadMaskOf(masks, image, camera));
+    const Rigid3 cam_from_world = image.CamFromWorld();
+    // A pixel at depth z spans z / f in the world (f: the focal length in pixels).
+    const double focal = 0.5 * (FocalX(camera) + FocalY(camera));
+    ParallelFor(points.size(), threads, [&](size_t i) {
+      const Eigen::Vector3d p = cam_from_world * points[i];
+      if (!(p.z() > 0)) return;
+      const Eigen::Vector2d pixel = ImageFromCamera(camera, p);
+      if (!(pixel.x() >= 0 && pixel.y() >= 0 && pixel.x() < camera.width && pixel.y() < camera.height)) return;
+      distance[i] = std::min(distance[i], Bilinear(outline, pixel) * p.z() / focal);
+    });
+    progress.Advance();
+  }
+  return distance;
+}
+
 TriangleMesh SilhouetteSurfaceSamples(const VoxelGrid& grid, const ColmapModel& model,
                                       const std::filesystem::path& masks, int threads) {
   const TriangleMesh boundary = HullSurfaceSamples(grid);
@@ -170,23 +209,7 @@ TriangleMesh SilhouetteSurfaceSamples(const VoxelGrid& grid, const ColmapModel& 
       probes.push_back(p - h * Eigen::Vector3d::Unit(a));
     }
   }
-  std::vector<double> distance(probes.size(), std::numeric_limits<double>::infinity());
-  Progress progress("visual hull (outlines)", model.images.size());
-  for (const auto& [id, image] : model.images) {
-    const CameraIntrinsics& camera = model.cameras.at(image.camera_id).intrinsics;
-    const cv::Mat outline = SignedOutlineDistance(ReadMaskOf(masks, image, camera));
-    const Rigid3 cam_from_world = image.CamFromWorld();
-    // A pixel at depth z spans z / f in the world (f: the focal length in pixels).
-    const double focal = 0.5 * (FocalX(camera) + FocalY(camera));
-    ParallelFor(probes.size(), threads, [&](size_t i) {
-      const Eigen::Vector3d p = cam_from_world * probes[i];
-      if (!(p.z() > 0)) return;
-      const Eigen::Vector2d pixel = ImageFromCamera(camera, p);
-      if (!(pixel.x() >= 0 && pixel.y() >= 0 && pixel.x() < camera.width && pixel.y() < camera.height)) return;
-      distance[i] = std::min(distance[i], Bilinear(outline, pixel) * p.z() / focal);
-    });
-    progress.Advance();
-  }
+  const std::vector<double> distance = SilhouetteDistance(probes, model, masks, threads);
   TriangleMesh samples;
   for (size_t s = 0; s < count; ++s) {
     const double* d = &distance[kProbes * s];
@@ -210,11 +233,7 @@ TriangleMesh SilhouetteSurfaceSamples(const VoxelGrid& grid, const ColmapModel& 
 }
 
 TriangleMesh SamplesNotHidingPoints(const TriangleMesh& samples, const ColmapModel& model,
-                                    const std::vector<uint64_t>& point_ids, double margin, double radius_px) {
-  struct Sighting {
-    Eigen::Vector2d pixel;
-    double depth;
-  };
+                                    const std::vector<uint64_t>& point_ids, double margin) {
   std::map<uint32_t, std::vector<Sighting>> seen_by;  // image id -> the points it observes
   for (const uint64_t id : point_ids) {
     const ColmapPoint3D& point = model.points3D.at(id);
@@ -230,6 +249,7 @@ TriangleMesh SamplesNotHidingPoints(const TriangleMesh& samples, const ColmapMod
   for (const auto& [image_id, sightings] : seen_by) {
     const ColmapImage& image = model.images.at(image_id);
     const CameraIntrinsics& camera = model.cameras.at(image.camera_id).intrinsics;
+    const double radius_px = SightingRadius(sightings);
     // Sightings bucketed in cells of radius_px, so each sample looks at 9 cells only.
     const int columns = static_cast<int>(camera.width / radius_px) + 1, rows = static_cast<int>(camera.height / radius_px) + 1;
     const auto cell_of = [&](const Eigen::Vector2d& pixel) {

@@ -47,23 +47,29 @@ VoxelGrid CarveVisualHull(const ColmapModel& model, const std::filesystem::path&
 // their empty neighbours: the hull surface to within a voxel, normals in 26 directions.
 TriangleMesh HullSurfaceSamples(const VoxelGrid& grid);
 
-// The boundary samples moved onto the silhouette cones, for Poisson meshing. The hull's
-// signed distance near a point is the least, over the photos that see it, of its
-// projection's distance to the mask outline (pixels, interpolated) times depth over
-// focal length. One Newton step along that field's gradient puts each voxel centre on
-// the surface to a fraction of a pixel, and the gradient gives its normal: on the CI
-// jug, samples within 0.4% of the radius instead of 1.2%. Boundary voxels the masks do
-// not explain (more than 1.5 voxels from every outline) give no sample. One mask in memory at a time.
+// The hull's signed distance at each point, world units, positive inside: the least,
+// over the photos whose frame the point falls in, of its projection's distance to the
+// mask outline (pixels, interpolated between pixel centres) times depth over focal
+// length. +infinity where no photo sees the point. One mask in memory at a time.
+std::vector<double> SilhouetteDistance(const std::vector<Eigen::Vector3d>& points, const ColmapModel& model,
+                                       const std::filesystem::path& masks, int threads);
+
+// The boundary samples moved onto the silhouette cones, for Poisson meshing: one Newton
+// step along the gradient of SilhouetteDistance puts each voxel centre on the surface to
+// a fraction of a pixel, and the gradient gives its normal. On the CI jug the samples
+// on its body are a median 0.2% of the radius from the true surface, voxel centres
+// 1.2%. Boundary voxels the masks do not explain (more than 1.5 voxels from every
+// outline) give no sample.
 TriangleMesh SilhouetteSurfaceSamples(const VoxelGrid& grid, const ColmapModel& model,
                                       const std::filesystem::path& masks, int threads);
 
 // The samples that hide no measured point. A sample is dropped when, in two or more
-// photos, a point of `point_ids` that the photo observes projects within `radius_px` of
-// the sample and lies more than `margin` (world units) behind it: the camera saw past
-// it, so the hull there is free space silhouettes cannot carve, such as the lid a hull
-// puts over a jug's mouth when points inside the mouth are seen. Two photos, so that
-// one stray match drops nothing.
+// photos, a point of `point_ids` that the photo observes projects near the sample
+// (within half the spacing of the points that photo sees, 2-20 px) and lies more than
+// `margin` (world units) behind it: the camera saw past it, so the hull there is free
+// space silhouettes cannot carve, such as the lid a hull puts over a jug's mouth when
+// points inside the mouth are seen. Two photos, so that one stray match drops nothing.
 TriangleMesh SamplesNotHidingPoints(const TriangleMesh& samples, const ColmapModel& model,
-                                    const std::vector<uint64_t>& point_ids, double margin, double radius_px);
+                                    const std::vector<uint64_t>& point_ids, double margin);
 
 }  // namespace ulr

@@ -105,13 +105,31 @@ TEST(VisualHull, OutlineSamplesLieOnTheSphereWithItsNormals) {
   EXPECT_GT(normal_alignment, 0.95);  // 0.973: 14 silhouette cones make a faceted hull
 }
 
+TEST(VisualHull, SilhouetteDistanceIsSignedInWorldUnits) {
+  Progress::SetQuiet(true);
+  testing::TempDir tmp;
+  const ColmapModel model = SphereCapture(tmp / "masks");
+  const std::vector<Vector3d> points = {Vector3d::Zero(), Vector3d(0.5, 0, 0), Vector3d(1.3, 0, 0),
+                                        Vector3d(40, 40, 40)};
+  const std::vector<double> d = SilhouetteDistance(points, model, tmp / "masks", 2);
+  ASSERT_EQ(d.size(), points.size());
+  // From 4 radii the sphere's outline is tan(asin(1/4)) * 4 = 1.033 from the centre's
+  // line of sight at the centre's depth; one pixel there spans 4 / 64 = 0.0625, and the
+  // least over 14 masks quantised to pixels comes out up to about a pixel short (0.968).
+  EXPECT_NEAR(d[0], 4 * std::tan(std::asin(0.25)), 0.08);
+  EXPECT_GT(d[1], 0.3);
+  EXPECT_LT(d[1], d[0]);
+  EXPECT_LT(d[2], -0.1);  // outside the outline in the views that see it side on
+  EXPECT_TRUE(std::isinf(d[3]) && d[3] > 0) << "no view sees it: " << d[3];
+}
+
 // Samples on the plane z = 0 over a deep point that two cameras see past them.
 TEST(VisualHull, SamplesHidingASeenPointAreDropped) {
   ColmapModel model;
   model.cameras[1] = {1, {CameraModelId::kSimpleRadial, 100, 100, {100.0, 50.0, 50.0, 0.0}}};
   const Vector3d deep(0, 0, -1);
   for (uint32_t i = 0; i < 3; ++i) {
-    const Rigid3 cam = LookAt(Vector3d(0.3 * i - 0.3, 0.1, 3), deep, Vector3d::UnitY());
+    const Rigid3 cam = LookAt(Vector3d(0.05 * i - 0.05, 0.1, 3), deep, Vector3d::UnitY());
     ColmapImage image;
     image.image_id = i + 1;
     image.camera_id = 1;
@@ -133,7 +151,7 @@ TEST(VisualHull, SamplesHidingASeenPointAreDropped) {
     point.xyz = xyz;
     for (const uint32_t id : seen_by) point.track.push_back({id, 0});
     m.points3D[7] = point;
-    return SamplesNotHidingPoints(plane, m, {7}, 0.2, 4.0);
+    return SamplesNotHidingPoints(plane, m, {7}, 0.2);
   };
   const TriangleMesh opened = with_point(deep, {1, 2, 3});
   const size_t dropped = plane.vertices.size() - opened.vertices.size();
