@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <iomanip>
 #include <memory>
 #include <sstream>
 
@@ -27,7 +28,8 @@ struct ReferenceView {
   fs::path mask;  // empty: none
 };
 
-std::vector<ReferenceView> ReferenceViews(const EvalOptions& options, const Bundle& bundle) {
+std::vector<ReferenceView> ReferenceViews(const EvalOptions& options, const Bundle& bundle,
+                                          const Similarity3* reference_from_world) {
   std::vector<ReferenceView> views;
   if (options.reference.empty()) {
     for (const BundleView& v : bundle.heldout_views) {
@@ -43,7 +45,7 @@ std::vector<ReferenceView> ReferenceViews(const EvalOptions& options, const Bund
   }
   const fs::path model = fs::exists(options.reference / "colmap") ? options.reference / "colmap"
                                                                    : options.reference;
-  for (const NamedCamera& c : CamerasFromColmap(model, bundle)) {
+  for (const NamedCamera& c : CamerasFromColmap(model, bundle, reference_from_world)) {
     ReferenceView v{c, {}, {}};
     for (const char* ext : {".png", ".jpg", ".JPG", ".tif", ".exr"}) {
       const fs::path candidate = options.reference / "images" / (c.name + ext);
@@ -64,7 +66,16 @@ std::vector<ReferenceView> ReferenceViews(const EvalOptions& options, const Bund
 
 EvalReport RunEval(const EvalOptions& options) {
   const Bundle bundle = ReadBundle(options.bundle);
-  const std::vector<ReferenceView> references = ReferenceViews(options, bundle);
+  EvalReport report;
+  if (!options.align_to.empty()) {
+    if (options.reference.empty()) throw Error("eval: --align-to needs --reference (held-out views are in the bundle's frame)");
+    const PoseComparison alignment = ComparePoses(ReadCameraPoses(options.bundle).cam_from_world,
+                                                  ReadCameraPoses(options.align_to).cam_from_world);
+    report.reference_from_bundle = alignment.reference_from_model;
+    report.aligned_cameras = alignment.views.size();
+  }
+  const std::vector<ReferenceView> references =
+      ReferenceViews(options, bundle, report.reference_from_bundle ? &*report.reference_from_bundle : nullptr);
   std::unique_ptr<AtomicDirectory> pictures;
   if (!options.pictures.empty()) {
     pictures = std::make_unique<AtomicDirectory>(options.pictures,
@@ -73,7 +84,6 @@ EvalReport RunEval(const EvalOptions& options) {
   HeadlessContext context;
   LumigraphRenderer renderer(bundle, options.bundle, options.load);
 
-  EvalReport report;
   report.mode = BlendModeName(options.blend.mode);
   report.alpha = options.blend.alpha > 0 ? options.blend.alpha : renderer.auto_alpha();
   report.occlusion = options.blend.occlusion;
@@ -126,16 +136,19 @@ std::string EvalReportJson(const EvalReport& report) {
                      {"mask_fraction", v.scores.mask_fraction},
                      {"ms", v.ms}});
   }
-  return nlohmann::ordered_json{{"mode", report.mode},
-                                {"alpha", report.alpha},
-                                {"occlusion", report.occlusion},
-                                {"texture_size", report.texture_size},
-                                {"mean_psnr_db", report.mean_psnr_db},
-                                {"mean_ssim", report.mean_ssim},
-                                {"ms_per_frame", report.ms_per_frame},
-                                {"opengl", report.gl_description},
-                                {"views", views}}
-      .dump(2);
+  nlohmann::ordered_json json{{"mode", report.mode},
+                              {"alpha", report.alpha},
+                              {"occlusion", report.occlusion},
+                              {"texture_size", report.texture_size},
+                              {"mean_psnr_db", report.mean_psnr_db},
+                              {"mean_ssim", report.mean_ssim},
+                              {"ms_per_frame", report.ms_per_frame},
+                              {"opengl", report.gl_description}};
+  if (report.reference_from_bundle) {
+    json["alignment"] = {{"cameras", report.aligned_cameras}, {"scale", report.reference_from_bundle->scale}};
+  }
+  json["views"] = views;
+  return json.dump(2);
 }
 
 std::string FormatEvalReport(const EvalReport& report) {
@@ -144,6 +157,10 @@ std::string FormatEvalReport(const EvalReport& report) {
   out.precision(2);
   out << "mode " << report.mode << ", alpha " << report.alpha << ", occlusion "
       << (report.occlusion ? "on" : "off") << ", textures " << report.texture_size << " px\n";
+  if (report.reference_from_bundle) {
+    out << "reference aligned through " << report.aligned_cameras << " cameras (scale "
+        << std::setprecision(6) << report.reference_from_bundle->scale << std::setprecision(2) << ")\n";
+  }
   for (const ViewScore& v : report.views) {
     out << "  " << v.name << "  PSNR " << v.scores.psnr_db << " dB  SSIM ";
     out.precision(4);

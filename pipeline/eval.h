@@ -27,6 +27,11 @@ struct EvalOptions {
   // image name) instead of rendering: after a similarity alignment, see pose_comparison.h.
   // A reference bundle's mesh is compared with the proxy too (chamfer distance).
   std::filesystem::path poses;
+  // The reference views are in this bundle's or COLMAP model's frame (e.g. `ulr synth`'s
+  // OUT/bundle next to OUT/test), not the scored bundle's: they are carried into it by
+  // the similarity that best aligns the two sets of cameras (matched by image name).
+  // Empty: the reference is in the bundle's frame already.
+  std::filesystem::path align_to;
 };
 
 struct ViewScore {
@@ -45,6 +50,8 @@ struct EvalReport {
   bool occlusion = true;
   int texture_size = 0;
   std::string gl_description;
+  std::optional<Similarity3> reference_from_bundle;  // with EvalOptions::align_to
+  size_t aligned_cameras = 0;                        // the cameras that alignment used
 };
 
 EvalReport RunEval(const EvalOptions& options);

@@ -168,6 +168,9 @@ void AddEvalCommand(CLI::App& app, EvalArgs& a) {
   cmd->add_option("--poses", a.options.poses,
                   "Instead of rendering: compare the bundle's camera poses with a reference bundle or "
                   "COLMAP model (by image name) after a similarity alignment");
+  cmd->add_option("--align-to", a.options.align_to,
+                  "The --reference views are in this bundle's or COLMAP model's frame (e.g. ulr synth's OUT/bundle "
+                  "for OUT/test): carry them into the bundle's by the similarity that aligns the cameras");
   AddBlendOptions(cmd, a.blend, a.options.blend, a.options.load);
 }
 

@@ -28,8 +28,9 @@ struct PoissonProxy {
 
 // `cloud`: the points to mesh, with normals (and colours); `measured`: the points whose
 // coverage decides the trim (the cloud without any hull fill). Faces whose centroid
-// `inside` rejects are cut away (an empty test keeps all). Work files in `workspace`;
-// `reuse` lets earlier meshes stand.
+// `inside` rejects are cut away, and then nothing is trimmed; an empty test keeps all
+// faces and trims 5, then 3, then 0 until the mesh covers 90% of `measured`. Work files
+// in `workspace`; `reuse` lets earlier meshes stand.
 PoissonProxy MeshWithPoisson(const ColmapInstallation& colmap, const TriangleMesh& cloud, const TriangleMesh& measured,
                              const InsideTest& inside, const std::filesystem::path& workspace,
                              const std::string& threads, bool reuse);

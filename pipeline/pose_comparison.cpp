@@ -38,6 +38,14 @@ Rigid3 Similarity3::CamFromReference(const Rigid3& cam_from_model) const {
   return out;
 }
 
+Rigid3 Similarity3::CamFromModel(const Rigid3& cam_from_reference) const {
+  // x_ref = s R x_model + t, so x_cam = s R_c R x_model + R_c t + t_c: (R_c R, (R_c t + t_c) / s) in depth.
+  Rigid3 out;
+  out.rotation = cam_from_reference.rotation * rotation;
+  out.translation = (cam_from_reference.rotation * translation + cam_from_reference.translation) / scale;
+  return out;
+}
+
 PoseComparison ComparePoses(const std::map<std::string, Rigid3>& model,
                             const std::map<std::string, Rigid3>& reference) {
   PoseComparison out;

@@ -24,6 +24,8 @@ struct Similarity3 {
   // A model camera expressed in the reference frame (same image, same projection up to
   // the depth scale).
   Rigid3 CamFromReference(const Rigid3& cam_from_model) const;
+  // The inverse: a reference camera expressed in the model frame.
+  Rigid3 CamFromModel(const Rigid3& cam_from_reference) const;
 };
 
 struct PoseError {

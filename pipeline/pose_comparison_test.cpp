@@ -46,6 +46,24 @@ TEST(PoseComparison, RecoversASimilarityExactly) {
   EXPECT_LT(c.common_rotation_deg, 1e-9);
 }
 
+// CamFromModel carries a reference camera into the model frame: the same ray through
+// each pixel, depths scaled by 1/s, and CamFromReference takes it back.
+TEST(PoseComparison, CarriesCamerasBothWaysThroughTheSimilarity) {
+  Similarity3 sim;
+  sim.scale = 0.25;
+  sim.rotation = Eigen::AngleAxisd(0.7, Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  sim.translation = Vector3d(100, -50, 7);
+  const Rigid3 cam_from_ref = LookAt(Vector3d(3, 1, 0.5) + sim.translation, sim.translation, Vector3d::UnitZ());
+  const Rigid3 cam_from_model = sim.CamFromModel(cam_from_ref);
+  for (const Vector3d& x_model : {Vector3d(0.1, 0.2, 0.3), Vector3d(-2, 1, 4), Vector3d(5, -3, 1)}) {
+    const Vector3d in_ref = cam_from_ref * sim.Apply(x_model), in_model = cam_from_model * x_model;
+    EXPECT_LT((in_ref / sim.scale - in_model).norm(), 1e-12 * in_model.norm());
+  }
+  const Rigid3 back = sim.CamFromReference(cam_from_model);
+  EXPECT_LT((back.rotation - cam_from_ref.rotation).norm(), 1e-12);
+  EXPECT_LT((back.translation - cam_from_ref.translation).norm(), 1e-9);
+}
+
 TEST(PoseComparison, FindsTheOneBadCameraAndTheCommonTilt) {
   const auto reference = Ring(12);
   auto model = reference;

@@ -202,15 +202,18 @@ VoxelGrid AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& p
   const size_t opened = outline.vertices.size() - samples.vertices.size();
   size_t filled = 0;
   for (size_t i = 0; i < samples.vertices.size(); ++i) {
-    if (sparse.Near(samples.vertices[i], 2)) continue;
+    // Not where a sparse point is within a voxel: the points are the better surface there.
+    // Excluding samples up to 2 voxels away left the handle broken and the chamfer
+    // distance 0.72% of the radius on the CI scene (0.56% at 1 voxel, 0.58% at 0).
+    if (sparse.Near(samples.vertices[i], 1)) continue;
     kept.vertices.push_back(samples.vertices[i]);
     kept.normals.push_back(samples.normals[i]);
     kept.colors.push_back(samples.colors[i]);
     ++filled;
   }
-  *note += StrCat("; visual hull ", hull.size.x(), "x", hull.size.y(), "x", hull.size.z(), ": ", opened,
-                  " of its samples hid points the photos see past them, ", outside, " points outside it dropped, ", filled,
-                  " samples of its outline fill the gaps, mesh clipped to it");
+  *note += StrCat("; visual hull ", hull.size.x(), "x", hull.size.y(), "x", hull.size.z(), ": ", outside,
+                  " points outside it dropped; of ", outline.vertices.size(), " samples of its outline, ", opened,
+                  " hid points the photos see past them and ", filled, " fill the gaps; mesh clipped to it");
   cloud = std::move(kept);
   return hull;
 }
@@ -428,7 +431,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
 
   // Proxy mesh.
   Stage proxy(workspace, "proxy",
-              options.mesh.empty() ? "poisson v5\n" + options.masks.string() + "\n" + options.proxy : "mesh " + options.mesh.string(),
+              options.mesh.empty() ? "poisson v6\n" + options.masks.string() + "\n" + options.proxy : "mesh " + options.mesh.string(),
               summary.stages);
   TriangleMesh mesh;
   bool proxy_reused = options.mesh.empty();  // until poisson_mesher has to run

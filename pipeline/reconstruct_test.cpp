@@ -17,7 +17,6 @@
 #include "pipeline/eval.h"
 #include "pipeline/pose_comparison.h"
 #include "pipeline/progress.h"
-#include "pipeline/surface_distance.h"
 #include "pipeline/synth.h"
 #include "tests/temp_dir.h"
 
@@ -54,14 +53,10 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
             << summary.proxy_route << "\n";
   EXPECT_GE(summary.registered * 100, summary.photos * 95);
 
-  const PoseComparison poses =
-      ComparePoses(ReadCameraPoses(tmp / "bundle").cam_from_world, ReadCameraPoses(tmp / "scene/bundle").cam_from_world);
-  const Similarity3& sim = poses.reference_from_model;
-  const double scale = sim.scale;
-  const Eigen::Matrix3d R = sim.rotation;
-  const Vector3d t = sim.translation;
-  std::cout << "camera model " << summary.camera_model << "\n"
-            << FormatPoseComparison(poses, truth.scene.radius);
+  // Cameras and proxy against the truth after a similarity alignment (`ulr eval --poses`).
+  const GeometryComparison geometry = CompareGeometry(tmp / "bundle", tmp / "scene/bundle");
+  const PoseComparison& poses = geometry.poses;
+  std::cout << "camera model " << summary.camera_model << "\n" << FormatGeometryComparison(geometry);
   // Issue 4's targets are 0.2 degrees and 0.5% of the radius. Over runs (COLMAP's mapper
   // is not deterministic on 2 threads) the worst rotation was 0.09-0.19 degrees, the
   // median centre error 0.34-0.50% and the worst 1.1-1.6%: the bounds leave room for
@@ -72,43 +67,29 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
   EXPECT_LE(poses.worst_center_error, 0.025 * truth.scene.radius);
   EXPECT_NE(summary.camera_model.find("OPENCV 0"), std::string::npos) << "an OPENCV lens needs OPENCV";
 
-  // Proxy mesh against the ground-truth mesh: symmetric chamfer distance to the surfaces.
-  TriangleMesh aligned = rec.mesh, gt_mesh = truth.mesh;
-  for (Vector3d& v : aligned.vertices) v = scale * R * (v + rec.origin) + t;
-  for (Vector3d& v : gt_mesh.vertices) v += truth.origin;
-  const ChamferDistance chamfer = MeasureChamfer(aligned, gt_mesh);
-  std::cout << "proxy: symmetric chamfer " << 100 * chamfer.Symmetric() / truth.scene.radius
-            << "% of the radius (proxy to truth " << 100 * chamfer.a_to_b / truth.scene.radius << "%, truth to proxy "
-            << 100 * chamfer.b_to_a / truth.scene.radius << "%; " << rec.mesh.faces.size() << " triangles)\n";
-  // The aim is 1%: today 0.74-0.93% over runs; 1.22% with the hull's voxel centres and
-  // its lid on the jug's mouth.
-  EXPECT_LE(chamfer.Symmetric() / truth.scene.radius, 0.012);
+  // Proxy mesh against the ground-truth mesh: the symmetric chamfer distance between the
+  // surfaces. The aim is 1%: today 0.56-0.57% over runs; 0.72-0.93% with the fill kept
+  // 2 voxels from sparse points, 1.22% with the hull's voxel centres and its lid on the
+  // jug's mouth.
+  ASSERT_TRUE(geometry.proxy.has_value());
+  std::cout << "proxy: " << rec.mesh.faces.size() << " triangles\n";
+  EXPECT_LE(geometry.proxy->Symmetric() / truth.scene.radius, 0.012);
 
-  // The test views, moved into the reconstruction's frame, scored on both bundles.
-  ColmapModel test = ReadColmapModel(tmp / "scene/test/colmap");
-  for (auto& [id, image] : test.images) {
-    // x_gt = s R x_rec + t: cam_from_rec = (R_c R, (R_c t + t_c) / s), up to the depth scale.
-    const Rigid3 cam_from_gt = image.CamFromWorld();
-    image.cam_from_world_rotation = Eigen::Quaterniond(cam_from_gt.rotation * R);
-    image.cam_from_world_translation = (cam_from_gt.rotation * t + cam_from_gt.translation) / scale;
-  }
-  fs::create_directories(tmp / "reference");
-  WriteColmapText(test, tmp / "reference/colmap");
-  fs::create_directory_symlink(tmp / "scene/test/images", tmp / "reference/images");
-  fs::create_directory_symlink(tmp / "scene/test/masks", tmp / "reference/masks");
+  // The test views scored on both bundles; on the reconstruction, carried into its frame
+  // by the similarity that aligns its cameras with the truth's.
   EvalOptions eval;
   eval.bundle = tmp / "scene/bundle";
   eval.reference = tmp / "scene/test";
   const double truth_psnr = RunEval(eval).mean_psnr_db;
   eval.bundle = tmp / "bundle";
-  eval.reference = tmp / "reference";
+  eval.align_to = tmp / "scene/bundle";
   const double rec_psnr = RunEval(eval).mean_psnr_db;
   std::cout << "held-out test views: ground-truth geometry " << truth_psnr << " dB, reconstructed "
             << rec_psnr << " dB\n";
-  // Scored after the imperfect alignment above, so the pose error shows here too (the
+  // Scored after the imperfect alignment, so the pose error shows here too (the
   // ground-truth mesh on the reconstructed poses scores within 0.2 dB of the truth: the
   // gap is the proxy's). The issue's target is within 2 dB of the ground-truth geometry:
-  // today 1.2-1.5 dB over runs (3.5 dB with voxel-centre hull samples and the lid on the
+  // today 1.4-1.6 dB over runs (3.5 dB with voxel-centre hull samples and the lid on the
   // jug's mouth).
   EXPECT_GT(rec_psnr, truth_psnr - 2.0);
   for (const StageTime& s : summary.stages) std::cout << "  stage " << s.stage << ": " << s.seconds << " s\n";

@@ -19,7 +19,8 @@ std::vector<NamedCamera> FromViews(const std::vector<BundleView>& views) {
 
 }  // namespace
 
-std::vector<NamedCamera> CamerasFromColmap(const std::filesystem::path& model_dir, const Bundle& bundle) {
+std::vector<NamedCamera> CamerasFromColmap(const std::filesystem::path& model_dir, const Bundle& bundle,
+                                           const Similarity3* reference_from_world) {
   const ColmapModel model = ReadColmapModel(model_dir);
   std::vector<NamedCamera> cameras;
   for (const auto& [id, image] : model.images) {
@@ -32,7 +33,8 @@ std::vector<NamedCamera> CamerasFromColmap(const std::filesystem::path& model_di
     const PinholeCamera camera{intrinsics.width, intrinsics.height, FocalX(intrinsics),
                                FocalY(intrinsics), PrincipalX(intrinsics), PrincipalY(intrinsics)};
     // x_cam = R x_world + t = R (x_local + origin) + t
-    Rigid3 cam_from_local = image.CamFromWorld();
+    Rigid3 cam_from_local = reference_from_world ? reference_from_world->CamFromModel(image.CamFromWorld())
+                                                 : image.CamFromWorld();
     cam_from_local.translation += cam_from_local.rotation * bundle.origin;
     const std::string stem = std::filesystem::path(image.name).stem().string();
     cameras.push_back({stem, camera, cam_from_local});

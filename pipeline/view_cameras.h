@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "io/bundle.h"
+#include "pipeline/pose_comparison.h"
 
 namespace ulr {
 
@@ -24,7 +25,9 @@ std::vector<NamedCamera> SelectCameras(const Bundle& bundle, const std::string& 
                                        int width, int height, double elevation_deg);
 
 // Cameras of a COLMAP model, moved into the bundle's local frame (x_local = x_world - origin).
-std::vector<NamedCamera> CamerasFromColmap(const std::filesystem::path& model_dir,
-                                           const Bundle& bundle);
+// With `reference_from_world`, the model is in another frame (a ground truth, say) that
+// this similarity maps the bundle's world into; its cameras are carried back first.
+std::vector<NamedCamera> CamerasFromColmap(const std::filesystem::path& model_dir, const Bundle& bundle,
+                                           const Similarity3* reference_from_world = nullptr);
 
 }  // namespace ulr

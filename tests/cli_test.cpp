@@ -179,6 +179,19 @@ TEST(Cli, RenderAndEvalHeadless) {
   EXPECT_TRUE(fs::exists(tmp / "pictures/test_001.png"));
   // Without --reference: the bundle's own held-out views.
   EXPECT_EQ(Ulr("-q eval " + scene + "/bundle").exit_code, 0);
+  // Aligned to the bundle itself, the reference views stay where they are.
+  const CommandResult aligned =
+      Ulr("-q eval " + scene + "/bundle --reference " + scene + "/test --align-to " + scene + "/bundle");
+  ASSERT_EQ(aligned.exit_code, 0) << aligned.output;
+  const auto mean_psnr = [](const std::string& output) {
+    const size_t at = output.find("mean  PSNR ");
+    return at == std::string::npos ? -1.0 : std::stod(output.substr(at + 11));
+  };
+  EXPECT_NE(aligned.output.find("reference aligned through"), std::string::npos) << aligned.output;
+  EXPECT_NEAR(mean_psnr(aligned.output), mean_psnr(eval.output), 0.011) << aligned.output;
+  const CommandResult unreferenced = Ulr("-q eval " + scene + "/bundle --align-to " + scene + "/bundle");
+  EXPECT_EQ(unreferenced.exit_code, 1);
+  EXPECT_NE(unreferenced.output.find("--align-to needs --reference"), std::string::npos) << unreferenced.output;
 
   const CommandResult bad = Ulr("-q render " + scene + "/bundle " + (tmp / "bad").string() + " --alpha 0.5");
   EXPECT_EQ(bad.exit_code, 1);
