@@ -79,8 +79,8 @@ PoissonProxy MeshWithPoisson(const ColmapInstallation& colmap, const TriangleMes
   WritePly(points, cloud, PlyFormat::kBinaryFloatPoints);
   PoissonProxy out;
   // Trimming cuts away surface Poisson guessed far from the points; an inside test does
-  // that better, and trimmed where the points are thin (sparse points of 297 photos,
-  // trim 5) the mesh had holes: 21.6 dB on held-out views instead of 19.0 untrimmed.
+  // that better, and trimming also cuts where the points are thin: on 297 photos' sparse
+  // points, trim 5 left holes in the jug (held-out views 19.0 dB; untrimmed 21.6 dB).
   const std::vector<const char*> trims = inside ? std::vector<const char*>{"0"} : std::vector<const char*>{"5", "3", "0"};
   for (const char* trim : trims) {
     const fs::path mesh_file = workspace / StrCat("proxy_mesh_trim", trim, ".ply");

@@ -173,9 +173,10 @@ TriangleMesh OrientedPoints(const ColmapModel& model, const std::vector<uint64_t
   return cloud;
 }
 
-// With masks: the visual hull fills where the sparse points leave gaps (hull samples
-// farther than 2 voxels from any sparse point join the cloud), and sparse points outside
-// the hull (mismatches) leave it. Returns the hull for clipping the mesh.
+// With masks: the visual hull fills where the sparse points leave gaps (samples of its
+// outline farther than a voxel from any sparse point, and hiding none, join the cloud),
+// and sparse points outside the hull (mismatches) leave it. Returns the hull, whose
+// voxel size sets the clip's tolerance.
 VoxelGrid AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& point_ids, const fs::path& masks,
                         int threads, TriangleMesh& cloud, std::string* note) {
   Aabb box = BoundingBox(cloud);
@@ -468,7 +469,8 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
     // With masks, faces must lie inside every silhouette, to 1.5 voxels: the Poisson
     // surface wanders about half a percent of the radius around the true one, so a
     // tighter clip cuts those faces out and punches holes (held-out PSNR on the CI
-    // scene: 15.4 dB at a quarter voxel, 19.3 at half, 21.1 at one, 21.4 at 1.5).
+    // scene: 15.4 dB at a quarter voxel, 19.3 at half, 21.1 at one, 21.4 at 1.5; measured
+    // with Poisson trim 3 and the fill 2 voxels from sparse points).
     InsideTest inside;
     if (hull) {
       inside = [&, tolerance = 1.5 * hull->voxel_size](const std::vector<Eigen::Vector3d>& points) {
