@@ -59,7 +59,7 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
   std::cout << "camera model " << summary.camera_model << "\n" << FormatGeometryComparison(geometry);
   // Issue 4's targets are 0.2 degrees and 0.5% of the radius. Over runs (COLMAP's mapper
   // is not deterministic on 2 threads) the worst rotation was 0.09-0.19 degrees, the
-  // median centre error 0.34-0.50% and the worst 1.1-1.6%: the bounds leave room for
+  // median centre error 0.30-0.50% and the worst 0.89-1.9%: the bounds leave room for
   // that spread, and would catch a lens model gone wrong (SIMPLE_RADIAL alone: 0.48
   // degrees) or the 4 px filter (0.66 degrees).
   EXPECT_LE(poses.worst_rotation_deg, 0.3);
