@@ -34,6 +34,7 @@ if(ULR_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
+  include(tests/ulr_tests.cmake)
 endif()
 
 # Module order (docs/architecture.md): io <- render <- pipeline. Links enforce it.

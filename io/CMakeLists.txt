@@ -1,6 +1,7 @@
-# ulr_io: file formats and plain data (bundle, COLMAP models, meshes, images).
-# Links neither render nor pipeline (docs/architecture.md).
-file(GLOB ULR_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# ulr_io: file formats and plain data. One sub-folder per concern (docs/architecture.md):
+# core (errors, atomic files, JSON, zip), geometry, image, ply, bundle, colmap, agisoft.
+# Links neither render nor pipeline.
+file(GLOB_RECURSE ULR_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER ULR_IO_SOURCES EXCLUDE REGEX "_test\\.cpp$")
 add_library(ulr_io STATIC ${ULR_IO_SOURCES})
 target_include_directories(ulr_io PUBLIC ${PROJECT_SOURCE_DIR})
@@ -10,13 +11,10 @@ target_link_libraries(ulr_io
 target_compile_definitions(ulr_io PUBLIC ULR_VERSION="${PROJECT_VERSION}")
 
 if(ULR_BUILD_TESTS)
-  file(GLOB ULR_IO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-  if(ULR_IO_TESTS)
-    add_executable(ulr_io_test ${ULR_IO_TESTS})
-    target_link_libraries(ulr_io_test PRIVATE ulr_io nlohmann_json::nlohmann_json
-                          OpenImageIO::OpenImageIO PkgConfig::LIBZIP GTest::gtest_main)
-    target_include_directories(ulr_io_test PRIVATE ${PROJECT_SOURCE_DIR})
-    target_compile_definitions(ulr_io_test PRIVATE ULR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    gtest_discover_tests(ulr_io_test DISCOVERY_TIMEOUT 60)
-  endif()
+  file(GLOB_RECURSE ULR_IO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+  add_executable(ulr_io_test ${ULR_IO_TESTS})
+  target_link_libraries(ulr_io_test PRIVATE ulr_io nlohmann_json::nlohmann_json
+                        OpenImageIO::OpenImageIO PkgConfig::LIBZIP GTest::gtest_main)
+  target_compile_definitions(ulr_io_test PRIVATE ULR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  ulr_add_gtests(ulr_io_test)
 endif()

@@ -1,7 +1,7 @@
-# ulr_pipeline: the stages behind each subcommand (synth, info, preview, ...), and the
-# `ulr` executable. Uses io and render.
-file(GLOB ULR_PIPELINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER ULR_PIPELINE_SOURCES EXCLUDE REGEX "(_test|main)\\.cpp$")
+# ulr_pipeline: the stages behind each subcommand, one sub-folder per concern
+# (docs/architecture.md), and the `ulr` executable. Uses io and render.
+file(GLOB_RECURSE ULR_PIPELINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER ULR_PIPELINE_SOURCES EXCLUDE REGEX "(_test|/main)\\.cpp$")
 add_library(ulr_pipeline STATIC ${ULR_PIPELINE_SOURCES})
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 target_link_libraries(ulr_pipeline PUBLIC ulr_io ulr_render PRIVATE nlohmann_json::nlohmann_json ${OpenCV_LIBS})
@@ -12,14 +12,13 @@ target_link_libraries(ulr PRIVATE ulr_pipeline CLI11::CLI11)
 set_target_properties(ulr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 if(ULR_BUILD_TESTS)
-  file(GLOB ULR_PIPELINE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-  if(ULR_PIPELINE_TESTS)
-    add_executable(ulr_pipeline_test ${ULR_PIPELINE_TESTS})
-    target_link_libraries(ulr_pipeline_test PRIVATE ulr_pipeline nlohmann_json::nlohmann_json
-                          GTest::gtest_main)
-    target_compile_definitions(ulr_pipeline_test PRIVATE ULR_EXECUTABLE="$<TARGET_FILE:ulr>"
-                               ULR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    add_dependencies(ulr_pipeline_test ulr)
-    gtest_discover_tests(ulr_pipeline_test DISCOVERY_TIMEOUT 60)
-  endif()
+  file(GLOB_RECURSE ULR_PIPELINE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+  add_executable(ulr_pipeline_test ${ULR_PIPELINE_TESTS})
+  target_link_libraries(ulr_pipeline_test PRIVATE ulr_pipeline nlohmann_json::nlohmann_json
+                        GTest::gtest_main)
+  target_compile_definitions(ulr_pipeline_test PRIVATE ULR_EXECUTABLE="$<TARGET_FILE:ulr>"
+                             ULR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             ULR_TEST_SCENE_DIR="${PROJECT_BINARY_DIR}/test-scenes")
+  add_dependencies(ulr_pipeline_test ulr)
+  ulr_add_gtests(ulr_pipeline_test)
 endif()

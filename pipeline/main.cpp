@@ -5,18 +5,18 @@
 #include <cstdio>
 #include <iostream>
 
-#include "io/error.h"
-#include "pipeline/bundle_info.h"
-#include "pipeline/eval.h"
-#include "pipeline/pose_comparison.h"
-#include "pipeline/import_colmap.h"
-#include "pipeline/import_psz.h"
-#include "pipeline/reconstruct.h"
-#include "pipeline/render_command.h"
-#include "pipeline/preview.h"
+#include "io/core/error.h"
+#include "pipeline/eval/eval.h"
+#include "pipeline/eval/pose_comparison.h"
+#include "pipeline/import/import_colmap.h"
+#include "pipeline/import/import_psz.h"
 #include "pipeline/progress.h"
-#include "pipeline/synth.h"
-#include "pipeline/viewer.h"
+#include "pipeline/reconstruct/reconstruct.h"
+#include "pipeline/show/bundle_info.h"
+#include "pipeline/show/preview.h"
+#include "pipeline/show/render_command.h"
+#include "pipeline/show/viewer.h"
+#include "pipeline/synth/synth.h"
 
 namespace {
 
@@ -29,7 +29,7 @@ void AddSynthCommand(CLI::App& app, ulr::SynthOptions& o) {
   cmd->add_option("output", o.output, "Output directory (must not exist, unless --force)")
       ->required();
   cmd->add_option("--preset", o.preset,
-                  "Capture preset: paper (132 photos, 1024x768, the seed paper's rings), ci (66, "
+                  "Capture preset: paper (132 photos, 1024x768, Berrier et al.'s rings), ci (66, "
                   "320x240), sparse (12, 256x192), dense (297, 320x240), tiny (9, 128x96)")
       ->capture_default_str();
   cmd->add_option("--object", o.object, "Object: jug (glossy bronze, handle, concave) or stone (matte)")

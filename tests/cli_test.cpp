@@ -7,10 +7,12 @@
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <random>
 
-#include "io/image.h"
+#include "io/image/image.h"
 #include "tests/temp_dir.h"
 
 namespace {
@@ -37,17 +39,53 @@ CommandResult Ulr(const std::string& args, const std::string& env = "") {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
 }
 
+// Option lines of a CLI11 help page ("  --name TYPE=default   description") whose
+// description is missing: neither after the option on its line nor on the next line.
+std::vector<std::string> UndescribedOptions(const std::string& help) {
+  std::vector<std::string> lines;
+  for (size_t start = 0; start < help.size();) {
+    const size_t end = help.find('\n', start);
+    lines.push_back(help.substr(start, end == std::string::npos ? std::string::npos : end - start));
+    start = end == std::string::npos ? help.size() : end + 1;
+  }
+  std::vector<std::string> undescribed;
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const std::string& line = lines[i];
+    if (line.rfind("  -", 0) != 0) continue;
+    // The option column ends at the first run of two spaces after the name.
+    const size_t gap = line.find("  ", 2);
+    const bool described_here = gap != std::string::npos && line.find_first_not_of(' ', gap) != std::string::npos;
+    const bool described_below = i + 1 < lines.size() && lines[i + 1].rfind("      ", 0) == 0 &&
+                                 lines[i + 1].find_first_not_of(' ') != std::string::npos;
+    if (!described_here && !described_below) undescribed.push_back(line);
+  }
+  return undescribed;
+}
+
 TEST(Cli, HelpExplainsEveryCommandAndOption) {
   const CommandResult help = Ulr("--help");
   EXPECT_EQ(help.exit_code, 0);
-  for (const char* word : {"synth", "info", "preview"}) {
-    EXPECT_NE(help.output.find(word), std::string::npos) << word;
-  }
-  const CommandResult synth = Ulr("synth --help");
-  EXPECT_EQ(synth.exit_code, 0);
-  for (const char* option : {"--preset", "--object", "--mode", "--seed", "--distortion", "--noise",
-                             "--exposure-jitter", "--background", "--supersampling", "--force"}) {
-    EXPECT_NE(synth.output.find(option), std::string::npos) << option;
+  // Every subcommand, and options each must offer.
+  const std::vector<std::pair<std::string, std::vector<std::string>>> commands = {
+      {"synth", {"--preset", "--object", "--mode", "--seed", "--distortion", "--noise", "--exposure-jitter",
+                 "--background", "--supersampling", "--force"}},
+      {"info", {"--json"}},
+      {"preview", {"--frames", "--force"}},
+      {"render", {"--cameras", "--mode", "--alpha", "--no-occlusion", "--texture-size", "--format", "--force"}},
+      {"eval", {"--reference", "--json", "--pictures", "--poses", "--align-to", "--mode"}},
+      {"view", {"--mode", "--alpha"}},
+      {"import-colmap", {"--masks", "--holdout-every", "--force"}},
+      {"reconstruct", {"--masks", "--mesh", "--workspace", "--camera-model", "--matcher", "--force"}},
+      {"import-psz", {"--photos", "--mesh", "--chunk", "--allow-missing-photos", "--force"}},
+  };
+  for (const auto& [command, options] : commands) {
+    EXPECT_NE(help.output.find("  " + command + " "), std::string::npos) << command << " missing from --help";
+    const CommandResult sub = Ulr(command + " --help");
+    EXPECT_EQ(sub.exit_code, 0) << command;
+    for (const std::string& option : options) {
+      EXPECT_NE(sub.output.find(option), std::string::npos) << command << " " << option;
+    }
+    EXPECT_EQ(UndescribedOptions(sub.output), std::vector<std::string>{}) << command;
   }
 }
 

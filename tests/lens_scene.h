@@ -5,21 +5,19 @@
 
 #include <filesystem>
 
-#include "pipeline/progress.h"
-#include "pipeline/synth.h"
+#include "pipeline/synth/synth.h"
+#include "tests/shared_scene.h"
 
 namespace ulr::testing {
 
-inline void MakeLensScene(const std::filesystem::path& output) {
-  Progress::SetQuiet(true);
+inline std::filesystem::path LensScene() {
   SynthOptions o;
-  o.output = output;
   o.preset = "sparse";
   o.width = 256;
   o.noise = 0.0;
   o.distortion = "opencv";
   o.test_views = 2;
-  RunSynth(o);
+  return SharedScene("lens", o);
 }
 
 }  // namespace ulr::testing

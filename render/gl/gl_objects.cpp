@@ -1,6 +1,8 @@
 #include "render/gl/gl_objects.h"
 
-#include "io/error.h"
+#include <algorithm>
+
+#include "io/core/error.h"
 
 namespace ulr::gl {
 namespace {
@@ -48,26 +50,24 @@ Texture CreateTexture(GLenum target) {
   glCreateTextures(target, 1, &id);
   return Texture(id);
 }
-Buffer CreateBuffer() {
-  GLuint id = 0;
-  glCreateBuffers(1, &id);
-  return Buffer(id);
+int FullMipLevels(int width, int height) {
+  int levels = 1;
+  for (int s = std::max(width, height); s > 1; s /= 2) ++levels;
+  return levels;
 }
-VertexArray CreateVertexArray() {
+namespace {
+// One object from a glCreate* entry point (a pointer epoxy resolves at run time).
+template <typename Object>
+Object CreateOne(void (*create)(GLsizei, GLuint*)) {
   GLuint id = 0;
-  glCreateVertexArrays(1, &id);
-  return VertexArray(id);
+  create(1, &id);
+  return Object(id);
 }
-Framebuffer CreateFramebuffer() {
-  GLuint id = 0;
-  glCreateFramebuffers(1, &id);
-  return Framebuffer(id);
-}
-Renderbuffer CreateRenderbuffer() {
-  GLuint id = 0;
-  glCreateRenderbuffers(1, &id);
-  return Renderbuffer(id);
-}
+}  // namespace
+Buffer CreateBuffer() { return CreateOne<Buffer>(glCreateBuffers); }
+VertexArray CreateVertexArray() { return CreateOne<VertexArray>(glCreateVertexArrays); }
+Framebuffer CreateFramebuffer() { return CreateOne<Framebuffer>(glCreateFramebuffers); }
+Renderbuffer CreateRenderbuffer() { return CreateOne<Renderbuffer>(glCreateRenderbuffers); }
 
 Program LinkProgram(const std::vector<ShaderStage>& stages) {
   std::vector<Shader> shaders;

@@ -72,6 +72,8 @@ using Shader = Owned<ShaderTraits>;
 using Program = Owned<ProgramTraits>;
 
 Texture CreateTexture(GLenum target);
+// Levels of a full mip chain for a width x height texture, down to 1x1.
+int FullMipLevels(int width, int height);
 Buffer CreateBuffer();
 VertexArray CreateVertexArray();
 Framebuffer CreateFramebuffer();

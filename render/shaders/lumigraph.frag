@@ -1,12 +1,13 @@
 // Unstructured lumigraph rendering, per pixel over all source views.
 //
 // Weights (u_mode):
-//  0 improved — Berrier et al. (seed paper, section IV): w = c^a / (1 - c^a), c the cosine
+//  0 improved — Berrier et al., "Improved Appearance Rendering for Photogrammetrically
+//    Acquired 3D Models", section IV: w = c^a / (1 - c^a), c the cosine
 //    between (C_i - p) and (D - p); all views; evaluated in the log domain.
 //  1 buehler  — Buehler et al. 2001: penalty = angle, thresh = the k-th smallest penalty,
 //    w = 1/penalty - 1/thresh for the views below it.
 //  2 diffuse  — view-independent: the improved weight with c taken against the surface
-//    normal instead of the viewer: the flat texture photogrammetry exports (seed Fig. 1).
+//    normal instead of the viewer: the flat texture photogrammetry exports (Berrier et al., Fig. 1).
 // A view gets no weight where p falls outside its image, behind it, outside its mask,
 // or where its depth map shows a closer surface (tolerance grows with depth and slope).
 // 1 - c comes from the half-angle, |u - v|^2 / 2, with no cancellation; normalization

@@ -1,4 +1,4 @@
-// Per-view depth maps (seed paper, "Occlusion Detection"; Wood et al.'s shadow-map
+// Per-view depth maps (Berrier et al., "Occlusion Detection"; Wood et al.'s shadow-map
 // test): the proxy mesh seen from one source camera, storing camera-frame depth z.
 layout(location = 0) in vec3 a_position;
 

@@ -1,0 +1,116 @@
+#include "io/core/atomic_directory.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <stdio.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <system_error>
+
+#include "io/core/error.h"
+
+namespace ulr {
+namespace fs = std::filesystem;
+namespace {
+
+std::string StagingPrefix(const fs::path& destination) {
+  return StrCat(".", destination.filename().string(), ".partial-");
+}
+
+bool ProcessIsAlive(long pid) {
+  if (pid <= 0) return false;
+  return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
+}
+
+fs::path Normalized(fs::path path) {
+  // "out/" has an empty filename; the staging name needs the last real component.
+  path = path.lexically_normal();
+  if (!path.has_filename()) path = path.parent_path();
+  if (path.is_relative()) path = fs::absolute(path);
+  return path;
+}
+
+}  // namespace
+
+AtomicDirectory::AtomicDirectory(fs::path destination, AtomicDirectoryOptions options)
+    : destination_(Normalized(std::move(destination))), options_(std::move(options)) {
+  CheckDestination();
+  std::error_code ec;
+  fs::create_directories(destination_.parent_path(), ec);
+  if (ec) ThrowIn(destination_.parent_path(), StrCat("cannot create directory: ", ec.message()));
+  RemoveStaleStagingDirectories();
+
+  static std::atomic<int> counter{0};
+  staging_ = destination_.parent_path() /
+             StrCat(StagingPrefix(destination_), ::getpid(), "-", counter++);
+  fs::remove_all(staging_, ec);
+  if (!fs::create_directory(staging_, ec) || ec) {
+    ThrowIn(staging_, StrCat("cannot create staging directory: ", ec.message()));
+  }
+}
+
+AtomicDirectory::~AtomicDirectory() {
+  if (committed_) return;
+  std::error_code ignored;
+  fs::remove_all(staging_, ignored);
+}
+
+void AtomicDirectory::CheckDestination() const {
+  std::error_code ec;
+  if (!fs::exists(destination_, ec)) return;
+  if (!options_.force) {
+    ThrowIn(destination_, "already exists; pass --force to replace it");
+  }
+  if (!fs::is_directory(destination_, ec)) {
+    ThrowIn(destination_, "exists and is not a directory; refusing to replace it");
+  }
+  if (fs::is_empty(destination_, ec)) return;
+  for (const std::string& marker : options_.replaceable_if_contains) {
+    if (fs::exists(destination_ / marker, ec)) return;
+  }
+  ThrowIn(destination_,
+          "exists and does not look like an output of this command; refusing to replace it "
+          "even with --force");
+}
+
+void AtomicDirectory::RemoveStaleStagingDirectories() const {
+  const std::string prefix = StagingPrefix(destination_);
+  std::error_code ec;
+  for (const fs::directory_entry& entry : fs::directory_iterator(destination_.parent_path(), ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const long pid = std::strtol(name.c_str() + prefix.size(), nullptr, 10);
+    // A live owner (this process included) may still be writing; only orphans go.
+    if (pid == ::getpid() || ProcessIsAlive(pid)) continue;
+    std::error_code ignored;
+    fs::remove_all(entry.path(), ignored);
+  }
+}
+
+void AtomicDirectory::Commit() {
+  if (committed_) throw Error(StrCat(destination_.string(), ": committed twice"));
+  std::error_code ec;
+  if (!fs::exists(destination_, ec)) {
+    // rename(2) fails with EEXIST/ENOTEMPTY if someone created the destination meanwhile:
+    // we never clobber a directory we did not check.
+    if (::rename(staging_.c_str(), destination_.c_str()) != 0) {
+      ThrowIn(destination_, StrCat("cannot move output into place: ", std::strerror(errno)));
+    }
+    committed_ = true;
+    return;
+  }
+  CheckDestination();
+  // Swap atomically: at every instant the destination holds either the old or the
+  // new tree. The old one ends up at the staging path and is removed.
+  if (::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, destination_.c_str(), RENAME_EXCHANGE) !=
+      0) {
+    ThrowIn(destination_, StrCat("cannot replace the existing output: ", std::strerror(errno)));
+  }
+  committed_ = true;
+  fs::remove_all(staging_, ec);
+}
+
+}  // namespace ulr

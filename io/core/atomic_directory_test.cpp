@@ -1,0 +1,130 @@
+#include "io/core/atomic_directory.h"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fstream>
+
+#include "io/core/error.h"
+#include "tests/temp_dir.h"
+
+namespace ulr {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::TempDir;
+
+void Touch(const fs::path& p, const std::string& text = "x") { std::ofstream(p) << text; }
+
+std::string Read(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+int CountStaging(const fs::path& parent) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(parent)) {
+    if (e.path().filename().string().find(".partial-") != std::string::npos) ++n;
+  }
+  return n;
+}
+
+TEST(AtomicDirectory, AppearsOnlyOnCommit) {
+  TempDir tmp;
+  const fs::path out = tmp / "out";
+  {
+    AtomicDirectory dir(out, {});
+    Touch(dir.staging() / "bundle.json");
+    EXPECT_FALSE(fs::exists(out));
+    dir.Commit();
+  }
+  EXPECT_TRUE(fs::exists(out / "bundle.json"));
+  EXPECT_EQ(CountStaging(tmp.path()), 0);
+}
+
+TEST(AtomicDirectory, RefusesExistingWithoutForce) {
+  TempDir tmp;
+  fs::create_directories(tmp / "out");
+  Touch(tmp / "out/bundle.json", "old");
+  try {
+    AtomicDirectory dir(tmp / "out", {});
+    FAIL() << "an existing output was accepted without force";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("already exists; pass --force"), std::string::npos);
+  }
+  EXPECT_EQ(Read(tmp / "out/bundle.json"), "old");
+}
+
+TEST(AtomicDirectory, ForceReplacesAnOutputAtomically) {
+  TempDir tmp;
+  fs::create_directories(tmp / "out");
+  Touch(tmp / "out/bundle.json", "old");
+  Touch(tmp / "out/stale.txt");
+  AtomicDirectory dir(tmp / "out", {true, {"bundle.json"}});
+  Touch(dir.staging() / "bundle.json", "new");
+  EXPECT_EQ(Read(tmp / "out/bundle.json"), "old");  // untouched until commit
+  dir.Commit();
+  EXPECT_EQ(Read(tmp / "out/bundle.json"), "new");
+  EXPECT_FALSE(fs::exists(tmp / "out/stale.txt"));
+  EXPECT_EQ(CountStaging(tmp.path()), 0);
+}
+
+TEST(AtomicDirectory, ForceNeverReplacesAForeignDirectory) {
+  TempDir tmp;
+  fs::create_directories(tmp / "photos");
+  Touch(tmp / "photos/IMG_0001.JPG");
+  EXPECT_THROW(AtomicDirectory(tmp / "photos", {true, {"bundle.json"}}), Error);
+  EXPECT_TRUE(fs::exists(tmp / "photos/IMG_0001.JPG"));
+  Touch(tmp / "file");
+  EXPECT_THROW(AtomicDirectory(tmp / "file", {true, {"bundle.json"}}), Error);
+}
+
+TEST(AtomicDirectory, FailureBeforeCommitLeavesNothing) {
+  TempDir tmp;
+  try {
+    AtomicDirectory dir(tmp / "out", {});
+    Touch(dir.staging() / "half-written");
+    throw Error("simulated failure while writing");
+  } catch (const Error&) {
+  }
+  EXPECT_FALSE(fs::exists(tmp / "out"));
+  EXPECT_EQ(CountStaging(tmp.path()), 0);
+}
+
+TEST(AtomicDirectory, KilledWriterLeavesNoPartialOutputAndIsCleanedUp) {
+  TempDir tmp;
+  const fs::path out = tmp / "out";
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    // The child writes part of an output and is killed mid-write: no destructor runs.
+    AtomicDirectory dir(out, {});
+    Touch(dir.staging() / "bundle.json", "{ \"views\": [");
+    ::raise(SIGKILL);
+    ::_exit(0);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_FALSE(fs::exists(out)) << "a killed writer left a partial output";
+  EXPECT_EQ(CountStaging(tmp.path()), 1);  // its hidden staging directory
+  {
+    AtomicDirectory next(out, {});  // the next writer removes the orphan
+    EXPECT_EQ(CountStaging(tmp.path()), 1);  // only its own
+    next.Commit();
+  }
+  EXPECT_EQ(CountStaging(tmp.path()), 0);
+  EXPECT_TRUE(fs::is_directory(out));
+}
+
+TEST(AtomicDirectory, TrailingSlashNamesTheSameDirectory) {
+  TempDir tmp;
+  AtomicDirectory dir(tmp.path().string() + "/out/", {});
+  dir.Commit();
+  EXPECT_TRUE(fs::is_directory(tmp / "out"));
+}
+
+}  // namespace
+}  // namespace ulr

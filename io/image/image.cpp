@@ -1,0 +1,196 @@
+#include "io/image/image.h"
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cctype>
+#include <string>
+#include <cmath>
+#include <memory>
+#include <system_error>
+
+#include "io/core/atomic_file.h"
+#include "io/core/error.h"
+
+namespace ulr {
+namespace {
+
+std::unique_ptr<OIIO::ImageInput> OpenInput(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) ThrowIn(path, "image file does not exist");
+  auto input = OIIO::ImageInput::open(path.string());
+  if (!input) ThrowIn(path, StrCat("cannot read image: ", OIIO::geterror()));
+  return input;
+}
+
+}  // namespace
+
+ImageInfo ReadImageInfo(const std::filesystem::path& path) {
+  auto input = OpenInput(path);
+  const OIIO::ImageSpec& spec = input->spec();
+  ImageInfo info{spec.width, spec.height, spec.nchannels};
+  input->close();
+  return info;
+}
+
+namespace {
+
+// Millimetres per EXIF FocalPlaneResolutionUnit (2 inch, 3 cm, 4 mm, 5 micrometre).
+double MillimetresPerResolutionUnit(int unit) {
+  switch (unit) {
+    case 3: return 10.0;
+    case 4: return 1.0;
+    case 5: return 1e-3;
+    default: return 25.4;  // 2, and EXIF's default when the tag is missing
+  }
+}
+
+double FocalLengthPixels(const OIIO::ImageSpec& spec, double focal_mm) {
+  const double width = spec.width, height = spec.height;
+  double focal_px = 0.0;
+  const float x_resolution = spec.get_float_attribute("Exif:FocalPlaneXResolution", 0.0f);
+  if (focal_mm > 0 && x_resolution > 0) {
+    const double unit_mm = MillimetresPerResolutionUnit(spec.get_int_attribute("Exif:FocalPlaneResolutionUnit", 2));
+    focal_px = focal_mm * x_resolution / unit_mm;
+    // The resolution describes the sensor's full-size image; a resized file keeps it.
+    const int sensor_width = spec.get_int_attribute("Exif:PixelXDimension", 0);
+    if (sensor_width > 0 && sensor_width != spec.width) focal_px *= width / sensor_width;
+  } else if (const int f35 = spec.get_int_attribute("Exif:FocalLengthIn35mmFilm", 0); f35 > 0) {
+    focal_px = f35 * std::hypot(width, height) / std::hypot(36.0, 24.0);
+  }
+  // Between a 170-degree fisheye and a 6-degree telephoto; anything else is a bad tag.
+  const double longest = std::max(width, height);
+  return focal_px > 0.05 * longest && focal_px < 20.0 * longest ? focal_px : 0.0;
+}
+
+}  // namespace
+
+PhotoMetadata ReadPhotoMetadata(const std::filesystem::path& path) {
+  auto input = OpenInput(path);
+  const OIIO::ImageSpec& spec = input->spec();
+  PhotoMetadata m;
+  m.width = spec.width;
+  m.height = spec.height;
+  m.make = spec.get_string_attribute("Make");
+  m.model = spec.get_string_attribute("Model");
+  m.focal_length_mm = std::max(0.0f, spec.get_float_attribute("Exif:FocalLength", 0.0f));
+  m.focal_length_px = FocalLengthPixels(spec, m.focal_length_mm);
+  m.orientation = spec.get_int_attribute("Orientation", 1);
+  input->close();
+  return m;
+}
+
+void CheckImageDecodes(const std::filesystem::path& path) {
+  auto input = OpenInput(path);
+  const OIIO::ImageSpec& spec = input->spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) ThrowIn(path, "image has no pixels");
+  constexpr int kBand = 256;
+  std::vector<uint8_t> band(static_cast<size_t>(spec.scanline_bytes(true)) * kBand);
+  for (int y = spec.y; y < spec.y + spec.height; y += kBand) {
+    const int end = std::min(y + kBand, spec.y + spec.height);
+    if (!input->read_scanlines(0, 0, y, end, 0, 0, spec.nchannels, spec.format, band.data()) ||
+        input->has_error()) {
+      ThrowIn(path, StrCat("cannot decode image (corrupt or truncated?): ", input->geterror()));
+    }
+  }
+  input->close();
+}
+
+Image ReadImage(const std::filesystem::path& path) {
+  auto input = OpenInput(path);
+  const OIIO::ImageSpec& spec = input->spec();
+  if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) {
+    ThrowIn(path, "image has no pixels");
+  }
+  Image image(spec.width, spec.height, spec.nchannels);
+  if (!input->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.data.data()) ||
+      input->has_error()) {
+    ThrowIn(path, StrCat("cannot decode image: ", input->geterror()));
+  }
+  input->close();
+  return image;
+}
+
+void WriteImage(const std::filesystem::path& path, const Image& image, PixelDepth depth) {
+  if (image.empty() || image.width <= 0 || image.height <= 0 ||
+      image.data.size() != static_cast<size_t>(image.width) * image.height * image.channels) {
+    ThrowIn(path, "refusing to write an empty or inconsistent image");
+  }
+  AtomicFile file(path);
+  auto output = OIIO::ImageOutput::create(path.string());
+  if (!output) ThrowIn(path, StrCat("no image writer for this extension: ", OIIO::geterror()));
+
+  OIIO::TypeDesc type = OIIO::TypeDesc::UINT8;
+  std::vector<uint8_t> bytes8;
+  std::vector<uint16_t> bytes16;
+  const void* pixels = image.data.data();
+  if (depth == PixelDepth::kUint8) {
+    bytes8.resize(image.data.size());
+    std::transform(image.data.begin(), image.data.end(), bytes8.begin(), QuantizeUnorm8);
+    pixels = bytes8.data();
+  } else if (depth == PixelDepth::kUint16) {
+    type = OIIO::TypeDesc::UINT16;
+    bytes16.resize(image.data.size());
+    std::transform(image.data.begin(), image.data.end(), bytes16.begin(), [](float v) {
+      if (!(v > 0.0f)) return uint16_t{0};
+      return static_cast<uint16_t>(std::lround(std::min(v, 1.0f) * 65535.0f));
+    });
+    pixels = bytes16.data();
+  } else {
+    type = OIIO::TypeDesc::FLOAT;
+  }
+
+  OIIO::ImageSpec spec(image.width, image.height, image.channels, type);
+  std::string extension = path.extension().string();
+  for (char& ch : extension) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (extension == ".jpg" || extension == ".jpeg") spec.attribute("Compression", "jpeg:95");
+  if (!output->open(file.staging_path().string(), spec) || !output->write_image(type, pixels) ||
+      !output->close()) {
+    ThrowIn(path, StrCat("cannot write image: ", output->geterror()));
+  }
+  file.Commit();
+}
+
+Image ResizeImage(const Image& image, int width, int height) {
+  if (width <= 0 || height <= 0) throw Error("ResizeImage: target size must be positive");
+  if (width == image.width && height == image.height) return image;
+  const OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::FLOAT);
+  const OIIO::ImageBuf source(spec, const_cast<float*>(image.data.data()));
+  const OIIO::ImageBuf resized =
+      OIIO::ImageBufAlgo::resize(source, "", 0.0f, OIIO::ROI(0, width, 0, height, 0, 1, 0, image.channels));
+  if (resized.has_error()) throw Error(StrCat("cannot resize image: ", resized.geterror()));
+  Image out(width, height, image.channels);
+  resized.get_pixels(OIIO::ROI(0, width, 0, height, 0, 1, 0, image.channels), OIIO::TypeDesc::FLOAT,
+                     out.data.data());
+  return out;
+}
+
+float SrgbToLinear(float encoded) {
+  if (encoded <= 0.04045f) return encoded / 12.92f;
+  return std::pow((encoded + 0.055f) / 1.055f, 2.4f);
+}
+
+float LinearToSrgb(float linear) {
+  if (!(linear > 0.0f)) return 0.0f;  // also maps NaN to black
+  if (linear <= 0.0031308f) return 12.92f * linear;
+  return 1.055f * std::pow(linear, 1.0f / 2.4f) - 0.055f;
+}
+
+Image EncodeSrgb(const Image& rgba) {
+  if (rgba.channels != 4) throw Error("EncodeSrgb: expected an RGBA image");
+  Image out(rgba.width, rgba.height, 3);
+  for (size_t p = 0, q = 0; p < rgba.data.size(); p += 4) {
+    for (int c = 0; c < 3; ++c) out.data[q++] = LinearToSrgb(rgba.data[p + c]);
+  }
+  return out;
+}
+
+uint8_t QuantizeUnorm8(float value) {
+  if (!(value > 0.0f)) return 0;
+  if (value >= 1.0f) return 255;
+  return static_cast<uint8_t>(std::lround(value * 255.0f));
+}
+
+}  // namespace ulr

@@ -1,0 +1,58 @@
+#include "pipeline/colmap/colmap_cli.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+
+#include "io/core/error.h"
+#include "tests/temp_dir.h"
+
+namespace ulr {
+namespace {
+
+bool HaveColmap() { return std::system("command -v colmap > /dev/null 2>&1") == 0; }
+
+TEST(ColmapCli, FindsColmapAndReadsItsCapabilities) {
+  if (!HaveColmap()) GTEST_SKIP() << "colmap is not installed (Debian package colmap)";
+  const ColmapInstallation colmap = FindColmap();
+  EXPECT_FALSE(colmap.version.empty()) << colmap.banner;
+  EXPECT_NE(colmap.banner.find("COLMAP"), std::string::npos);
+  // The banner says which build this is; the flag must agree with it.
+  EXPECT_EQ(colmap.cuda, colmap.banner.find("with CUDA") != std::string::npos);
+}
+
+TEST(ColmapCli, AFailingCommandReportsItsLog) {
+  if (!HaveColmap()) GTEST_SKIP() << "colmap is not installed (Debian package colmap)";
+  testing::TempDir tmp;
+  const ColmapInstallation colmap = FindColmap();
+  const std::filesystem::path log = tmp / "mapper.log";
+  try {
+    RunColmap(colmap, "mapper",
+              {"--database_path", (tmp / "missing.db").string(), "--image_path", tmp.path().string(),
+               "--output_path", tmp.path().string()},
+              log);
+    FAIL() << "mapper on a missing database succeeded";
+  } catch (const Error& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("colmap mapper failed"), std::string::npos) << message;
+    EXPECT_NE(message.find(log.string()), std::string::npos) << message;
+  }
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(text.find("$ "), std::string::npos);  // the command line heads its log
+}
+
+TEST(ColmapCli, MissingExecutableIsAClearError) {
+  ::setenv("ULR_COLMAP", "/nonexistent/colmap", 1);
+  try {
+    FindColmap();
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("install Debian's package `colmap`"), std::string::npos);
+  }
+  ::unsetenv("ULR_COLMAP");
+}
+
+}  // namespace
+}  // namespace ulr

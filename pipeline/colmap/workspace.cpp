@@ -1,0 +1,25 @@
+#include "pipeline/colmap/workspace.h"
+
+#include <algorithm>
+#include <system_error>
+#include <thread>
+
+#include "io/core/error.h"
+
+namespace ulr {
+namespace fs = std::filesystem;
+
+fs::path PrepareWorkspace(const fs::path& output, const fs::path& requested) {
+  const fs::path workspace =
+      requested.empty() ? fs::path(fs::absolute(output).lexically_normal().string() + ".workspace") : requested;
+  std::error_code ec;
+  fs::create_directories(workspace, ec);
+  if (ec || !fs::is_directory(workspace)) ThrowIn(workspace, StrCat("cannot create the workspace: ", ec.message()));
+  return workspace;
+}
+
+int WorkerThreads(int requested) {
+  return requested > 0 ? requested : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+}  // namespace ulr

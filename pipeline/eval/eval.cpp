@@ -1,0 +1,209 @@
+#include "pipeline/eval/eval.h"
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <memory>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "io/bundle/bundle.h"
+#include "io/core/atomic_directory.h"
+#include "io/core/atomic_file.h"
+#include "io/core/error.h"
+#include "io/core/format.h"
+#include "pipeline/progress.h"
+#include "pipeline/show/render_command.h"
+#include "pipeline/show/view_cameras.h"
+#include "render/context/headless_context.h"
+
+namespace ulr {
+namespace fs = std::filesystem;
+namespace {
+
+struct ReferenceView {
+  NamedCamera camera;
+  fs::path image;
+  fs::path mask;  // empty: none
+};
+
+std::vector<ReferenceView> ReferenceViews(const EvalOptions& options, const Bundle& bundle,
+                                          const Similarity3* reference_from_world) {
+  std::vector<ReferenceView> views;
+  if (options.reference.empty()) {
+    for (const BundleView& v : bundle.heldout_views) {
+      views.push_back({{v.name, v.camera, v.cam_from_local},
+                       options.bundle / v.image,
+                       v.mask.empty() ? fs::path() : options.bundle / v.mask});
+    }
+    if (views.empty()) {
+      throw Error(StrCat(options.bundle.string(),
+                         ": no held-out views to score; pass --reference DIR"));
+    }
+    return views;
+  }
+  const fs::path model = fs::exists(options.reference / "colmap") ? options.reference / "colmap"
+                                                                   : options.reference;
+  for (const NamedCamera& c : CamerasFromColmap(model, bundle, reference_from_world)) {
+    ReferenceView v{c, {}, {}};
+    for (const char* ext : {".png", ".jpg", ".JPG", ".tif", ".exr"}) {
+      const fs::path candidate = options.reference / "images" / (c.name + ext);
+      if (fs::exists(candidate)) v.image = candidate;
+    }
+    if (v.image.empty()) {
+      throw Error(StrCat(options.reference.string(), ": no image for reference view ", c.name,
+                         " in images/"));
+    }
+    const fs::path mask = options.reference / "masks" / (c.name + ".png");
+    if (fs::exists(mask)) v.mask = mask;
+    views.push_back(v);
+  }
+  return views;
+}
+
+}  // namespace
+
+EvalReport RunEval(const EvalOptions& options) {
+  const Bundle bundle = ReadBundle(options.bundle);
+  EvalReport report;
+  if (!options.align_to.empty()) {
+    if (options.reference.empty()) throw Error("eval: --align-to needs --reference (held-out views are in the bundle's frame)");
+    const PoseComparison alignment = ComparePoses(ReadCameraPoses(options.bundle).cam_from_world,
+                                                  ReadCameraPoses(options.align_to).cam_from_world);
+    report.reference_from_bundle = alignment.reference_from_model;
+    report.aligned_cameras = alignment.views.size();
+  }
+  const std::vector<ReferenceView> references =
+      ReferenceViews(options, bundle, report.reference_from_bundle ? &*report.reference_from_bundle : nullptr);
+  std::unique_ptr<AtomicDirectory> pictures;
+  if (!options.pictures.empty()) {
+    pictures = std::make_unique<AtomicDirectory>(options.pictures,
+                                                 AtomicDirectoryOptions{options.force, {"eval.json"}});
+  }
+  HeadlessContext context;
+  LumigraphRenderer renderer(bundle, options.bundle, options.load);
+
+  report.mode = BlendModeName(options.blend.mode);
+  report.alpha = options.blend.alpha > 0 ? options.blend.alpha : renderer.auto_alpha();
+  report.occlusion = options.blend.occlusion;
+  report.texture_size = renderer.texture_size();
+  report.gl_description = context.Description();
+  Progress progress("eval: views", references.size());
+  for (const ReferenceView& r : references) {
+    const Image reference = ReadImage(r.image);
+    if (reference.width != r.camera.camera.width || reference.height != r.camera.camera.height) {
+      ThrowIn(r.image, StrCat("is ", reference.width, "x", reference.height, " but its camera is ",
+                              r.camera.camera.width, "x", r.camera.camera.height));
+    }
+    const Image mask = r.mask.empty() ? Image() : ReadImage(r.mask);
+    const auto start = std::chrono::steady_clock::now();
+    const Image rgba = renderer.Render(r.camera.camera, r.camera.cam_from_local, options.blend);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const Image rendered = EncodeSrgb(rgba);
+    report.views.push_back({r.camera.name, ScoreImage(reference, rendered, mask), ms});
+    if (pictures) {
+      const Image heat = ErrorHeatMap(reference, rendered);
+      WriteImage(pictures->staging() / (r.camera.name + ".png"), SideBySide({&reference, &rendered, &heat}));
+    }
+    progress.Advance();
+  }
+  for (const ViewScore& v : report.views) {
+    report.mean_psnr_db += v.scores.psnr_db;
+    report.mean_ssim += v.scores.ssim;
+    report.ms_per_frame += v.ms;
+  }
+  const double n = static_cast<double>(report.views.size());
+  report.mean_psnr_db /= n;
+  report.mean_ssim /= n;
+  report.ms_per_frame /= n;
+  if (pictures) {
+    WriteFileAtomically(pictures->staging() / "eval.json", EvalReportJson(report) + "\n");
+    pictures->Commit();
+  }
+  if (!options.json.empty()) {
+    WriteFileAtomically(options.json, EvalReportJson(report) + "\n");
+  }
+  return report;
+}
+
+std::string EvalReportJson(const EvalReport& report) {
+  nlohmann::ordered_json views = nlohmann::ordered_json::array();
+  for (const ViewScore& v : report.views) {
+    views.push_back({{"name", v.name},
+                     {"psnr_db", v.scores.psnr_db},
+                     {"ssim", v.scores.ssim},
+                     {"mask_fraction", v.scores.mask_fraction},
+                     {"ms", v.ms}});
+  }
+  nlohmann::ordered_json json{{"mode", report.mode},
+                              {"alpha", report.alpha},
+                              {"occlusion", report.occlusion},
+                              {"texture_size", report.texture_size},
+                              {"mean_psnr_db", report.mean_psnr_db},
+                              {"mean_ssim", report.mean_ssim},
+                              {"ms_per_frame", report.ms_per_frame},
+                              {"opengl", report.gl_description}};
+  if (report.reference_from_bundle) {
+    json["alignment"] = {{"cameras", report.aligned_cameras}, {"scale", report.reference_from_bundle->scale}};
+  }
+  json["views"] = views;
+  return json.dump(2);
+}
+
+std::string FormatEvalReport(const EvalReport& report) {
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(2);
+  out << "mode " << report.mode << ", alpha " << report.alpha << ", occlusion "
+      << (report.occlusion ? "on" : "off") << ", textures " << report.texture_size << " px\n";
+  if (report.reference_from_bundle) {
+    out << "reference aligned through " << report.aligned_cameras << " cameras (scale "
+        << std::setprecision(6) << report.reference_from_bundle->scale << std::setprecision(2) << ")\n";
+  }
+  for (const ViewScore& v : report.views) {
+    out << "  " << v.name << "  PSNR " << v.scores.psnr_db << " dB  SSIM ";
+    out.precision(4);
+    out << v.scores.ssim;
+    out.precision(2);
+    out << "  " << v.ms << " ms\n";
+  }
+  out << "mean  PSNR " << report.mean_psnr_db << " dB  SSIM ";
+  out.precision(4);
+  out << report.mean_ssim;
+  out.precision(2);
+  out << "  " << report.ms_per_frame << " ms/frame (" << report.views.size() << " views)\n";
+  return out.str();
+}
+
+GeometryComparison CompareGeometry(const fs::path& bundle, const fs::path& reference) {
+  const CameraPoses model = ReadCameraPoses(bundle);
+  const CameraPoses truth = ReadCameraPoses(reference);
+  GeometryComparison out;
+  out.poses = ComparePoses(model.cam_from_world, truth.cam_from_world);
+  const Similarity3& s = out.poses.reference_from_model;
+  out.reference_radius = truth.scene_radius > 0 ? truth.scene_radius : model.scene_radius * s.scale;
+  if (fs::exists(reference / kBundleFileName) && fs::exists(bundle / kBundleFileName)) {
+    const Bundle ours = ReadBundle(bundle), theirs = ReadBundle(reference);
+    TriangleMesh proxy = ours.mesh, truth_mesh = theirs.mesh;
+    for (Eigen::Vector3d& v : proxy.vertices) v = s.Apply(v + ours.origin);
+    for (Eigen::Vector3d& v : truth_mesh.vertices) v += theirs.origin;
+    out.proxy = MeasureChamfer(proxy, truth_mesh);
+  }
+  return out;
+}
+
+std::string FormatGeometryComparison(const GeometryComparison& c) {
+  std::string s = FormatPoseComparison(c.poses, c.reference_radius);
+  if (c.proxy) {
+    const double unit = c.reference_radius > 0 ? c.reference_radius : 1.0;
+    const auto percent = [&](double v) { return Fixed(100.0 * v / unit, 3) + "%"; };
+    s += StrCat("  proxy:    chamfer ", percent(c.proxy->Symmetric()), " of the scene radius (proxy to reference ",
+                percent(c.proxy->a_to_b), ", 90% within ", percent(c.proxy->a_to_b_p90), "; reference to proxy ",
+                percent(c.proxy->b_to_a), ", 90% within ", percent(c.proxy->b_to_a_p90), ")\n");
+  }
+  return s;
+}
+
+}  // namespace ulr

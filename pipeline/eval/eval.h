@@ -1,0 +1,72 @@
+// `ulr eval`: render at held-out views and compare with reference photos.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/geometry/surface_distance.h"
+#include "pipeline/eval/image_metrics.h"
+#include "pipeline/eval/pose_comparison.h"
+#include "render/lumigraph/lumigraph_renderer.h"
+
+namespace ulr {
+
+struct EvalOptions {
+  std::filesystem::path bundle;     // bundle directory
+  // Reference views: a directory with colmap/ (PINHOLE cameras), images/ and optional
+  // masks/ (as `ulr synth` writes OUT/test). Empty: the bundle's held-out views.
+  std::filesystem::path reference;
+  std::filesystem::path json;       // write the scores here too (optional)
+  std::filesystem::path pictures;   // write reference | render | error pictures here (optional)
+  BlendSettings blend;
+  LumigraphLoadOptions load;
+  bool force = false;               // replace an earlier pictures directory
+  // Compare camera poses with this reference (a bundle or a COLMAP model, matched by
+  // image name) instead of rendering: after a similarity alignment, see pose_comparison.h.
+  // A reference bundle's mesh is compared with the proxy too (chamfer distance).
+  std::filesystem::path poses;
+  // The reference views are in this bundle's or COLMAP model's frame (e.g. `ulr synth`'s
+  // OUT/bundle next to OUT/test), not the scored bundle's: they are carried into it by
+  // the similarity that best aligns the two sets of cameras (matched by image name).
+  // Empty: the reference is in the bundle's frame already.
+  std::filesystem::path align_to;
+};
+
+struct ViewScore {
+  std::string name;
+  ImageScores scores;
+  double ms;
+};
+
+struct EvalReport {
+  std::vector<ViewScore> views;
+  double mean_psnr_db = 0.0;
+  double mean_ssim = 0.0;
+  double ms_per_frame = 0.0;
+  double alpha = 0.0;
+  std::string mode;
+  bool occlusion = true;
+  int texture_size = 0;
+  std::string gl_description;
+  std::optional<Similarity3> reference_from_bundle;  // with EvalOptions::align_to
+  size_t aligned_cameras = 0;                        // the cameras that alignment used
+};
+
+EvalReport RunEval(const EvalOptions& options);
+
+// `ulr eval BUNDLE --poses REFERENCE`: the bundle's cameras against the reference's and,
+// where the reference is a bundle (e.g. `ulr synth`'s ground truth), its proxy mesh
+// against the reference mesh, carried through the same similarity.
+struct GeometryComparison {
+  PoseComparison poses;
+  double reference_radius = 0.0;         // errors are reported relative to this
+  std::optional<ChamferDistance> proxy;  // reference units
+};
+GeometryComparison CompareGeometry(const std::filesystem::path& bundle, const std::filesystem::path& reference);
+std::string FormatGeometryComparison(const GeometryComparison& comparison);
+std::string EvalReportJson(const EvalReport& report);
+std::string FormatEvalReport(const EvalReport& report);
+
+}  // namespace ulr

@@ -1,0 +1,25 @@
+// Image quality inside a mask: PSNR and SSIM (Wang et al. 2004), on sRGB-encoded
+// values in [0, 1] (as the images are stored and seen).
+#pragma once
+
+#include "io/image/image.h"
+
+namespace ulr {
+
+struct ImageScores {
+  double psnr_db;       // 10 log10(1 / MSE); capped at 100 dB for identical images
+  double ssim;          // mean SSIM over the mask, averaged over RGB
+  double mask_fraction; // share of pixels scored
+};
+
+// `mask` may be empty (score everything); otherwise single channel, > 0.5 = scored.
+// Throws ulr::Error for different sizes or an empty mask.
+ImageScores ScoreImage(const Image& reference, const Image& test, const Image& mask);
+
+// A false-colour map of |reference - test| (mean over RGB), full scale at `full_scale`.
+Image ErrorHeatMap(const Image& reference, const Image& test, double full_scale = 0.25);
+
+// Images side by side (same height), for "reference | render | error" pictures.
+Image SideBySide(const std::vector<const Image*>& images);
+
+}  // namespace ulr

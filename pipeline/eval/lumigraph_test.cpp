@@ -1,0 +1,311 @@
+// The lumigraph renderer on synthetic scenes with exact ground truth.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <memory>
+
+#include "io/bundle/bundle.h"
+#include "io/image/image.h"
+#include "pipeline/eval/eval.h"
+#include "pipeline/eval/image_metrics.h"
+#include "pipeline/progress.h"
+#include "pipeline/show/render_command.h"
+#include "pipeline/synth/synth.h"
+#include "render/context/headless_context.h"
+#include "render/lumigraph/lumigraph_renderer.h"
+#include "tests/shared_scene.h"
+#include "tests/temp_dir.h"
+
+namespace ulr {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::TempDir;
+
+class LumigraphTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    Progress::SetQuiet(true);
+    tmp_ = new TempDir();
+    // The glossy jug on the paper's five rings (CI steps), small photos.
+    SynthOptions dense;
+    dense.preset = "ci";
+    dense.width = 160;
+    dense.supersampling = 2;
+    dense.noise = 0.0;
+    dense_ = new fs::path(testing::SharedScene("lumigraph-dense", dense));
+    // One ring of 12: a sparse light field.
+    SynthOptions sparse = dense;
+    sparse.preset = "sparse";
+    sparse.width = 128;
+    sparse_ = new fs::path(testing::SharedScene("lumigraph-sparse", sparse));
+  }
+  static void TearDownTestSuite() {
+    delete tmp_;
+    delete dense_;
+    delete sparse_;
+  }
+  static const fs::path& Dense() { return *dense_; }
+  static const fs::path& Sparse() { return *sparse_; }
+  static fs::path Scratch(const std::string& name) { return *tmp_ / name; }
+
+  HeadlessContext context_;
+  static TempDir* tmp_;  // scratch
+  static fs::path* dense_;
+  static fs::path* sparse_;
+};
+TempDir* LumigraphTest::tmp_ = nullptr;
+fs::path* LumigraphTest::dense_ = nullptr;
+fs::path* LumigraphTest::sparse_ = nullptr;
+
+// The object mask less its one-pixel silhouette band. Photo pixels there mix object
+// and background (anti-aliasing); the proxy covers a pixel or not, so no renderer
+// that draws the proxy can match them. Everything inside is compared.
+Image Interior(const Image& mask) {
+  Image out(mask.width, mask.height, 1);
+  for (int y = 1; y + 1 < mask.height; ++y) {
+    for (int x = 1; x + 1 < mask.width; ++x) {
+      bool inside = true;
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) inside = inside && mask.at(x + dx, y + dy, 0) > 0.5f;
+      }
+      out.at(x, y, 0) = inside ? 1.0f : 0.0f;
+    }
+  }
+  return out;
+}
+
+Image Mask(const fs::path& bundle_dir, const BundleView& v) {
+  return Interior(ReadImage(bundle_dir / v.mask));
+}
+
+bool AllFinite(const Image& image) {
+  for (float v : image.data) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
+// A copy of `source`'s files with a different view list (images are linked, not copied).
+void WriteDerivedBundle(const fs::path& source, const fs::path& target, Bundle bundle) {
+  fs::create_directories(target);
+  for (const auto& entry : fs::recursive_directory_iterator(source)) {
+    const fs::path relative = fs::relative(entry.path(), source);
+    if (entry.is_directory()) {
+      fs::create_directories(target / relative);
+    } else if (relative != "bundle.json" && !fs::exists(target / relative)) {
+      fs::create_hard_link(entry.path(), target / relative);
+    }
+  }
+  WriteBundle(bundle, target);
+}
+
+TEST_F(LumigraphTest, SourceViewsReproduceTheirPhotos) {
+  const fs::path dir = Dense() / "bundle";
+  const Bundle bundle = ReadBundle(dir);
+  LumigraphRenderer renderer(bundle, dir, {});
+  double worst = 1e9;
+  for (size_t i = 0; i < bundle.views.size(); i += 7) {
+    const BundleView& v = bundle.views[i];
+    const Image rendered = EncodeSrgb(renderer.Render(v.camera, v.cam_from_local, {}));
+    const double psnr = ScoreImage(ReadImage(dir / v.image), rendered, Mask(dir, v)).psnr_db;
+    worst = std::min(worst, psnr);
+    EXPECT_GE(psnr, 45.0) << v.name;
+  }
+  std::cout << "source views: worst PSNR " << worst << " dB inside the mask (less its silhouette band)\n";
+}
+
+TEST_F(LumigraphTest, HeldOutViewsImprovedBeatsDiffuseAndOcclusionHelps) {
+  EvalOptions options;
+  options.bundle = Dense() / "bundle";
+  options.reference = Dense() / "test";
+  const EvalReport improved = RunEval(options);
+  options.blend.mode = BlendMode::kDiffuse;
+  const EvalReport diffuse = RunEval(options);
+  options.blend.mode = BlendMode::kBuehler;
+  const EvalReport buehler = RunEval(options);
+  options.blend.mode = BlendMode::kImproved;
+  options.blend.occlusion = false;
+  const EvalReport no_occlusion = RunEval(options);
+  std::cout << "held-out mean PSNR / SSIM: improved " << improved.mean_psnr_db << " / "
+            << improved.mean_ssim << ", buehler " << buehler.mean_psnr_db << " / " << buehler.mean_ssim
+            << ", diffuse " << diffuse.mean_psnr_db << " / " << diffuse.mean_ssim
+            << ", improved without occlusion " << no_occlusion.mean_psnr_db << " / "
+            << no_occlusion.mean_ssim << "\n";
+  EXPECT_GE(improved.mean_psnr_db - diffuse.mean_psnr_db, 2.0);
+  EXPECT_GT(improved.mean_ssim, diffuse.mean_ssim);
+  // Where the handle hides part of the body from some source views, the depth test
+  // removes their ghosts: the views that change most improve, none gets worse.
+  double best_gain = -1e9, worst_gain = 1e9;
+  for (size_t i = 0; i < improved.views.size(); ++i) {
+    const double gain = improved.views[i].scores.psnr_db - no_occlusion.views[i].scores.psnr_db;
+    best_gain = std::max(best_gain, gain);
+    worst_gain = std::min(worst_gain, gain);
+  }
+  std::cout << "occlusion: per-view PSNR gain " << worst_gain << " .. " << best_gain << " dB\n";
+  EXPECT_GT(improved.mean_psnr_db, no_occlusion.mean_psnr_db);
+  EXPECT_GT(best_gain, 0.5);
+  EXPECT_GT(worst_gain, -0.1);
+}
+
+TEST_F(LumigraphTest, StableForEveryAlphaOnASparseScene) {
+  const fs::path dir = Sparse() / "bundle";
+  const Bundle bundle = ReadBundle(dir);
+  LumigraphRenderer renderer(bundle, dir, {});
+  BlendSettings settings;
+  settings.fallback = Fallback::kTransparent;  // so "no colour" is visible as alpha 0
+  Image coverage_at_alpha_1;
+  for (double alpha : {1.0, 16.0, 100.0, 1000.0, 10000.0}) {
+    settings.alpha = alpha;
+    for (const BundleView& v : bundle.heldout_views) {
+      const Image rgba = renderer.Render(v.camera, v.cam_from_local, settings);
+      ASSERT_TRUE(AllFinite(rgba)) << "alpha " << alpha;
+      // Which pixels get colour depends on validity (in image, unoccluded, c > 0), not
+      // on alpha: weights never underflow to all-zero.
+      Image coverage(rgba.width, rgba.height, 1);
+      for (int y = 0; y < rgba.height; ++y) {
+        for (int x = 0; x < rgba.width; ++x) coverage.at(x, y, 0) = rgba.at(x, y, 3);
+      }
+      if (alpha == 1.0 && &v == &bundle.heldout_views.front()) coverage_at_alpha_1 = coverage;
+      if (&v == &bundle.heldout_views.front()) {
+        EXPECT_EQ(coverage.data, coverage_at_alpha_1.data) << "alpha " << alpha;
+      }
+    }
+  }
+}
+
+TEST_F(LumigraphTest, DuplicatedViewsChangeNothingUpTo300Views) {
+  const fs::path dir = Sparse() / "bundle";
+  const Bundle original = ReadBundle(dir);
+  Bundle many = original;
+  many.views.clear();
+  for (int copy = 0; many.views.size() < 300; ++copy) {
+    for (const BundleView& v : original.views) {
+      if (many.views.size() == 300) break;
+      BundleView duplicate = v;
+      duplicate.name = v.name + "_" + std::to_string(copy);
+      many.views.push_back(duplicate);
+    }
+  }
+  WriteDerivedBundle(dir, Scratch("many"), many);
+  const Bundle reread = ReadBundle(Scratch("many"));
+  ASSERT_EQ(reread.views.size(), 300u);
+  LumigraphRenderer a(original, dir, {});
+  LumigraphRenderer b(reread, Scratch("many"), {});
+  const BundleView& test = original.heldout_views[0];
+  BlendSettings settings;
+  settings.alpha = 16.0;  // the same alpha for both (auto alpha sees duplicates as dense)
+  const Image ra = a.Render(test.camera, test.cam_from_local, settings);
+  const Image rb = b.Render(test.camera, test.cam_from_local, settings);
+  ASSERT_TRUE(AllFinite(rb));
+  // Copies of a view add equal weights: the normalized blend is the same.
+  const double psnr = ScoreImage(EncodeSrgb(ra), EncodeSrgb(rb), Image()).psnr_db;
+  EXPECT_GE(psnr, 50.0);
+}
+
+TEST_F(LumigraphTest, OneAndTwoViews) {
+  const fs::path dir = Sparse() / "bundle";
+  const Bundle original = ReadBundle(dir);
+  for (size_t count : {1u, 2u}) {
+    Bundle few = original;
+    few.views.resize(count);
+    const fs::path target = Scratch("few" + std::to_string(count));
+    WriteDerivedBundle(dir, target, few);
+    LumigraphRenderer renderer(ReadBundle(target), target, {});
+    // At its own view a single view is exact; elsewhere no NaN, and the fallback fills in.
+    const BundleView& v = original.views[0];
+    const Image own = EncodeSrgb(renderer.Render(v.camera, v.cam_from_local, {}));
+    EXPECT_GE(ScoreImage(ReadImage(dir / v.image), own, Mask(dir, v)).psnr_db, 45.0) << count;
+    for (const BundleView& t : original.heldout_views) {
+      EXPECT_TRUE(AllFinite(renderer.Render(t.camera, t.cam_from_local, {}))) << count;
+    }
+    if (count == 1) {
+      EXPECT_EQ(renderer.auto_alpha(), 16.0);  // no neighbour to measure: the paper's default
+    } else {
+      // Two views: c^alpha = 1/2 at the angle between them, seen from the scene centre.
+      const Eigen::Vector3d a = (CameraCenter(original.views[0].cam_from_local) - original.scene.center).normalized();
+      const Eigen::Vector3d b = (CameraCenter(original.views[1].cam_from_local) - original.scene.center).normalized();
+      const double expected = std::clamp(std::log(0.5) / std::log(a.dot(b)), 1.0, 10000.0);
+      EXPECT_NEAR(renderer.auto_alpha(), expected, 1e-6 * expected);
+    }
+  }
+}
+
+TEST_F(LumigraphTest, MixedSizesAndAspectsAreNotStretched) {
+  const fs::path dir = Sparse() / "bundle";
+  Bundle mixed = ReadBundle(dir);
+  const fs::path target = Scratch("mixed");
+  WriteDerivedBundle(dir, target, mixed);  // files first; views edited below
+  // View 1 at half size; view 2 cropped to a tall, non-square window.
+  {
+    BundleView& v = mixed.views[1];
+    const Image half = ResizeImage(ReadImage(dir / v.image), v.camera.width / 2, v.camera.height / 2);
+    const Image half_mask = ResizeImage(ReadImage(dir / v.mask), v.camera.width / 2, v.camera.height / 2);
+    v.image = "images/half.png";
+    v.mask = "masks/half.png";
+    WriteImage(target / v.image, half);
+    WriteImage(target / v.mask, half_mask);
+    const double s = 0.5;
+    v.camera = {v.camera.width / 2, v.camera.height / 2, v.camera.fx * s, v.camera.fy * s,
+                v.camera.cx * s, v.camera.cy * s};
+  }
+  const int x0 = 30, y0 = 4, w = 60, h = 88;
+  {
+    BundleView& v = mixed.views[2];
+    const Image photo = ReadImage(dir / v.image);
+    const Image mask = ReadImage(dir / v.mask);
+    Image crop(w, h, photo.channels), crop_mask(w, h, 1);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        for (int c = 0; c < photo.channels; ++c) crop.at(x, y, c) = photo.at(x0 + x, y0 + y, c);
+        crop_mask.at(x, y, 0) = mask.at(x0 + x, y0 + y, 0);
+      }
+    }
+    v.image = "images/crop.png";
+    v.mask = "masks/crop.png";
+    WriteImage(target / v.image, crop);
+    WriteImage(target / v.mask, crop_mask);
+    v.camera = {w, h, v.camera.fx, v.camera.fy, v.camera.cx - x0, v.camera.cy - y0};
+  }
+  WriteBundle(mixed, target);
+  const Bundle reread = ReadBundle(target);
+  LumigraphRenderer renderer(reread, target, {});
+  // Rendering at the cropped view's camera reproduces the crop: the layer holds it at
+  // its own aspect, and uv follows its own intrinsics.
+  const BundleView& cropped = reread.views[2];
+  const Image own = EncodeSrgb(renderer.Render(cropped.camera, cropped.cam_from_local, {}));
+  EXPECT_GE(ScoreImage(ReadImage(target / cropped.image), own, Interior(ReadImage(target / cropped.mask))).psnr_db, 45.0);
+  // The half-size view, seen at its own camera, is its own photo too.
+  const BundleView& half = reread.views[1];
+  const Image own_half = EncodeSrgb(renderer.Render(half.camera, half.cam_from_local, {}));
+  EXPECT_GE(ScoreImage(ReadImage(target / half.image), own_half, Interior(ReadImage(target / half.mask))).psnr_db, 45.0);
+}
+
+TEST_F(LumigraphTest, AViewThatSeesNothingChangesNothing) {
+  const fs::path dir = Sparse() / "bundle";
+  const Bundle original = ReadBundle(dir);
+  Bundle extra = original;
+  BundleView away = original.views[0];
+  away.name = "looking_away";
+  // Turned around: the object is behind this camera, so it has no valid pixel.
+  away.cam_from_local.rotation = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix() *
+                                 away.cam_from_local.rotation;
+  away.cam_from_local.translation = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix() *
+                                    away.cam_from_local.translation;
+  extra.views.push_back(away);
+  WriteDerivedBundle(dir, Scratch("away"), extra);
+  LumigraphRenderer a(original, dir, {});
+  LumigraphRenderer b(ReadBundle(Scratch("away")), Scratch("away"), {});
+  BlendSettings settings;
+  settings.alpha = 16.0;
+  const BundleView& t = original.heldout_views[1];
+  const Image ra = a.Render(t.camera, t.cam_from_local, settings);
+  const Image rb = b.Render(t.camera, t.cam_from_local, settings);
+  ASSERT_TRUE(AllFinite(rb));
+  EXPECT_EQ(ra.data, rb.data);
+}
+
+}  // namespace
+}  // namespace ulr

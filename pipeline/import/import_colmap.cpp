@@ -1,0 +1,58 @@
+#include "pipeline/import/import_colmap.h"
+
+#include <chrono>
+
+#include <nlohmann/json.hpp>
+
+#include "io/bundle/bundle.h"
+#include "io/colmap/colmap_model.h"
+#include "io/core/atomic_directory.h"
+#include "io/core/error.h"
+#include "io/ply/ply.h"
+#include "pipeline/import/photo_bundle.h"
+
+namespace ulr {
+namespace fs = std::filesystem;
+
+void ImportColmapOptions::Check() const {
+  if (sparse.empty() || images.empty() || output.empty()) {
+    throw Error("import-colmap: a sparse model, an image folder and an output are required");
+  }
+  if (mesh.empty()) {
+    throw Error("import-colmap: --mesh is required (building a proxy from the sparse points is "
+                "`ulr reconstruct`'s job)");
+  }
+  if (!fs::is_directory(images)) ThrowIn(images, "not an image folder");
+  if (!masks.empty() && !fs::is_directory(masks)) ThrowIn(masks, "not a mask folder");
+  if (holdout_every < 0 || holdout_every == 1) {
+    throw Error("--holdout-every: 0 (none) or at least 2 (one in N photos held out)");
+  }
+  if (max_size < 0) throw Error("--max-size: must be >= 0");
+}
+
+ImportSummary RunImportColmap(const ImportColmapOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  options.Check();
+  const ColmapModel model = ReadColmapModel(options.sparse);
+  if (model.images.empty()) ThrowIn(options.sparse, "the model has no registered images");
+  ColmapBundleInputs inputs{&model, options.images, options.masks, ReadPly(options.mesh),
+                            options.holdout_every, options.max_size};
+  if (inputs.mesh.faces.empty()) ThrowIn(options.mesh, "mesh has no faces (a proxy surface is required)");
+  Provenance provenance;
+  provenance.command = "ulr import-colmap";
+  provenance.ulr_version = ULR_VERSION;
+  provenance.inputs = {options.sparse.string(), options.images.string(), options.mesh.string()};
+  provenance.options_json = nlohmann::json{{"holdout_every", options.holdout_every},
+                                           {"max_size", options.max_size},
+                                           {"masks", options.masks.string()}}
+                                .dump();
+  AtomicDirectory out(options.output, {options.force, {kBundleFileName}});
+  const Bundle bundle = WriteBundleFromColmap(inputs, out.staging(), provenance);
+  ImportSummary summary{out.destination(), static_cast<int>(bundle.views.size()),
+                        static_cast<int>(bundle.heldout_views.size()),
+                        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
+  out.Commit();
+  return summary;
+}
+
+}  // namespace ulr

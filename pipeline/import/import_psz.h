@@ -1,0 +1,48 @@
+// `ulr import-psz PROJECT OUT`: a lumigraph bundle from an Agisoft PhotoScan / Metashape
+// project. Photos are undistorted with Agisoft's exact frame model (no fit to OpenCV's
+// coefficients), poses stay in the chunk's own frame (re-centred in double), the chunk's
+// transform to world (often ECEF, ~4e6 m) is recorded in the bundle's provenance.
+//
+// Inputs: a PhotoScan .psz (a zip with a flat doc.xml), a Metashape .psx with its
+// NAME.files/ tree of nested zips (project.zip -> N/chunk.zip -> N/0/frame.zip), a
+// .psz holding such a tree, or a cameras.xml export (with --photos and --mesh).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "io/agisoft/agisoft_archive.h"
+
+namespace ulr {
+
+struct ImportPszOptions {
+  std::filesystem::path project;    // .psz, .psx or cameras.xml
+  std::filesystem::path output;     // bundle directory to create
+  int chunk = -1;                   // chunk id; -1: the active chunk (else the first)
+  std::filesystem::path photos;     // where to look for photos by file name (besides the project's folder)
+  std::filesystem::path mesh;       // proxy mesh (PLY, chunk coordinates); default: from the tie points
+  bool allow_missing_photos = false;  // import the cameras whose photos exist (else an error listing them)
+  int holdout_every = 0;            // every Nth camera held out for `ulr eval` (0: none)
+  int max_size = 0;                 // longest side of undistorted images (0: keep)
+  int threads = 0;                  // poisson_mesher threads; 0: all cores
+  bool force = false;               // replace an existing bundle
+  void Check() const;
+};
+
+struct ImportPszSummary {
+  std::filesystem::path output;
+  std::string layout;
+  int cameras = 0;                 // in the chunk
+  int imported = 0;
+  int heldout = 0;
+  int not_aligned = 0;             // no transform: skipped
+  int disabled = 0;                // skipped
+  std::vector<std::string> missing_photos;  // skipped with --allow-missing-photos
+  std::string proxy_route;
+  double seconds = 0.0;
+};
+
+ImportPszSummary RunImportPsz(const ImportPszOptions& options);
+
+}  // namespace ulr

@@ -1,0 +1,61 @@
+// The one bundle writer every importer uses (import-colmap, import-psz, reconstruct):
+// photos undistorted to pinhole through exact maps (any lens, COLMAP's or Agisoft's),
+// masks through the same maps, poses and mesh re-centred in double on the mesh. And
+// where a photo's mask is found.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "io/bundle/bundle.h"
+#include "io/colmap/colmap_model.h"
+#include "pipeline/import/undistortion.h"
+
+namespace ulr {
+
+// What a bundle is made of when it comes from COLMAP (import-colmap and reconstruct).
+struct ColmapBundleInputs {
+  const ColmapModel* model = nullptr;  // registered images and their cameras
+  std::filesystem::path images;        // the photos, named as in the model
+  std::filesystem::path masks;         // optional object masks (NAME.png)
+  TriangleMesh mesh;                   // the proxy, in the model's frame
+  int holdout_every = 0;               // every Nth image held out (0: none)
+  int max_size = 0;                    // longest side of undistorted images (0: keep)
+};
+
+// The mask of a photo: MASKS/NAME.png (COLMAP's mask_path layout, e.g. IMG_1.JPG.png) or
+// MASKS/STEM.png; empty when neither exists.
+std::filesystem::path FindMask(const std::filesystem::path& masks, const std::string& image_name);
+// FindMask, or ulr::Error naming the mask folder and the file expected there.
+std::filesystem::path RequireMask(const std::filesystem::path& masks, const std::string& image_name);
+
+// One photo to undistort into a bundle, whatever it came from (COLMAP, Agisoft).
+struct DistortedPhoto {
+  std::string name;                  // the view's name (unique, no extension)
+  std::filesystem::path photo;       // the photo as taken
+  std::filesystem::path mask;        // its object mask, or empty
+  Lens lens;
+  std::string lens_key;              // photos with the same key share one lens (and maps)
+  Rigid3 cam_from_world;
+};
+
+struct PhotoBundleOptions {
+  int holdout_every = 0;  // every Nth photo held out (0: none)
+  int max_size = 0;       // longest side of undistorted images (0: keep)
+};
+
+// Undistorts every photo (and mask) into `directory`, re-centres poses and mesh (in
+// double) on the mesh, and writes the bundle there. Throws ulr::Error naming a missing or
+// mis-sized photo.
+Bundle WriteBundleFromPhotos(const std::vector<DistortedPhoto>& photos, const TriangleMesh& mesh,
+                             const PhotoBundleOptions& options, const std::filesystem::path& directory,
+                             const Provenance& provenance);
+
+// Undistorts every photo (and mask) into `directory`, re-centres poses and mesh on
+// the mesh, and writes the bundle there. Throws ulr::Error naming a missing or
+// mis-sized photo or mask.
+Bundle WriteBundleFromColmap(const ColmapBundleInputs& inputs, const std::filesystem::path& directory,
+                             const Provenance& provenance);
+
+}  // namespace ulr

@@ -1,0 +1,128 @@
+#include "pipeline/reconstruct/photo_survey.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "io/core/error.h"
+#include "io/image/image.h"
+#include "pipeline/progress.h"
+
+namespace ulr {
+namespace fs = std::filesystem;
+namespace {
+
+bool HasPhotoExtension(const fs::path& file) {
+  static const std::set<std::string> kExtensions = {".jpg", ".jpeg", ".png", ".tif", ".tiff", ".bmp"};
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return kExtensions.count(ext) > 0;
+}
+
+std::string FileBytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+// FNV-1a: a cheap fingerprint; equal fingerprints are confirmed byte by byte.
+uint64_t Fingerprint(const std::string& bytes) {
+  uint64_t h = 1469598103934665603ull;
+  for (const char c : bytes) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
+  return h;
+}
+
+std::string GroupLabel(const PhotoMetadata& m) {
+  std::string body = m.make.empty() && m.model.empty() ? "" : m.make + (m.make.empty() ? "" : " ") + m.model;
+  std::string label = body.empty() ? "" : body + ", ";
+  if (m.focal_length_mm > 0) label += StrCat(std::round(m.focal_length_mm * 10) / 10, " mm, ");
+  label += StrCat(m.width, "x", m.height);
+  if (body.empty() && m.focal_length_mm <= 0) label += ", no EXIF";
+  return label;
+}
+
+}  // namespace
+
+PhotoSurvey SurveyPhotos(const fs::path& folder, bool skip_unreadable) {
+  if (!fs::is_directory(folder)) ThrowIn(folder, "not a folder of photos");
+  std::vector<fs::path> candidates;
+  PhotoSurvey survey;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    if (!entry.is_regular_file()) continue;
+    if (HasPhotoExtension(entry.path())) candidates.push_back(entry.path());
+    else ++survey.other_files;
+  }
+  std::sort(candidates.begin(), candidates.end());
+  if (candidates.empty()) {
+    ThrowIn(folder, StrCat("no photos here (looked for .jpg, .jpeg, .png, .tif, .tiff, .bmp; ",
+                           survey.other_files, " other files)"));
+  }
+
+  std::map<std::string, CameraGroup> groups;  // by label: ordered, so reproducible
+  std::map<uint64_t, std::vector<std::pair<std::string, fs::path>>> seen;
+  std::vector<std::string> failures;
+  Progress progress("checking photos", candidates.size());
+  for (const fs::path& file : candidates) {
+    const std::string name = file.filename().string();
+    progress.Advance();
+    try {
+      CheckImageDecodes(file);
+      const PhotoMetadata m = ReadPhotoMetadata(file);
+      const std::string bytes = FileBytes(file);
+      auto& same_print = seen[Fingerprint(bytes)];
+      const auto copy = std::find_if(same_print.begin(), same_print.end(),
+                                     [&](const auto& s) { return FileBytes(s.second) == bytes; });
+      if (copy != same_print.end()) {
+        survey.duplicates.emplace_back(name, copy->first);
+        continue;
+      }
+      same_print.emplace_back(name, file);
+      if (m.orientation != 1) survey.rotated.push_back(name);
+      CameraGroup& group = groups[GroupLabel(m)];
+      if (group.photos.empty()) {
+        group.label = GroupLabel(m);
+        group.width = m.width;
+        group.height = m.height;
+        group.focal_length_px = m.focal_length_px;
+      }
+      group.photos.push_back(name);
+      survey.photos.push_back(name);
+    } catch (const Error& e) {
+      failures.push_back(e.what());
+      survey.unreadable.push_back(StrCat(name, ": ", e.what()));
+    }
+  }
+  if (!failures.empty() && !skip_unreadable) {
+    std::string list;
+    for (size_t i = 0; i < failures.size() && i < 5; ++i) list += "\n  " + failures[i];
+    if (failures.size() > 5) list += StrCat("\n  ... and ", failures.size() - 5, " more");
+    ThrowIn(folder, StrCat(failures.size(), " of ", candidates.size(), " photos do not decode:", list,
+                           "\nreplace them, move them out of the folder, or pass --skip-bad-photos"));
+  }
+  for (auto& [label, group] : groups) survey.groups.push_back(std::move(group));
+  return survey;
+}
+
+std::vector<std::string> SurveyWarnings(const PhotoSurvey& s) {
+  std::vector<std::string> w;
+  for (const std::string& u : s.unreadable) w.push_back("skipped (does not decode): " + u);
+  for (const auto& [copy, original] : s.duplicates) {
+    w.push_back(StrCat("skipped ", copy, ": a byte-identical copy of ", original));
+  }
+  if (!s.rotated.empty()) {
+    // COLMAP reads pixels as stored; the bundle keeps them so too, with matching cameras.
+    w.push_back(StrCat(s.rotated.size(), " photos carry an EXIF rotation (", s.rotated.front(),
+                       s.rotated.size() > 1 ? ", ..." : "", "); they are used as stored, which COLMAP and "
+                       "the bundle agree on"));
+  }
+  if (s.groups.size() > 1) {
+    std::string labels;
+    for (const CameraGroup& g : s.groups) labels += StrCat("\n  ", g.photos.size(), " x ", g.label);
+    w.push_back(StrCat(s.groups.size(), " cameras (body, focal length or size differ), each with its own "
+                       "intrinsics:", labels));
+  }
+  return w;
+}
+
+}  // namespace ulr

@@ -1,0 +1,148 @@
+#include "pipeline/reconstruct/proxy_points.h"
+
+#include <algorithm>
+#include <map>
+
+#include <Eigen/Eigenvalues>
+
+#include "io/core/error.h"
+#include "io/image/image.h"
+#include "pipeline/colmap/poisson_proxy.h"
+#include "pipeline/import/photo_bundle.h"
+#include "pipeline/reconstruct/visual_hull.h"
+
+namespace ulr {
+namespace fs = std::filesystem;
+
+// Sparse points fit to be a surface sample: seen in 3 photos, within 2 px.
+std::vector<uint64_t> ReliablePoints(const ColmapModel& model) {
+  std::vector<uint64_t> ids;
+  for (const auto& [id, point] : model.points3D) {
+    if (point.track.size() >= 3 && point.error < 2.0) ids.push_back(id);
+  }
+  return ids;
+}
+
+// Keeps the points that fall inside the object mask in most of the photos that see
+// them (one mask in memory at a time: masks of 300 large photos would not fit).
+std::vector<uint64_t> PointsInsideMasks(const ColmapModel& model, const std::vector<uint64_t>& ids,
+                                        const fs::path& masks) {
+  std::map<uint64_t, std::pair<int, int>> votes;  // id -> (inside, seen)
+  for (const uint64_t id : ids) votes[id] = {0, 0};
+  for (const auto& [image_id, image] : model.images) {
+    const fs::path file = RequireMask(masks, image.name);
+    const Image mask = ReadImage(file);
+    for (const ColmapPoint2D& p : image.points2D) {
+      const auto vote = votes.find(p.point3D_id);
+      if (vote == votes.end()) continue;
+      const int x = std::clamp(static_cast<int>(p.xy.x()), 0, mask.width - 1);
+      const int y = std::clamp(static_cast<int>(p.xy.y()), 0, mask.height - 1);
+      vote->second.first += mask.at(x, y, 0) > 0.5f;
+      vote->second.second += 1;
+    }
+  }
+  std::vector<uint64_t> kept;
+  for (const auto& [id, v] : votes) {
+    if (2 * v.first > v.second) kept.push_back(id);
+  }
+  return kept;
+}
+
+// Without masks, an object capture still says where the object is: the point nearest to
+// all optical axes. Points farther from it than the median camera distance (the room,
+// the far wall) are dropped. Returns false, keeping everything, when the axes are close
+// to parallel (a facade, a painting) and the point is not defined.
+bool CropToWhereCamerasLook(const ColmapModel& model, TriangleMesh& cloud, std::string* note) {
+  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> centers;
+  for (const auto& [id, image] : model.images) {
+    const Rigid3 cam = image.CamFromWorld();
+    const Eigen::Vector3d c = CameraCenter(cam);
+    const Eigen::Vector3d axis = cam.rotation.row(2).transpose();
+    const Eigen::Matrix3d off_axis = Eigen::Matrix3d::Identity() - axis * axis.transpose();
+    a += off_axis;
+    b += off_axis * c;
+    centers.push_back(c);
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(a);
+  if (!(eigen.eigenvalues()(0) > 0.05 * static_cast<double>(centers.size()))) return false;
+  const Eigen::Vector3d target = a.ldlt().solve(b);
+  std::vector<double> distances;
+  for (const Eigen::Vector3d& c : centers) distances.push_back((c - target).norm());
+  std::nth_element(distances.begin(), distances.begin() + static_cast<std::ptrdiff_t>(distances.size() / 2),
+                   distances.end());
+  const double radius = distances[distances.size() / 2];
+  TriangleMesh kept;
+  for (size_t i = 0; i < cloud.vertices.size(); ++i) {
+    if ((cloud.vertices[i] - target).norm() > radius) continue;
+    kept.vertices.push_back(cloud.vertices[i]);
+    kept.normals.push_back(cloud.normals[i]);
+    if (!cloud.colors.empty()) kept.colors.push_back(cloud.colors[i]);
+  }
+  *note += StrCat("; ", kept.vertices.size(), " of ", cloud.vertices.size(),
+                  " within the median camera distance of where the cameras look");
+  cloud = std::move(kept);
+  return true;
+}
+
+// The chosen points with normals pointing at the cameras that see them.
+TriangleMesh OrientedPoints(const ColmapModel& model, const std::vector<uint64_t>& ids) {
+  std::vector<SeenPoint> points;
+  for (const uint64_t id : ids) {
+    const ColmapPoint3D& point = model.points3D.at(id);
+    SeenPoint& seen = points.emplace_back(SeenPoint{point.xyz, {}, point.rgb});
+    for (const ColmapTrackElement& t : point.track) {
+      seen.seen_from.push_back(CameraCenter(model.images.at(t.image_id).CamFromWorld()));
+    }
+  }
+  return OrientTowardsCameras(points);
+}
+
+// With masks: the visual hull fills where the sparse points leave gaps (samples of its
+// outline farther than a voxel from any sparse point, and hiding none, join the cloud),
+// and sparse points outside the hull (mismatches) leave it. Returns the hull, whose
+// voxel size sets the clip's tolerance.
+VoxelGrid AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& point_ids, const fs::path& masks,
+                        int threads, TriangleMesh& cloud, std::string* note) {
+  Aabb box = BoundingBox(cloud);
+  const Eigen::Vector3d margin = 0.25 * (box.max - box.min);
+  box.min -= margin;
+  box.max += margin;
+  constexpr int kResolution = 128;
+  const VoxelGrid hull = CarveVisualHull(model, masks, box, kResolution, threads);
+  VoxelGrid sparse = hull;  // same lattice, marking voxels with sparse points
+  std::fill(sparse.occupied.begin(), sparse.occupied.end(), 0);
+  TriangleMesh kept;
+  for (size_t i = 0; i < cloud.vertices.size(); ++i) {
+    if (!hull.Near(cloud.vertices[i], 1)) continue;
+    kept.vertices.push_back(cloud.vertices[i]);
+    kept.normals.push_back(cloud.normals[i]);
+    kept.colors.push_back(cloud.colors[i]);
+    const Eigen::Vector3i v = hull.CellOf(cloud.vertices[i]);
+    if (hull.Contains(v.x(), v.y(), v.z())) sparse.occupied[sparse.Index(v.x(), v.y(), v.z())] = 1;
+  }
+  const size_t outside = cloud.vertices.size() - kept.vertices.size();
+  const TriangleMesh outline = SilhouetteSurfaceSamples(hull, model, masks, threads);
+  // 3 voxels: behind the sample by more than the hull's own slack.
+  const TriangleMesh samples = SamplesNotHidingPoints(outline, model, point_ids, 3 * hull.cell_size);
+  const size_t opened = outline.vertices.size() - samples.vertices.size();
+  size_t filled = 0;
+  for (size_t i = 0; i < samples.vertices.size(); ++i) {
+    // Not where a sparse point is within a voxel: the points are the better surface there.
+    // A wider exclusion leaves thin parts (the jug's handle) to too few points
+    // (docs/benchmarks.md, `ulr reconstruct`, the proxy table).
+    if (sparse.Near(samples.vertices[i], 1)) continue;
+    kept.vertices.push_back(samples.vertices[i]);
+    kept.normals.push_back(samples.normals[i]);
+    kept.colors.push_back(samples.colors[i]);
+    ++filled;
+  }
+  *note += StrCat("; visual hull ", hull.size.x(), "x", hull.size.y(), "x", hull.size.z(), ": ", outside,
+                  " points outside it dropped; of ", outline.vertices.size(), " samples of its outline, ", opened,
+                  " hid points the photos see past them and ", filled, " fill the gaps; mesh clipped to it");
+  cloud = std::move(kept);
+  return hull;
+}
+
+}  // namespace ulr

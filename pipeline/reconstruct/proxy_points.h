@@ -1,0 +1,40 @@
+// Which measured points a sparse proxy is made from, and the visual-hull samples that
+// fill and clip it where masks are given (`ulr reconstruct` without dense stereo).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "io/colmap/colmap_model.h"
+#include "io/geometry/mesh.h"
+#include "io/geometry/voxel_grid.h"
+
+namespace ulr {
+
+// Sparse points fit to be a surface sample: seen in 3 photos, within 2 px.
+std::vector<uint64_t> ReliablePoints(const ColmapModel& model);
+
+// Keeps the points that fall inside the object mask in most of the photos that see
+// them (one mask in memory at a time: masks of 300 large photos would not fit).
+std::vector<uint64_t> PointsInsideMasks(const ColmapModel& model, const std::vector<uint64_t>& ids,
+                                        const std::filesystem::path& masks);
+
+// Without masks, an object capture still says where the object is: the point nearest to
+// all optical axes. Points farther from it than the median camera distance (the room,
+// the far wall) are dropped. Returns false, keeping everything, when the axes are close
+// to parallel (a facade, a painting) and the point is not defined.
+bool CropToWhereCamerasLook(const ColmapModel& model, TriangleMesh& cloud, std::string* note);
+
+// The chosen points with normals pointing at the cameras that see them.
+TriangleMesh OrientedPoints(const ColmapModel& model, const std::vector<uint64_t>& ids);
+
+// With masks: the visual hull fills where the sparse points leave gaps (samples of its
+// outline farther than a voxel from any sparse point, and hiding none, join the cloud),
+// and sparse points outside the hull (mismatches) leave it. Returns the hull, whose
+// voxel size sets the clip's tolerance.
+VoxelGrid AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& point_ids,
+                        const std::filesystem::path& masks, int threads, TriangleMesh& cloud, std::string* note);
+
+}  // namespace ulr

@@ -1,0 +1,198 @@
+// End to end: a synthetic capture (through a distorting lens) -> COLMAP -> bundle,
+// compared with the exact ground truth.
+#include "pipeline/reconstruct/reconstruct.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <iostream>
+
+#include "io/bundle/bundle.h"
+#include "io/colmap/colmap_model.h"
+#include "io/core/error.h"
+#include "io/ply/ply.h"
+#include "pipeline/eval/eval.h"
+#include "pipeline/eval/pose_comparison.h"
+#include "pipeline/progress.h"
+#include "pipeline/synth/synth.h"
+#include "tests/temp_dir.h"
+
+namespace ulr {
+namespace {
+
+namespace fs = std::filesystem;
+using Eigen::Vector3d;
+
+bool HaveColmap() { return std::system("command -v colmap > /dev/null 2>&1") == 0; }
+
+TEST(Reconstruct, SyntheticCaptureThroughALens) {
+  if (!HaveColmap()) GTEST_SKIP() << "colmap is not installed (Debian package colmap)";
+  Progress::SetQuiet(true);
+  testing::TempDir tmp;
+  SynthOptions synth;
+  synth.output = tmp / "scene";
+  synth.preset = "ci";
+  synth.distortion = "opencv";
+  // Photos are taken in a room, not in a void: with a black surround the features sit
+  // in the middle of the frame only and the lens (principal point, distortion) cannot
+  // be calibrated from them.
+  synth.background = "cluttered";
+  RunSynth(synth);
+
+  ReconstructOptions options;
+  options.photos = tmp / "scene/photos";
+  options.output = tmp / "bundle";
+  options.masks = tmp / "scene/photo_masks";  // the proxy is of the object, not the room
+  const ReconstructSummary summary = RunReconstruct(options);
+  const Bundle rec = ReadBundle(tmp / "bundle");
+  const Bundle truth = ReadBundle(tmp / "scene/bundle");
+  std::cout << "registered " << summary.registered << " of " << summary.photos << "; proxy: "
+            << summary.proxy_route << "\n";
+  EXPECT_GE(summary.registered * 100, summary.photos * 95);
+
+  // Cameras and proxy against the truth after a similarity alignment (`ulr eval --poses`).
+  const GeometryComparison geometry = CompareGeometry(tmp / "bundle", tmp / "scene/bundle");
+  const PoseComparison& poses = geometry.poses;
+  std::cout << "camera model " << summary.camera_model << "\n" << FormatGeometryComparison(geometry);
+  // The targets are 0.2 degrees and 0.5% of the radius. COLMAP's mapper is not
+  // deterministic on 2 threads: the bounds leave room for its run-to-run spread and
+  // still catch a lens model gone wrong (SIMPLE_RADIAL alone) or COLMAP's 4 px filter
+  // (measured spread and both failures: docs/benchmarks.md, `ulr reconstruct`).
+  EXPECT_LE(poses.worst_rotation_deg, 0.3);
+  EXPECT_LE(poses.median_center_error, 0.008 * truth.scene.radius);
+  EXPECT_LE(poses.worst_center_error, 0.025 * truth.scene.radius);
+  EXPECT_NE(summary.camera_model.find("OPENCV 0"), std::string::npos) << "an OPENCV lens needs OPENCV";
+
+  // Proxy mesh against the ground-truth mesh: the symmetric chamfer distance between the
+  // surfaces. The aim is 1%; the bound adds room for the mapper's spread and still
+  // fails the earlier proxies (voxel-centre fill, the lid on the jug's mouth).
+  ASSERT_TRUE(geometry.proxy.has_value());
+  std::cout << "proxy: " << rec.mesh.faces.size() << " triangles\n";
+  EXPECT_LE(geometry.proxy->Symmetric() / truth.scene.radius, 0.012);
+
+  // The test views scored on both bundles; on the reconstruction, carried into its frame
+  // by the similarity that aligns its cameras with the truth's.
+  EvalOptions eval;
+  eval.bundle = tmp / "scene/bundle";
+  eval.reference = tmp / "scene/test";
+  const double truth_psnr = RunEval(eval).mean_psnr_db;
+  eval.bundle = tmp / "bundle";
+  eval.align_to = tmp / "scene/bundle";
+  const double rec_psnr = RunEval(eval).mean_psnr_db;
+  std::cout << "held-out test views: ground-truth geometry " << truth_psnr << " dB, reconstructed "
+            << rec_psnr << " dB\n";
+  // Scored after the imperfect alignment, so the pose error shows here too, though the
+  // gap is mostly the proxy's. The target is within 2 dB of the ground-truth geometry;
+  // the bound leaves room for the mapper's spread (some runs reach 2.3 dB) and still
+  // fails the voxel-centre proxy.
+  EXPECT_GT(rec_psnr, truth_psnr - 2.5);
+  for (const StageTime& s : summary.stages) std::cout << "  stage " << s.stage << ": " << s.seconds << " s\n";
+}
+
+TEST(Reconstruct, TooFewPhotosIsAClearError) {
+  testing::TempDir tmp;
+  fs::create_directories(tmp / "photos");
+  std::ofstream(tmp / "photos/notes.txt") << "not a photo";
+  ReconstructOptions options;
+  options.photos = tmp / "photos";
+  options.output = tmp / "bundle";
+  try {
+    RunReconstruct(options);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no photos here"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(tmp / "bundle"));
+}
+
+}  // namespace
+}  // namespace ulr
+
+namespace ulr {
+namespace {
+
+// Middlebury's templeR_par.txt: "name.png k11..k33 r11..r33 t1 t2 t3", P = K [R t], world
+// to camera as in COLMAP. Keyed by the photo's stem, as bundles name views.
+std::map<std::string, Rigid3> ReadMiddleburyPoses(const fs::path& file) {
+  std::ifstream in(file);
+  size_t count = 0;
+  in >> count;
+  std::map<std::string, Rigid3> poses;
+  for (size_t i = 0; i < count; ++i) {
+    std::string name;
+    double k[9];
+    Rigid3 pose;
+    in >> name;
+    for (double& v : k) in >> v;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) in >> pose.rotation(r, c);
+    in >> pose.translation.x() >> pose.translation.y() >> pose.translation.z();
+    if (!in) throw Error(StrCat(file.string(), ": bad line ", i + 2));
+    poses[fs::path(name).stem().string()] = pose;
+  }
+  return poses;
+}
+
+// A real capture with measured cameras: 47 photos (640x480) on a ring around a plaster
+// temple, on a black background.
+TEST(Reconstruct, MiddleburyTempleRingAgainstItsMeasuredCameras) {
+  const fs::path data = fs::path(ULR_SOURCE_DIR) / "../shared/data/middlebury-templeRing";
+  if (!fs::exists(data / "templeR_par.txt")) GTEST_SKIP() << "no " << data << " (optional test data)";
+  if (!HaveColmap()) GTEST_SKIP() << "colmap is not installed (Debian package colmap)";
+  Progress::SetQuiet(true);
+  testing::TempDir tmp;
+  ReconstructOptions options;
+  options.photos = data;  // its .txt files are ignored
+  options.output = tmp / "bundle";
+  const ReconstructSummary summary = RunReconstruct(options);
+  const std::map<std::string, Rigid3> reference = ReadMiddleburyPoses(data / "templeR_par.txt");
+  const std::map<std::string, Rigid3> model = ReadCameraPoses(tmp / "bundle").cam_from_world;
+  const PoseComparison c = ComparePoses(model, reference);
+  // Errors relative to the ring's radius (mean camera distance from the ring's centre).
+  Vector3d mean = Vector3d::Zero();
+  for (const auto& [name, pose] : reference) mean += CameraCenter(pose);
+  mean /= static_cast<double>(reference.size());
+  double ring = 0;
+  for (const auto& [name, pose] : reference) ring += (CameraCenter(pose) - mean).norm();
+  ring /= static_cast<double>(reference.size());
+  std::cout << "templeRing: registered " << summary.registered << " of " << summary.photos << "; camera model "
+            << summary.camera_model << "\n" << FormatPoseComparison(c, ring) << "(centre errors relative to the "
+            << "ring radius " << ring << ")\n";
+  for (const StageTime& s : summary.stages) std::cout << "  stage " << s.stage << ": " << s.seconds << " s\n";
+  EXPECT_GE(summary.registered * 100, summary.photos * 95);
+  EXPECT_LE(c.median_center_error, 0.01 * ring);
+  EXPECT_LE(c.worst_center_error, 0.03 * ring);
+
+  // templeR0032-0047 come out turned 180 degrees about their optical axes, centres right:
+  // in this copy of the data those photos are stored upside down relative to their
+  // calibration (Middlebury's note on views that "appear upside-down"). Undo that turn,
+  // then everything else must agree: the remaining error is a tilt common to all views
+  // (the true principal point is 18 px off centre, which one ring of a black-background
+  // capture cannot tell from a tilt, so SIMPLE_RADIAL keeps the centre and OPENCV, which
+  // moved it the wrong way, is rejected) plus a small spread.
+  const Eigen::Matrix3d half_turn = Eigen::Vector3d(-1, -1, 1).asDiagonal();
+  int turned = 0;
+  std::vector<double> errors;
+  for (const PoseError& e : c.views) {
+    const Eigen::Matrix3d aligned = c.reference_from_model.CamFromReference(model.at(e.name)).rotation;
+    Eigen::Matrix3d residual = reference.at(e.name).rotation * aligned.transpose();
+    if (e.rotation_deg > 90.0) {
+      residual = half_turn * residual;
+      ++turned;
+      EXPECT_GE(e.name, "templeR0032");
+    }
+    errors.push_back(Eigen::AngleAxisd(residual).angle() * 180.0 / M_PI);
+  }
+  std::sort(errors.begin(), errors.end());
+  std::cout << "after undoing the half turn of " << turned << " views: median rotation error "
+            << errors[errors.size() / 2] << " deg, worst " << errors.back() << " deg\n";
+  EXPECT_EQ(turned, 16);
+  EXPECT_LE(errors[errors.size() / 2], 1.5);
+  EXPECT_LE(errors.back(), 2.5);
+}
+
+}  // namespace
+}  // namespace ulr

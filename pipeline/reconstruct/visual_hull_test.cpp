@@ -1,0 +1,185 @@
+#include "pipeline/reconstruct/visual_hull.h"
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+#include "io/core/error.h"
+#include "io/image/image.h"
+#include "pipeline/progress.h"
+#include "tests/temp_dir.h"
+
+namespace ulr {
+namespace {
+
+namespace fs = std::filesystem;
+using Eigen::Vector3d;
+
+// Photos of a unit sphere at the origin from a ring and the poles; its exact masks.
+ColmapModel SphereCapture(const fs::path& masks) {
+  ColmapModel model;
+  model.cameras[1] = {1, {CameraModelId::kSimpleRadial, 64, 64, {64.0, 32.0, 32.0, 0.05}}};
+  fs::create_directories(masks);
+  std::vector<Vector3d> eyes;
+  for (int i = 0; i < 12; ++i) eyes.emplace_back(4 * std::cos(i * M_PI / 6), 4 * std::sin(i * M_PI / 6), 1.0);
+  eyes.emplace_back(0.3, 0, 4);
+  eyes.emplace_back(0, 0.3, -4);
+  for (size_t i = 0; i < eyes.size(); ++i) {
+    const Rigid3 cam = LookAt(eyes[i], Vector3d::Zero(), Vector3d::UnitZ());
+    ColmapImage image;
+    image.image_id = static_cast<uint32_t>(i + 1);
+    image.camera_id = 1;
+    image.name = "view" + std::to_string(i) + ".png";
+    image.cam_from_world_rotation = Eigen::Quaterniond(cam.rotation);
+    image.cam_from_world_translation = cam.translation;
+    Image mask(64, 64, 1);
+    const Vector3d center = CameraCenter(cam);
+    for (int y = 0; y < 64; ++y)
+      for (int x = 0; x < 64; ++x) {
+        const Eigen::Vector2d ray = CameraFromImage(model.cameras[1].intrinsics, Eigen::Vector2d(x + 0.5, y + 0.5));
+        const Vector3d d = (cam.rotation.transpose() * Vector3d(ray.x(), ray.y(), 1.0)).normalized();
+        const double miss = (center - center.dot(d) * d).norm();  // ray's distance from the origin
+        mask.at(x, y, 0) = miss < 1.0 ? 1.0f : 0.0f;
+      }
+    WriteImage(masks / (image.name + ".png"), mask);
+    model.images[image.image_id] = image;
+  }
+  return model;
+}
+
+TEST(VisualHull, CarvesASphereFromItsMasks) {
+  Progress::SetQuiet(true);
+  testing::TempDir tmp;
+  const ColmapModel model = SphereCapture(tmp / "masks");
+  const VoxelGrid hull = CarveVisualHull(model, tmp / "masks", {Vector3d(-1.5, -1.5, -1.5), Vector3d(1.5, 1.5, 1.5)},
+                                         48, 2);
+  EXPECT_EQ(hull.size, Eigen::Vector3i(48, 48, 48));
+  int inside_kept = 0, inside = 0, outside_kept = 0, outside = 0;
+  for (int z = 0; z < 48; ++z)
+    for (int y = 0; y < 48; ++y)
+      for (int x = 0; x < 48; ++x) {
+        const double r = hull.Center(x, y, z).norm();
+        if (r < 0.9) inside_kept += hull.Occupied(x, y, z), ++inside;
+        if (r > 1.35) outside_kept += hull.Occupied(x, y, z), ++outside;
+      }
+  EXPECT_EQ(inside_kept, inside);  // a visual hull never cuts into the object
+  EXPECT_LT(outside_kept, outside / 50) << "the hull of 14 views hugs a sphere";
+
+  const TriangleMesh samples = HullSurfaceSamples(hull);
+  ASSERT_GT(samples.vertices.size(), 1000u);
+  for (size_t i = 0; i < samples.vertices.size(); ++i) {
+    // Boundary samples sit near the sphere and their normals point out of it.
+    EXPECT_GT(samples.vertices[i].norm(), 0.85);
+    EXPECT_GT(samples.normals[i].dot(samples.vertices[i].normalized()), 0.0);
+  }
+  EXPECT_TRUE(hull.Near(Vector3d(0, 0, 0.95), 0));
+  EXPECT_FALSE(hull.Near(Vector3d(1.45, 1.45, 1.45), 1));
+}
+
+TEST(VisualHull, OutlineSamplesLieOnTheSphereWithItsNormals) {
+  Progress::SetQuiet(true);
+  testing::TempDir tmp;
+  const ColmapModel model = SphereCapture(tmp / "masks");
+  const VoxelGrid hull = CarveVisualHull(model, tmp / "masks", {Vector3d(-1.5, -1.5, -1.5), Vector3d(1.5, 1.5, 1.5)},
+                                         48, 2);
+  const TriangleMesh voxels = HullSurfaceSamples(hull);
+  const TriangleMesh outline = SilhouetteSurfaceSamples(hull, model, tmp / "masks", 2);
+  ASSERT_GT(outline.vertices.size(), voxels.vertices.size() / 2);
+  const auto mean_radial_error = [](const TriangleMesh& samples) {
+    double sum = 0;
+    for (const Vector3d& v : samples.vertices) sum += std::abs(v.norm() - 1.0);
+    return sum / static_cast<double>(samples.vertices.size());
+  };
+  double normal_alignment = 0;
+  for (size_t i = 0; i < outline.vertices.size(); ++i) {
+    normal_alignment += outline.normals[i].dot(outline.vertices[i].normalized());
+  }
+  normal_alignment /= static_cast<double>(outline.vertices.size());
+  // Voxel centres (1/16 of the radius apart) stand up to a voxel off, and their normals
+  // are one of 26 directions. On the outlines the samples are as good as 64 px masks
+  // from 14 views allow (one pixel spans 6% of the radius at 4 radii).
+  std::cout << "mean |r - 1|: voxel centres " << mean_radial_error(voxels) << ", on the outlines "
+            << mean_radial_error(outline) << "; mean normal . radial " << normal_alignment << "\n";
+  EXPECT_LT(mean_radial_error(outline), 0.5 * mean_radial_error(voxels));
+  EXPECT_LT(mean_radial_error(outline), 0.02);
+  EXPECT_GT(normal_alignment, 0.95);  // 0.973: 14 silhouette cones make a faceted hull
+}
+
+TEST(VisualHull, SilhouetteDistanceIsSignedInWorldUnits) {
+  Progress::SetQuiet(true);
+  testing::TempDir tmp;
+  const ColmapModel model = SphereCapture(tmp / "masks");
+  const std::vector<Vector3d> points = {Vector3d::Zero(), Vector3d(0.5, 0, 0), Vector3d(1.3, 0, 0),
+                                        Vector3d(40, 40, 40)};
+  const std::vector<double> d = SilhouetteDistance(points, model, tmp / "masks", 2);
+  ASSERT_EQ(d.size(), points.size());
+  // From 4 radii the sphere's outline is tan(asin(1/4)) * 4 = 1.033 from the centre's
+  // line of sight at the centre's depth; one pixel there spans 4 / 64 = 0.0625, and the
+  // least over 14 masks quantised to pixels comes out up to about a pixel short (0.968).
+  EXPECT_NEAR(d[0], 4 * std::tan(std::asin(0.25)), 0.08);
+  EXPECT_GT(d[1], 0.3);
+  EXPECT_LT(d[1], d[0]);
+  EXPECT_LT(d[2], -0.1);  // outside the outline in the views that see it side on
+  EXPECT_TRUE(std::isinf(d[3]) && d[3] > 0) << "no view sees it: " << d[3];
+}
+
+// Samples on the plane z = 0 over a deep point that two cameras see past them.
+TEST(VisualHull, SamplesHidingASeenPointAreDropped) {
+  ColmapModel model;
+  model.cameras[1] = {1, {CameraModelId::kSimpleRadial, 100, 100, {100.0, 50.0, 50.0, 0.0}}};
+  const Vector3d deep(0, 0, -1);
+  for (uint32_t i = 0; i < 3; ++i) {
+    const Rigid3 cam = LookAt(Vector3d(0.05 * i - 0.05, 0.1, 3), deep, Vector3d::UnitY());
+    ColmapImage image;
+    image.image_id = i + 1;
+    image.camera_id = 1;
+    image.name = "view" + std::to_string(i) + ".png";
+    image.cam_from_world_rotation = Eigen::Quaterniond(cam.rotation);
+    image.cam_from_world_translation = cam.translation;
+    model.images[image.image_id] = image;
+  }
+  TriangleMesh plane;
+  for (int y = -10; y <= 10; ++y)
+    for (int x = -10; x <= 10; ++x) {
+      plane.vertices.emplace_back(0.05 * x, 0.05 * y, 0.0);
+      plane.normals.emplace_back(0, 0, 1);
+      plane.colors.push_back({128, 128, 128});
+    }
+  const auto with_point = [&](const Vector3d& xyz, std::vector<uint32_t> seen_by) {
+    ColmapModel m = model;
+    ColmapPoint3D point;
+    point.xyz = xyz;
+    for (const uint32_t id : seen_by) point.track.push_back({id, 0});
+    m.points3D[7] = point;
+    return SamplesNotHidingPoints(plane, m, {7}, 0.2);
+  };
+  const TriangleMesh opened = with_point(deep, {1, 2, 3});
+  const size_t dropped = plane.vertices.size() - opened.vertices.size();
+  EXPECT_GT(dropped, 0u);
+  EXPECT_LT(dropped, 20u) << "only samples near the lines of sight";
+  for (const Vector3d& v : opened.vertices) EXPECT_GT(std::hypot(v.x(), v.y()), 0.05 - 1e-9);
+  // One camera is not enough, and a point in front of the samples hides nothing.
+  EXPECT_EQ(with_point(deep, {2}).vertices.size(), plane.vertices.size());
+  EXPECT_EQ(with_point(Vector3d(0, 0, 1), {1, 2, 3}).vertices.size(), plane.vertices.size());
+  // Nor does a point behind the samples by less than the margin.
+  EXPECT_EQ(with_point(Vector3d(0, 0, -0.1), {1, 2, 3}).vertices.size(), plane.vertices.size());
+}
+
+TEST(VisualHull, MissingOrMisSizedMasksAreNamed) {
+  Progress::SetQuiet(true);
+  testing::TempDir tmp;
+  const ColmapModel model = SphereCapture(tmp / "masks");
+  const Aabb box{Vector3d(-1, -1, -1), Vector3d(1, 1, 1)};
+  fs::remove(tmp / "masks/view3.png.png");
+  try {
+    CarveVisualHull(model, tmp / "masks", box, 8, 1);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no mask for view3.png"), std::string::npos) << e.what();
+  }
+  WriteImage(tmp / "masks/view3.png.png", Image(32, 32, 1));
+  EXPECT_THROW(CarveVisualHull(model, tmp / "masks", box, 8, 1), Error);
+}
+
+}  // namespace
+}  // namespace ulr

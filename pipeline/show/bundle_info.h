@@ -1,0 +1,37 @@
+// `ulr info`: what a bundle holds and what it needs on the GPU.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "io/bundle/bundle.h"
+#include "render/lumigraph/lumigraph_renderer.h"
+
+namespace ulr {
+
+struct BundleInfo {
+  std::filesystem::path directory;
+  int views = 0;
+  int heldout_views = 0;
+  int masked_views = 0;
+  std::vector<std::pair<std::string, int>> image_sizes;  // "WxH" -> count, most common first
+  double min_focal = 0, max_focal = 0;
+  size_t mesh_vertices = 0;
+  size_t mesh_faces = 0;
+  Eigen::Vector3d bounds_min, bounds_max;  // mesh, local frame
+  Eigen::Vector3d origin;
+  SceneFrame scene;
+  std::string provenance_command;
+  std::vector<GpuMemoryEstimate> gpu_memory;  // at 512, 1024, 2048
+};
+
+// Reads (and so validates) the bundle and summarizes it. Throws ulr::Error if invalid.
+BundleInfo InspectBundle(const std::filesystem::path& directory);
+
+std::string FormatBundleInfo(const BundleInfo& info);
+std::string BundleInfoJson(const BundleInfo& info);
+
+}  // namespace ulr

@@ -1,0 +1,104 @@
+#include "pipeline/show/render_command.h"
+
+#include <chrono>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "io/bundle/bundle.h"
+#include "io/core/atomic_directory.h"
+#include "io/core/atomic_file.h"
+#include "io/core/error.h"
+#include "pipeline/progress.h"
+#include "pipeline/show/view_cameras.h"
+#include "render/context/headless_context.h"
+
+namespace ulr {
+
+BlendMode ParseBlendMode(const std::string& name) {
+  if (name == "improved" || name == "ulr") return BlendMode::kImproved;
+  if (name == "buehler") return BlendMode::kBuehler;
+  if (name == "diffuse") return BlendMode::kDiffuse;
+  throw Error(StrCat("--mode: unknown blending mode '", name, "' (improved, buehler, diffuse)"));
+}
+
+std::string BlendModeName(BlendMode mode) {
+  switch (mode) {
+    case BlendMode::kImproved: return "improved";
+    case BlendMode::kBuehler: return "buehler";
+    case BlendMode::kDiffuse: return "diffuse";
+  }
+  return "?";
+}
+
+Fallback ParseFallback(const std::string& name) {
+  if (name == "nearest") return Fallback::kNearestView;
+  if (name == "mesh") return Fallback::kMeshColor;
+  if (name == "transparent") return Fallback::kTransparent;
+  throw Error(StrCat("--fallback: unknown '", name, "' (nearest, mesh, transparent)"));
+}
+
+void RenderOptions::Check() const {
+  if (frames < 1 || frames > 3600) throw Error("--frames: must be 1..3600");
+  if (width < 16 || height < 16 || width > 8192 || height > 8192) {
+    throw Error("--width/--height: must be 16..8192 pixels");
+  }
+  if (format != "png" && format != "exr") throw Error("--format: png or exr");
+  if (blend.alpha != 0.0 && !(blend.alpha >= 1.0 && blend.alpha <= 1e4)) {
+    throw Error("--alpha: must be in [1, 10000] (or 0 for automatic)");
+  }
+  if (blend.k < 1 || blend.k > 16) throw Error("--k: must be 1..16");
+  if (load.texture_size < 16 || load.texture_size > 16384) throw Error("--texture-size: 16..16384");
+  if (!(load.gpu_memory_mib > 0)) throw Error("--gpu-memory: must be > 0 MiB");
+}
+
+RenderSummary RunRender(const RenderOptions& options) {
+  options.Check();
+  const Bundle bundle = ReadBundle(options.bundle);
+  const std::vector<NamedCamera> cameras = SelectCameras(
+      bundle, options.cameras, options.frames, options.width, options.height, options.elevation_deg);
+  AtomicDirectory out(options.output, {options.force, {"render.json"}});
+  HeadlessContext context;
+  LumigraphRenderer renderer(bundle, options.bundle, options.load);
+
+  nlohmann::ordered_json frames = nlohmann::ordered_json::array();
+  Progress progress("render: frames", cameras.size());
+  double seconds = 0.0;
+  for (const NamedCamera& c : cameras) {
+    const auto start = std::chrono::steady_clock::now();
+    const Image rgba = renderer.Render(c.camera, c.cam_from_local, options.blend);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    seconds += ms / 1000.0;
+    const std::string file = c.name + "." + options.format;
+    if (options.format == "exr") {
+      WriteImage(out.staging() / file, rgba, PixelDepth::kFloat32);
+    } else {
+      WriteImage(out.staging() / file, EncodeSrgb(rgba));
+    }
+    frames.push_back({{"file", file}, {"ms", ms}});
+    progress.Advance();
+  }
+  RenderSummary summary;
+  summary.output = out.destination();
+  summary.frames = static_cast<int>(cameras.size());
+  summary.ms_per_frame = 1000.0 * seconds / static_cast<double>(cameras.size());
+  summary.alpha = options.blend.alpha > 0 ? options.blend.alpha : renderer.auto_alpha();
+  summary.texture_size = renderer.texture_size();
+  summary.gpu_mib = renderer.gpu_memory().total_bytes() / (1024.0 * 1024.0);
+  summary.gl_description = context.Description();
+  const nlohmann::ordered_json report = {{"bundle", options.bundle.string()},
+                                         {"cameras", options.cameras},
+                                         {"mode", BlendModeName(options.blend.mode)},
+                                         {"alpha", summary.alpha},
+                                         {"occlusion", options.blend.occlusion},
+                                         {"texture_size", summary.texture_size},
+                                         {"gpu_mib", summary.gpu_mib},
+                                         {"ms_per_frame", summary.ms_per_frame},
+                                         {"opengl", summary.gl_description},
+                                         {"frames", frames}};
+  WriteFileAtomically(out.staging() / "render.json", report.dump(2) + "\n");
+  out.Commit();
+  return summary;
+}
+
+}  // namespace ulr

@@ -1,0 +1,247 @@
+#include "pipeline/show/viewer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "io/bundle/bundle.h"
+#include "io/bundle/camera_path.h"
+#include "io/core/error.h"
+#include "io/geometry/angles.h"
+#include "io/geometry/orbit.h"
+#include "io/image/image.h"
+#include "pipeline/show/render_command.h"
+#include "render/context/window_context.h"
+#include "render/overlay/text_overlay.h"
+
+namespace ulr {
+namespace {
+
+
+// The viewer's camera: an orbit around a target, plus the frame it was last snapped to.
+struct OrbitState {
+  Eigen::Vector3d target;
+  double azimuth_deg = 0.0;
+  double elevation_deg = 15.0;
+  double distance = 1.0;
+};
+
+Rigid3 PoseOnOrbit(const OrbitState& o, const SceneFrame& scene) {
+  return OrbitPose(o.target, scene.up, o.azimuth_deg, o.elevation_deg, o.distance);
+}
+
+// The orbit that passes through a camera pose looking at the scene centre's depth.
+OrbitState OrbitThrough(const Rigid3& cam_from_local, const SceneFrame& scene) {
+  const Eigen::Vector3d up = scene.up.normalized();
+  const Eigen::Vector3d east = up.unitOrthogonal();
+  const Eigen::Vector3d north = up.cross(east);
+  const Eigen::Vector3d eye = CameraCenter(cam_from_local);
+  OrbitState o;
+  o.target = scene.center;
+  const Eigen::Vector3d d = eye - o.target;
+  o.distance = d.norm();
+  o.elevation_deg = std::asin(std::clamp(d.normalized().dot(up), -1.0, 1.0)) / kDegree;
+  o.azimuth_deg = std::atan2(d.dot(north), d.dot(east)) / kDegree;
+  return o;
+}
+
+struct Viewer {
+  const ViewerOptions& options;
+  const Bundle& bundle;
+  LumigraphRenderer& renderer;
+  WindowContext& window;
+  BlendSettings blend;
+  OrbitState orbit;
+  bool frusta;
+  bool snapped = false;      // showing a source view's exact camera
+  Rigid3 snapped_pose;
+  PinholeCamera snapped_camera;
+  bool recording = false;
+  std::vector<CameraPathFrame> recorded;
+  int screenshots = 0;
+  double last_x = 0, last_y = 0;
+  bool dragging_orbit = false, dragging_pan = false;
+
+  PinholeCamera CurrentCamera() const {
+    int w = 0, h = 0;
+    window.FramebufferSize(w, h);
+    if (snapped && snapped_camera.width == w && snapped_camera.height == h) return snapped_camera;
+    const double f = FramingFocal(w, h, kOrbitDistanceInRadii);
+    return {w, h, f, f, 0.5 * w, 0.5 * h};
+  }
+  Rigid3 CurrentPose() const { return snapped ? snapped_pose : PoseOnOrbit(orbit, bundle.scene); }
+
+  void SnapToNearestView() {
+    const Eigen::Vector3d eye = CameraCenter(CurrentPose());
+    const Eigen::Vector3d dir = (eye - bundle.scene.center).normalized();
+    size_t best = 0;
+    double best_dot = -2;
+    for (size_t i = 0; i < bundle.views.size(); ++i) {
+      const double d = (CameraCenter(bundle.views[i].cam_from_local) - bundle.scene.center).normalized().dot(dir);
+      if (d > best_dot) best_dot = d, best = i;
+    }
+    const BundleView& v = bundle.views[best];
+    snapped = true;
+    snapped_pose = v.cam_from_local;
+    snapped_camera = v.camera;
+    orbit = OrbitThrough(v.cam_from_local, bundle.scene);
+    window.SetSize(v.camera.width, v.camera.height);
+    std::fprintf(stderr, "view: snapped to %s\n", v.name.c_str());
+  }
+
+  void SaveScreenshot(const std::filesystem::path& requested) {
+    const Image pixels = window.ReadPixels();
+    std::filesystem::path path = requested;
+    if (path.empty()) {
+      char name[48];
+      std::snprintf(name, sizeof name, "screenshot_%03d.png", screenshots++);
+      path = name;
+    }
+    WriteImage(path, pixels);
+    std::fprintf(stderr, "view: screenshot %s\n", path.string().c_str());
+  }
+
+  void ToggleRecording() {
+    recording = !recording;
+    if (recording) {
+      recorded.clear();
+      return;
+    }
+    const std::filesystem::path path = options.record.empty() ? "camera_path.json" : options.record;
+    WriteCameraPath(path, recorded);
+    std::fprintf(stderr, "view: recorded %zu frames to %s\n", recorded.size(), path.string().c_str());
+  }
+
+  void OnKey(char key) {
+    switch (key) {
+      case 'm': blend.mode = static_cast<BlendMode>((static_cast<int>(blend.mode) + 1) % 3); break;
+      case 'o': blend.occlusion = !blend.occlusion; break;
+      case '+': blend.alpha = std::min(1e4, (blend.alpha > 0 ? blend.alpha : renderer.auto_alpha()) * 1.25); break;
+      case '-': blend.alpha = std::max(1.0, (blend.alpha > 0 ? blend.alpha : renderer.auto_alpha()) / 1.25); break;
+      case '0': blend.alpha = 0.0; break;
+      case 'n': SnapToNearestView(); break;
+      case 'f': frusta = !frusta; break;
+      case 's': SaveScreenshot({}); break;
+      case 'r': ToggleRecording(); break;
+      case 'q':
+      case '\x1b': window.RequestClose(); break;
+      default: break;
+    }
+  }
+
+  void OnButton(int button, bool pressed, bool shift, double x, double y) {
+    dragging_orbit = button == 0 && pressed && !shift;
+    dragging_pan = pressed && (button == 1 || shift);
+    last_x = x;
+    last_y = y;
+  }
+
+  void OnCursor(double x, double y) {
+    const double dx = x - last_x, dy = y - last_y;
+    last_x = x;
+    last_y = y;
+    if (dragging_orbit) {
+      snapped = false;
+      orbit.azimuth_deg -= 0.3 * dx;
+      orbit.elevation_deg = std::clamp(orbit.elevation_deg + 0.3 * dy, -89.0, 89.0);
+    } else if (dragging_pan) {
+      snapped = false;
+      const Rigid3 pose = PoseOnOrbit(orbit, bundle.scene);
+      const double scale = orbit.distance / FramingFocal(CurrentCamera().width, CurrentCamera().height,
+                                                         kOrbitDistanceInRadii);
+      const Eigen::Matrix3d local_from_cam = pose.rotation.transpose();
+      orbit.target += local_from_cam * Eigen::Vector3d(-dx * scale, -dy * scale, 0.0);
+    }
+  }
+
+  void OnScroll(double amount) {
+    snapped = false;
+    orbit.distance = std::clamp(orbit.distance * std::pow(0.9, amount), 0.05 * bundle.scene.radius,
+                                50.0 * bundle.scene.radius);
+  }
+
+  std::string status;  // the status line, shown on screen and in the title bar
+  TextOverlay* overlay = nullptr;
+
+  void UpdateTitle(double fps) {
+    char line[256];
+    std::snprintf(line, sizeof line, "%s | alpha %.3g%s | occl. %s | %.1f fps%s%s",
+                  BlendModeName(blend.mode).c_str(), blend.alpha > 0 ? blend.alpha : renderer.auto_alpha(),
+                  blend.alpha > 0 ? "" : " auto", blend.occlusion ? "on" : "off", fps,
+                  snapped ? " | source view" : "", recording ? " | REC" : "");
+    status = line;
+    window.SetTitle("ulr view - " + status);
+  }
+
+  void DrawFrame(const PinholeCamera& camera, const Rigid3& pose) {
+    renderer.Draw(camera, pose, blend);
+    if (frusta) renderer.DrawFrusta(camera, pose);
+    renderer.PresentToWindow(camera.width, camera.height);
+    // The status line is for people, not for scripted screenshots of a played path.
+    if (overlay != nullptr && options.play.empty()) overlay->Draw(status, camera.width, camera.height);
+    if (recording) recorded.push_back({StrCat("frame_", recorded.size()), camera, pose});
+  }
+};
+
+}  // namespace
+
+void RunViewer(const ViewerOptions& options) {
+  const Bundle bundle = ReadBundle(options.bundle);
+  std::vector<CameraPathFrame> path;
+  if (!options.play.empty()) path = ReadCameraPath(options.play);
+  const int width = path.empty() ? options.width : path.front().camera.width;
+  const int height = path.empty() ? options.height : path.front().camera.height;
+  WindowContext window({width, height, "ulr view", true, path.empty()});
+  LumigraphRenderer renderer(bundle, options.bundle, options.load);
+
+  Viewer viewer{options, bundle, renderer, window, options.blend, {}, options.frusta,
+                false, {}, {}, false, {}, 0, 0.0, 0.0, false, false, {}, nullptr};
+  viewer.orbit.target = bundle.scene.center;
+  viewer.orbit.distance = kOrbitDistanceInRadii * bundle.scene.radius;
+  TextOverlay overlay(14);
+  if (overlay.available()) {
+    viewer.overlay = &overlay;
+  } else {
+    std::fprintf(stderr, "view: no font for the on-screen status line (install fonts-dejavu-core); "
+                         "the title bar shows it\n");
+  }
+  viewer.UpdateTitle(0.0);
+  window.SetEvents({[&](char key) { viewer.OnKey(key); },
+                    [&](int b, bool p, bool s, double x, double y) { viewer.OnButton(b, p, s, x, y); },
+                    [&](double x, double y) { viewer.OnCursor(x, y); },
+                    [&](double dy) { viewer.OnScroll(dy); }});
+
+  size_t frame = 0;
+  auto fps_start = std::chrono::steady_clock::now();
+  int fps_frames = 0;
+  double fps = 0.0;
+  while (!window.ShouldClose()) {
+    window.PollEvents();
+    if (!path.empty() && frame < path.size()) {
+      // Replay: the path's own cameras, exactly (what `ulr render --cameras PATH` renders).
+      viewer.DrawFrame(path[frame].camera, path[frame].cam_from_local);
+      ++frame;
+      if (frame == path.size() && options.exit_after_play) {
+        viewer.SaveScreenshot(options.screenshot.empty() ? "screenshot.png" : options.screenshot);
+        break;
+      }
+    } else {
+      viewer.DrawFrame(viewer.CurrentCamera(), viewer.CurrentPose());
+    }
+    window.SwapBuffers();
+    ++fps_frames;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - fps_start).count();
+    if (elapsed > 0.5) {
+      fps = fps_frames / elapsed;
+      fps_frames = 0;
+      fps_start = std::chrono::steady_clock::now();
+      viewer.UpdateTitle(fps);
+    }
+  }
+  if (viewer.recording) viewer.ToggleRecording();  // never lose a recording on quit
+}
+
+}  // namespace ulr

@@ -1,0 +1,265 @@
+#include "pipeline/synth/synth.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <numbers>
+
+#include <nlohmann/json.hpp>
+
+#include "io/bundle/bundle.h"
+#include "io/colmap/colmap_model.h"
+#include "io/geometry/camera_model.h"
+#include "io/image/image.h"
+#include "io/ply/ply.h"
+#include "pipeline/progress.h"
+#include "pipeline/synth/capture_pattern.h"
+#include "pipeline/synth/synthetic_objects.h"
+#include "tests/temp_dir.h"
+
+namespace ulr {
+namespace {
+
+namespace fs = std::filesystem;
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+using testing::TempDir;
+
+std::string FileBytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+std::map<std::string, std::string> TreeContents(const fs::path& root) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(root)) {
+    if (e.is_regular_file()) files[fs::relative(e.path(), root).string()] = FileBytes(e.path());
+  }
+  return files;
+}
+
+SynthOptions TinyOptions(const fs::path& out) {
+  SynthOptions o;
+  o.output = out;
+  o.preset = "tiny";
+  o.test_views = 2;
+  return o;
+}
+
+class SynthTest : public ::testing::Test {
+ protected:
+  void SetUp() override { Progress::SetQuiet(true); }
+};
+
+TEST_F(SynthTest, SameSeedGivesIdenticalFiles) {
+  TempDir tmp;
+  SynthOptions a = TinyOptions(tmp / "a");
+  a.distortion = "opencv";
+  a.exposure_jitter = 0.3;
+  a.background = "cluttered";
+  SynthOptions b = a;
+  b.output = tmp / "b";
+  RunSynth(a);
+  RunSynth(b);
+  const auto files_a = TreeContents(tmp / "a");
+  const auto files_b = TreeContents(tmp / "b");
+  ASSERT_GT(files_a.size(), 30u);
+  ASSERT_EQ(files_a.size(), files_b.size());
+  for (const auto& [name, bytes] : files_a) {
+    ASSERT_TRUE(files_b.count(name)) << name;
+    EXPECT_TRUE(bytes == files_b.at(name)) << name << " differs between identical runs";
+  }
+  // ...and a different seed changes the photos (the seed is not ignored).
+  SynthOptions c = a;
+  c.output = tmp / "c";
+  c.seed = 2;
+  RunSynth(c);
+  EXPECT_NE(FileBytes(tmp / "a/photos/photo_000.png"), FileBytes(tmp / "c/photos/photo_000.png"));
+}
+
+TEST_F(SynthTest, WritesEveryProductAndAValidBundle) {
+  TempDir tmp;
+  SynthOptions o = TinyOptions(tmp / "scene");
+  o.distortion = "radial";
+  const SynthSummary summary = RunSynth(o);
+  EXPECT_EQ(summary.photos, 9);
+  const Bundle bundle = ReadBundle(tmp / "scene/bundle");  // validates it
+  EXPECT_EQ(bundle.views.size(), 9u);
+  EXPECT_EQ(bundle.heldout_views.size(), 2u);
+  const ColmapModel model = ReadColmapModel(tmp / "scene/colmap_gt");
+  ASSERT_EQ(model.cameras.size(), 1u);
+  EXPECT_EQ(model.cameras.at(1).intrinsics.model, CameraModelId::kRadial);
+  EXPECT_EQ(model.images.size(), 9u);
+  const ColmapModel test_model = ReadColmapModel(tmp / "scene/test/colmap");
+  EXPECT_EQ(test_model.images.size(), 2u);
+  EXPECT_EQ(test_model.cameras.at(1).intrinsics.model, CameraModelId::kPinhole);
+  const TriangleMesh gt = ReadPly(tmp / "scene/mesh_gt.ply");
+  EXPECT_EQ(gt.faces.size(), MakeJug().faces.size());
+  std::ifstream scene_file(tmp / "scene/scene.json");
+  const nlohmann::json scene = nlohmann::json::parse(scene_file);
+  EXPECT_EQ(scene["photos"].size(), 9u);
+  EXPECT_EQ(scene["test_views"].size(), 2u);
+  for (const auto& p : scene["photos"]) {
+    EXPECT_TRUE(fs::exists(tmp / "scene" / p["file"].get<std::string>()));
+    EXPECT_TRUE(fs::exists(tmp / "scene" / p["mask"].get<std::string>()));
+  }
+  // The object fills a good part of every photo, and its mask says where.
+  const Image mask = ReadImage(tmp / "scene/photo_masks/photo_000.png");
+  double covered = 0;
+  for (float v : mask.data) covered += v;
+  EXPECT_GT(covered / static_cast<double>(mask.data.size()), 0.15);
+  EXPECT_LT(covered / static_cast<double>(mask.data.size()), 0.8);
+}
+
+TEST_F(SynthTest, JpegPhotosKeepALosslessBundle) {
+  TempDir tmp;
+  SynthOptions o = TinyOptions(tmp / "jpg");
+  o.image_format = "jpg";
+  RunSynth(o);
+  const Image photo = ReadImage(tmp / "jpg/photos/photo_003.jpg");
+  const Bundle bundle = ReadBundle(tmp / "jpg/bundle");
+  const Image lossless = ReadImage(tmp / "jpg/bundle" / bundle.views[3].image);
+  EXPECT_EQ(bundle.views[3].image.extension(), ".png");
+  ASSERT_EQ(photo.width, lossless.width);
+  // The JPEG is the same picture, compressed: close, but not bit-identical.
+  double squared = 0;
+  for (size_t i = 0; i < photo.data.size(); ++i) {
+    squared += (photo.data[i] - lossless.data[i]) * (photo.data[i] - lossless.data[i]);
+  }
+  const double psnr = -10.0 * std::log10(squared / static_cast<double>(photo.data.size()));
+  EXPECT_GT(psnr, 30.0);
+  EXPECT_LT(psnr, 80.0);
+  EXPECT_EQ(ReadColmapModel(tmp / "jpg/colmap_gt").images.at(4).name, "photo_003.jpg");
+}
+
+TEST_F(SynthTest, RefusesToOverwriteWithoutForce) {
+  TempDir tmp;
+  RunSynth(TinyOptions(tmp / "scene"));
+  EXPECT_THROW(RunSynth(TinyOptions(tmp / "scene")), Error);
+  SynthOptions forced = TinyOptions(tmp / "scene");
+  forced.force = true;
+  forced.seed = 5;
+  EXPECT_NO_THROW(RunSynth(forced));
+}
+
+TEST_F(SynthTest, TestViewsLieOffThePattern) {
+  const CapturePreset& preset = FindCapturePreset("ci");
+  const std::vector<CaptureStation> photos = PhotoStations(preset.rings);
+  const std::vector<CaptureStation> tests = TestStations(preset.rings, 8, 1);
+  ASSERT_EQ(tests.size(), 8u);
+  for (const CaptureStation& t : tests) {
+    for (const CaptureStation& p : photos) {
+      const bool same_elevation = std::abs(t.elevation_deg - p.elevation_deg) < 1.0;
+      const double dazimuth = std::abs(std::remainder(t.azimuth_deg - p.azimuth_deg, 360.0));
+      EXPECT_FALSE(same_elevation && dazimuth < 1.0) << t.azimuth_deg << " " << t.elevation_deg;
+    }
+  }
+  EXPECT_EQ(PhotoStations(FindCapturePreset("paper").rings).size(), 132u);
+}
+
+// Möller-Trumbore: does the segment from `origin` to `target` cross the mesh?
+bool Occluded(const TriangleMesh& mesh, const Vector3d& origin, const Vector3d& target) {
+  const Vector3d d = target - origin;
+  for (const auto& f : mesh.faces) {
+    const Vector3d& a = mesh.vertices[f[0]];
+    const Vector3d e1 = mesh.vertices[f[1]] - a, e2 = mesh.vertices[f[2]] - a;
+    const Vector3d p = d.cross(e2);
+    const double det = e1.dot(p);
+    if (std::abs(det) < 1e-14) continue;
+    const Vector3d s = origin - a;
+    const double u = s.dot(p) / det;
+    if (u < 0 || u > 1) continue;
+    const Vector3d q = s.cross(e1);
+    const double v = d.dot(q) / det;
+    if (v < 0 || u + v > 1) continue;
+    const double t = e2.dot(q) / det;
+    if (t > 1e-4 && t < 1.0 - 1e-4) return true;
+  }
+  return false;
+}
+
+// A ground-truth mesh point projected with the ground-truth camera (distortion
+// included) lands where the photo shows it: the centroid of a small white dot drawn
+// at that point on the surface.
+TEST_F(SynthTest, MeshPointsProjectWhereThePhotosShowThem) {
+  const TriangleMesh jug = MakeJug();
+  std::vector<Vector3d> points;
+  for (double az : {45.0, 100.0, 150.0, 200.0, 250.0, 300.0}) {
+    for (double z : {0.45, 0.85}) {
+      const double a = az * std::numbers::pi / 180.0;
+      const Vector3d target(std::cos(a), std::sin(a), 0.0);
+      size_t best = 0;
+      double best_score = -1e9;
+      for (size_t i = 0; i < jug.vertices.size(); ++i) {
+        const Vector3d& v = jug.vertices[i];
+        if (std::abs(v.z() - z) > 0.05 || v.head<2>().norm() < 0.5) continue;
+        const double score = v.head<2>().normalized().dot(target.head<2>());
+        if (score > best_score) best_score = score, best = i;
+      }
+      points.push_back(jug.vertices[best]);
+    }
+  }
+  TempDir tmp;
+  SynthOptions o;
+  o.output = tmp / "dots";
+  o.preset = "sparse";
+  o.width = 320;
+  o.height = 240;
+  o.supersampling = 4;
+  o.test_views = 0;
+  o.noise = 0.0;
+  o.distortion = "opencv";
+  o.distortion_strength = 2.0;  // strong enough that ignoring it would miss by pixels
+  o.fiducials = points;
+  o.fiducial_radius = 0.02;
+  RunSynth(o);
+
+  const ColmapModel model = ReadColmapModel(tmp / "dots/colmap_gt");
+  const CameraIntrinsics& camera = model.cameras.at(1).intrinsics;
+  ASSERT_FALSE(IsPinhole(camera));
+  int measured = 0;
+  double worst = 0.0, worst_without_distortion = 0.0;
+  for (const auto& [id, image] : model.images) {
+    const Image photo = ReadImage(tmp / "dots/photos" / image.name);
+    const Rigid3 cam_from_world = image.CamFromWorld();
+    const Vector3d centre = CameraCenter(cam_from_world);
+    for (const Vector3d& p : points) {
+      const Vector3d x = cam_from_world * p;
+      // Visible: facing the camera and not hidden by the handle or the body.
+      if (x.z() <= 0 || Occluded(jug, p, centre)) continue;
+      const Vector2d expected = ImageFromCamera(camera, x);
+      const int r = 6;
+      const int x0 = static_cast<int>(expected.x()), y0 = static_cast<int>(expected.y());
+      if (x0 - r < 0 || y0 - r < 0 || x0 + r >= photo.width || y0 + r >= photo.height) continue;
+      double sum = 0, sx = 0, sy = 0;
+      for (int y = y0 - r; y <= y0 + r; ++y) {
+        for (int xx = x0 - r; xx <= x0 + r; ++xx) {
+          const double w = SrgbToLinear(photo.at(xx, y, 0));
+          sum += w;
+          sx += w * (xx + 0.5);
+          sy += w * (y + 0.5);
+        }
+      }
+      if (sum < 2.0) continue;  // seen nearly edge-on: too few pixels to locate
+      const Vector2d centroid(sx / sum, sy / sum);
+      worst = std::max(worst, (centroid - expected).norm());
+      const double fx = FocalX(camera), fy = FocalY(camera);
+      const Vector2d pinhole(fx * x.x() / x.z() + PrincipalX(camera),
+                             fy * x.y() / x.z() + PrincipalY(camera));
+      worst_without_distortion = std::max(worst_without_distortion, (centroid - pinhole).norm());
+      ++measured;
+    }
+  }
+  std::cout << "fiducials: " << measured << " dots measured, worst " << worst
+            << " px from the distorted projection, " << worst_without_distortion
+            << " px from the pinhole one\n";
+  EXPECT_GE(measured, 20);
+  EXPECT_LT(worst, 0.5) << "a mesh point is drawn " << worst << " px from its projection";
+  EXPECT_GT(worst_without_distortion, 1.0) << "the lens distortion did not reach the photos";
+}
+
+}  // namespace
+}  // namespace ulr

@@ -1,0 +1,170 @@
+#include "pipeline/synth/synthetic_objects.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "io/core/error.h"
+
+namespace ulr {
+namespace {
+
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+constexpr double kPi = std::numbers::pi;
+
+// A uniform Catmull-Rom spline through `points`, sampled `per_span` times per span.
+std::vector<Vector2d> CatmullRom(const std::vector<Vector2d>& points, int per_span) {
+  std::vector<Vector2d> out;
+  const int n = static_cast<int>(points.size());
+  for (int i = 0; i + 1 < n; ++i) {
+    const Vector2d& p0 = points[std::max(i - 1, 0)];
+    const Vector2d& p1 = points[i];
+    const Vector2d& p2 = points[i + 1];
+    const Vector2d& p3 = points[std::min(i + 2, n - 1)];
+    for (int s = 0; s < per_span; ++s) {
+      const double t = static_cast<double>(s) / per_span;
+      const double t2 = t * t, t3 = t2 * t;
+      out.push_back(0.5 * ((2.0 * p1) + (-p0 + p2) * t + (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3) * t2 +
+                           (-p0 + 3.0 * p1 - 3.0 * p2 + p3) * t3));
+    }
+  }
+  out.push_back(points.back());
+  return out;
+}
+
+// Revolves a profile (r, z) about the z axis. The first and last profile points must
+// lie on the axis (r = 0): the surface is then closed.
+void AddLathe(const std::vector<Vector2d>& profile, int segments, TriangleMesh& mesh) {
+  const uint32_t base = static_cast<uint32_t>(mesh.vertices.size());
+  const int rows = static_cast<int>(profile.size());
+  for (int r = 0; r < rows; ++r) {
+    for (int s = 0; s < segments; ++s) {
+      const double phi = 2.0 * kPi * s / segments;
+      mesh.vertices.emplace_back(profile[r].x() * std::cos(phi), profile[r].x() * std::sin(phi),
+                                 profile[r].y());
+    }
+  }
+  const auto index = [&](int r, int s) {
+    return base + static_cast<uint32_t>(r * segments + (s % segments));
+  };
+  for (int r = 0; r + 1 < rows; ++r) {
+    for (int s = 0; s < segments; ++s) {
+      // Outward (counter-clockwise from outside) when the profile runs bottom to top
+      // on the outside; degenerate triangles at the axis are skipped.
+      const bool axis_low = profile[r].x() < 1e-12, axis_high = profile[r + 1].x() < 1e-12;
+      if (!axis_low) mesh.faces.push_back({index(r, s), index(r, s + 1), index(r + 1, s + 1)});
+      if (!axis_high) mesh.faces.push_back({index(r, s), index(r + 1, s + 1), index(r + 1, s)});
+    }
+  }
+}
+
+// A tube of radius `radius` along a cubic Bezier curve, capped at both ends.
+void AddTube(const std::array<Vector3d, 4>& control, double radius, int along, int around,
+             TriangleMesh& mesh) {
+  const auto point = [&](double t) {
+    const double u = 1.0 - t;
+    return (u * u * u) * control[0] + (3 * u * u * t) * control[1] + (3 * u * t * t) * control[2] +
+           (t * t * t) * control[3];
+  };
+  const auto tangent = [&](double t) {
+    const double u = 1.0 - t;
+    return ((3 * u * u) * (control[1] - control[0]) + (6 * u * t) * (control[2] - control[1]) +
+            (3 * t * t) * (control[3] - control[2]))
+        .normalized();
+  };
+  const uint32_t base = static_cast<uint32_t>(mesh.vertices.size());
+  Vector3d reference = Vector3d::UnitY();  // the curve lies in the x-z plane
+  for (int i = 0; i <= along; ++i) {
+    const double t = static_cast<double>(i) / along;
+    const Vector3d c = point(t), d = tangent(t);
+    const Vector3d a = (reference - reference.dot(d) * d).normalized();
+    const Vector3d b = d.cross(a);
+    for (int j = 0; j < around; ++j) {
+      const double phi = 2.0 * kPi * j / around;
+      mesh.vertices.push_back(c + radius * (std::cos(phi) * a + std::sin(phi) * b));
+    }
+  }
+  const auto index = [&](int i, int j) {
+    return base + static_cast<uint32_t>(i * around + (j % around));
+  };
+  for (int i = 0; i < along; ++i) {
+    for (int j = 0; j < around; ++j) {
+      mesh.faces.push_back({index(i, j), index(i, j + 1), index(i + 1, j + 1)});
+      mesh.faces.push_back({index(i, j), index(i + 1, j + 1), index(i + 1, j)});
+    }
+  }
+  // Caps (buried in the body, but they keep the tube closed).
+  for (int end = 0; end < 2; ++end) {
+    const int ring = end == 0 ? 0 : along;
+    const uint32_t centre = static_cast<uint32_t>(mesh.vertices.size());
+    mesh.vertices.push_back(point(end == 0 ? 0.0 : 1.0));
+    for (int j = 0; j < around; ++j) {
+      if (end == 0) {
+        mesh.faces.push_back({centre, index(ring, j + 1), index(ring, j)});
+      } else {
+        mesh.faces.push_back({centre, index(ring, j), index(ring, j + 1)});
+      }
+    }
+  }
+}
+
+}  // namespace
+
+TriangleMesh MakeJug() {
+  // Profile from the bottom centre, out along the foot, up the outside, over the lip
+  // and down into the mouth to its floor: (r, z).
+  const std::vector<Vector2d> control = {
+      {0.00, 0.00}, {0.30, 0.00}, {0.46, 0.03}, {0.62, 0.25}, {0.76, 0.62}, {0.70, 1.00},
+      {0.52, 1.25}, {0.32, 1.45}, {0.30, 1.62}, {0.44, 1.84}, {0.47, 1.90}, {0.41, 1.90},
+      {0.26, 1.72}, {0.18, 1.58}, {0.00, 1.52}};
+  TriangleMesh mesh;
+  AddLathe(CatmullRom(control, 10), 144, mesh);
+  // The handle leaves the shoulder and rejoins the belly, standing off the body.
+  AddTube({Vector3d(0.50, 0.0, 1.28), Vector3d(1.30, 0.0, 1.50), Vector3d(1.35, 0.0, 0.30),
+           Vector3d(0.70, 0.0, 0.50)},
+          0.075, 96, 24, mesh);
+  mesh.normals = VertexNormals(mesh);
+  return mesh;
+}
+
+TriangleMesh MakeStone() {
+  constexpr int kRings = 96, kSegments = 160;
+  TriangleMesh mesh;
+  const auto surface = [](double theta, double phi) {
+    // A squashed, lumpy sphere with vertical grooves and a hollow pressed into the top.
+    double r = 1.0 + 0.07 * std::sin(3.0 * phi + 0.4) * std::sin(2.0 * theta) +
+               0.05 * std::cos(5.0 * theta + phi) - 0.04 * std::pow(std::cos(9.0 * phi), 8.0);
+    Vector3d p(0.85 * r * std::sin(theta) * std::cos(phi), 0.70 * r * std::sin(theta) * std::sin(phi),
+               0.95 * r * std::cos(theta));
+    const double hollow = std::exp(-std::pow(theta / 0.45, 2.0));
+    p.z() -= 0.45 * hollow;
+    p.z() += 0.95;  // stand on z = 0 (roughly)
+    return p;
+  };
+  for (int r = 0; r <= kRings; ++r) {
+    const double theta = kPi * r / kRings;
+    for (int s = 0; s < kSegments; ++s) {
+      mesh.vertices.push_back(surface(theta, 2.0 * kPi * s / kSegments));
+    }
+  }
+  const auto index = [](int r, int s) { return static_cast<uint32_t>(r * kSegments + s % kSegments); };
+  for (int r = 0; r < kRings; ++r) {
+    for (int s = 0; s < kSegments; ++s) {
+      // Skip the triangles that would collapse onto a pole.
+      if (r + 1 < kRings) mesh.faces.push_back({index(r, s), index(r + 1, s), index(r + 1, s + 1)});
+      if (r > 0) mesh.faces.push_back({index(r, s), index(r + 1, s + 1), index(r, s + 1)});
+    }
+  }
+  mesh.normals = VertexNormals(mesh);
+  return mesh;
+}
+
+std::vector<std::string> SyntheticObjectNames() { return {"jug", "stone"}; }
+
+TriangleMesh MakeSyntheticObject(const std::string& name) {
+  if (name == "jug") return MakeJug();
+  if (name == "stone") return MakeStone();
+  throw Error(StrCat("unknown synthetic object '", name, "' (choose jug or stone)"));
+}
+
+}  // namespace ulr

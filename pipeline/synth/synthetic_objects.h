@@ -1,0 +1,23 @@
+// Built-in objects for synthetic captures, in their own frame: z up, standing on z = 0.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "io/geometry/mesh.h"
+
+namespace ulr {
+
+// A bronze jug: a lathed body with a concave neck, a flared lip and a hollow mouth
+// (concavities), and a handle that occludes the body from many views (Berrier et al.,
+// Fig. 7). About 2 units tall.
+TriangleMesh MakeJug();
+
+// A weathered stone: a lumpy, grooved block with a hollow on top. Matte.
+TriangleMesh MakeStone();
+
+// "jug" or "stone"; throws ulr::Error naming the choices for anything else.
+TriangleMesh MakeSyntheticObject(const std::string& name);
+std::vector<std::string> SyntheticObjectNames();
+
+}  // namespace ulr

@@ -1,0 +1,389 @@
+#include "render/lumigraph/lumigraph_renderer.h"
+
+#include <epoxy/gl.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "io/core/error.h"
+#include "render/gl/gl_objects.h"
+#include "render/gl/gpu_mesh.h"
+#include "render/gl/offscreen_target.h"
+#include "render/gl/projection.h"
+#include "render/gl/shader_library.h"
+#include "render/lumigraph/blend_weights.h"
+
+namespace ulr {
+namespace {
+
+// Content size of a view's layer: the view scaled so its longest side is at most
+// texture_size, keeping its aspect (never stretched).
+Eigen::Vector2i ContentSize(const PinholeCamera& c, int texture_size) {
+  const double scale = std::min(1.0, static_cast<double>(texture_size) / std::max(c.width, c.height));
+  return {std::max(1, static_cast<int>(std::lround(c.width * scale))),
+          std::max(1, static_cast<int>(std::lround(c.height * scale)))};
+}
+
+// std430 layout of `View` in lumigraph.frag.
+struct GpuView {
+  float cam_from_local[16];
+  float intrinsics[4];
+  float image[4];
+  float layer[4];
+  float center[4];
+};
+static_assert(sizeof(GpuView) == 128);
+
+// The GPU frame is the bundle's local frame re-centred once more, x_gpu = x_local -
+// origin: the same step as world to local.
+Rigid3 Recentred(const Rigid3& cam_from_local, const Eigen::Vector3d& origin) {
+  return CamFromLocal(cam_from_local, origin);
+}
+
+// Linear-light area resampling of an sRGB image into RGBA8 sRGB bytes, alpha = mask.
+std::vector<uint8_t> LayerBytes(const Image& photo, const Image* mask, Eigen::Vector2i content,
+                                int layer_width, int layer_height) {
+  Image linear(photo.width, photo.height, 4, 1.0f);
+  for (int y = 0; y < photo.height; ++y) {
+    for (int x = 0; x < photo.width; ++x) {
+      for (int c = 0; c < 3; ++c) {
+        linear.at(x, y, c) = SrgbToLinear(photo.at(x, y, std::min(c, photo.channels - 1)));
+      }
+      if (mask != nullptr) linear.at(x, y, 3) = mask->at(x, y, 0) > 0.5f ? 1.0f : 0.0f;
+    }
+  }
+  const Image resized = ResizeImage(linear, content.x(), content.y());
+  std::vector<uint8_t> bytes(static_cast<size_t>(layer_width) * layer_height * 4, 0);
+  for (int y = 0; y < content.y(); ++y) {
+    for (int x = 0; x < content.x(); ++x) {
+      uint8_t* out = &bytes[(static_cast<size_t>(y) * layer_width + x) * 4];
+      for (int c = 0; c < 3; ++c) out[c] = QuantizeUnorm8(LinearToSrgb(resized.at(x, y, c)));
+      out[3] = QuantizeUnorm8(resized.at(x, y, 3));
+    }
+  }
+  return bytes;
+}
+
+TriangleMesh RecentredMesh(const TriangleMesh& mesh, const Eigen::Vector3d& origin) {
+  TriangleMesh out = mesh;
+  for (Eigen::Vector3d& v : out.vertices) v -= origin;
+  if (out.normals.size() != out.vertices.size()) out.normals = VertexNormals(mesh);
+  return out;
+}
+
+GLint Uniform(GLuint program, const char* name) { return glGetUniformLocation(program, name); }
+
+// Clip space for a camera `cam_from_gpu` (GPU frame: the scene centre at the origin),
+// with near and far planes around the scene's bounding sphere, `margin` radii wide.
+Eigen::Matrix4f ClipFromGpu(const PinholeCamera& camera, const Rigid3& cam_from_gpu, double radius,
+                            double margin) {
+  const double distance = CameraCenter(cam_from_gpu).norm();
+  const double near = std::max(1e-4 * radius, distance - margin * radius);
+  const double far = distance + margin * radius;
+  return ToFloat(ClipFromCamera(camera, near, far) * cam_from_gpu.Matrix());
+}
+
+}  // namespace
+
+std::string WithWeights(std::string_view fragment_source) {
+  return std::string(ShaderSource("lumigraph_weights.glsl")) + "\n" + std::string(fragment_source);
+}
+
+GpuMemoryEstimate EstimateGpuMemory(const std::vector<BundleView>& views, int texture_size) {
+  int layer_width = 1, layer_height = 1;
+  for (const BundleView& v : views) {
+    const Eigen::Vector2i content = ContentSize(v.camera, texture_size);
+    layer_width = std::max(layer_width, content.x());
+    layer_height = std::max(layer_height, content.y());
+  }
+  const double texels = static_cast<double>(layer_width) * layer_height * static_cast<double>(views.size());
+  return {texture_size, layer_width, layer_height, texels * 4.0 * 4.0 / 3.0, texels * 4.0};
+}
+
+int FitTextureSize(const std::vector<BundleView>& views, int requested, double budget_bytes) {
+  int size = std::max(requested, 16);
+  while (size > 16 && EstimateGpuMemory(views, size).total_bytes() > budget_bytes) {
+    size = static_cast<int>(size * 0.9);
+  }
+  return size;
+}
+
+struct LumigraphRenderer::Gpu {
+  gl::Program blend;
+  gl::Program depth;
+  GpuMesh mesh;
+  gl::Texture colors;
+  gl::Texture depths;
+  gl::Buffer views;
+  int view_count = 0;
+  std::unique_ptr<OffscreenTarget> target;
+  gl::Program lines;
+  gl::Buffer frusta;
+  gl::VertexArray frusta_vertex_array;
+  GLsizei frusta_vertex_count = 0;
+  gl::Program present;
+  gl::VertexArray empty_vertex_array;
+};
+
+namespace {
+
+// Line segments of each source camera's frustum, 0.25 scene radii deep.
+std::vector<float> FrustumLines(const std::vector<BundleView>& views, const Eigen::Vector3d& origin,
+                                double depth) {
+  std::vector<float> lines;
+  const auto push = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    for (const Eigen::Vector3d* p : {&a, &b}) {
+      for (int k = 0; k < 3; ++k) lines.push_back(static_cast<float>((*p)[k] - origin[k]));
+    }
+  };
+  for (const BundleView& v : views) {
+    const Rigid3 local_from_cam = Inverse(v.cam_from_local);
+    const Eigen::Vector3d center = CameraCenter(v.cam_from_local);
+    const PinholeCamera& c = v.camera;
+    Eigen::Vector3d corners[4];
+    const double us[4] = {0, static_cast<double>(c.width), static_cast<double>(c.width), 0};
+    const double vs[4] = {0, 0, static_cast<double>(c.height), static_cast<double>(c.height)};
+    for (int k = 0; k < 4; ++k) corners[k] = local_from_cam * (depth * c.Unproject({us[k], vs[k]}));
+    for (int k = 0; k < 4; ++k) {
+      push(center, corners[k]);
+      push(corners[k], corners[(k + 1) % 4]);
+    }
+  }
+  return lines;
+}
+
+}  // namespace
+
+LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem::path& directory,
+                                     const LumigraphLoadOptions& options)
+    : gpu_origin_(bundle.scene.center), scene_(bundle.scene) {
+  const std::vector<BundleView>& views = bundle.views;
+  if (views.empty()) throw Error("lumigraph: the bundle has no views");
+  GLint max_layers = 0, max_size = 0;
+  glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &max_layers);
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+  if (static_cast<GLint>(views.size()) > max_layers) {
+    throw Error(StrCat("lumigraph: ", views.size(), " views exceed this driver's ", max_layers,
+                       " texture-array layers"));
+  }
+  texture_size_ = FitTextureSize(views, std::min(options.texture_size, static_cast<int>(max_size)),
+                                 options.gpu_memory_mib * 1024.0 * 1024.0);
+  memory_ = EstimateGpuMemory(views, texture_size_);
+  const int lw = memory_.layer_width, lh = memory_.layer_height;
+  const GLsizei count = static_cast<GLsizei>(views.size());
+
+  const std::string blend_source = WithWeights(ShaderSource("lumigraph.frag"));
+  gpu_ = std::make_unique<Gpu>(Gpu{
+      gl::LinkProgram({{GL_VERTEX_SHADER, "lumigraph.vert", ShaderSource("lumigraph.vert")},
+                       {GL_FRAGMENT_SHADER, "lumigraph_weights.glsl + lumigraph.frag", blend_source}}),
+      gl::LinkProgram(
+          {{GL_VERTEX_SHADER, "lumigraph_depth.vert", ShaderSource("lumigraph_depth.vert")},
+           {GL_FRAGMENT_SHADER, "lumigraph_depth.frag", ShaderSource("lumigraph_depth.frag")}}),
+      GpuMesh(RecentredMesh(bundle.mesh, gpu_origin_)), gl::CreateTexture(GL_TEXTURE_2D_ARRAY),
+      gl::CreateTexture(GL_TEXTURE_2D_ARRAY), gl::CreateBuffer(), count, nullptr, gl::Program(),
+      gl::Buffer(), gl::VertexArray(), 0, gl::Program(), gl::VertexArray()});
+
+  // Colours: sRGB storage, so sampling decodes to linear and filtering happens in linear.
+  const GLuint colors = gpu_->colors.id();
+  glTextureStorage3D(colors, gl::FullMipLevels(lw, lh), GL_SRGB8_ALPHA8, lw, lh, count);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  std::vector<GpuView> gpu_views(views.size());
+  std::vector<Eigen::Vector3d> centers;
+  for (size_t i = 0; i < views.size(); ++i) {
+    const BundleView& v = views[i];
+    const Image photo = ReadImage(directory / v.image);
+    Image mask;
+    if (!v.mask.empty()) mask = ReadImage(directory / v.mask);
+    const Eigen::Vector2i content = ContentSize(v.camera, texture_size_);
+    const std::vector<uint8_t> bytes = LayerBytes(photo, mask.empty() ? nullptr : &mask, content, lw, lh);
+    glTextureSubImage3D(colors, 0, 0, 0, static_cast<GLint>(i), lw, lh, 1, GL_RGBA,
+                        GL_UNSIGNED_BYTE, bytes.data());
+
+    const Rigid3 cam_from_gpu = Recentred(v.cam_from_local, gpu_origin_);
+    const Eigen::Matrix4f m = ToFloat(cam_from_gpu.Matrix());
+    GpuView& g = gpu_views[i];
+    std::copy(m.data(), m.data() + 16, g.cam_from_local);
+    const PinholeCamera& c = v.camera;
+    const float sx = static_cast<float>(content.x()) / static_cast<float>(c.width);
+    const float sy = static_cast<float>(content.y()) / static_cast<float>(c.height);
+    g.intrinsics[0] = static_cast<float>(c.fx);
+    g.intrinsics[1] = static_cast<float>(c.fy);
+    g.intrinsics[2] = static_cast<float>(c.cx);
+    g.intrinsics[3] = static_cast<float>(c.cy);
+    g.image[0] = static_cast<float>(c.width);
+    g.image[1] = static_cast<float>(c.height);
+    g.image[2] = 0.0f;
+    g.image[3] = 0.0f;
+    g.layer[0] = sx / static_cast<float>(lw);
+    g.layer[1] = sy / static_cast<float>(lh);
+    g.layer[2] = static_cast<float>(1.0 / (std::min(c.fx, c.fy) * std::min(sx, sy)));
+    g.layer[3] = 0.0f;
+    const Eigen::Vector3d center = CameraCenter(cam_from_gpu);
+    for (int k = 0; k < 3; ++k) g.center[k] = static_cast<float>(center[k]);
+    g.center[3] = 1.0f;
+    centers.push_back(CameraCenter(v.cam_from_local));
+  }
+  glGenerateTextureMipmap(colors);
+  glTextureParameteri(colors, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTextureParameteri(colors, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTextureParameteri(colors, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(colors, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glNamedBufferStorage(gpu_->views.id(), static_cast<GLsizeiptr>(gpu_views.size() * sizeof(GpuView)),
+                       gpu_views.data(), GL_DYNAMIC_STORAGE_BIT);
+  auto_alpha_ = AutoAlpha(centers, bundle.scene.center);
+
+  // Depth maps, one layer per view, at the colour layer's resolution.
+  const GLuint depths = gpu_->depths.id();
+  glTextureStorage3D(depths, 1, GL_R32F, lw, lh, count);
+  glTextureParameteri(depths, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(depths, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTextureParameteri(depths, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(depths, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  gl::Renderbuffer z_buffer = gl::CreateRenderbuffer();
+  glNamedRenderbufferStorage(z_buffer.id(), GL_DEPTH_COMPONENT32F, lw, lh);
+  gl::Framebuffer framebuffer = gl::CreateFramebuffer();
+  glNamedFramebufferRenderbuffer(framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, z_buffer.id());
+  const GLuint program = gpu_->depth.id();
+  glUseProgram(program);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  const double radius = bundle.scene.radius;
+  for (size_t i = 0; i < views.size(); ++i) {
+    glNamedFramebufferTextureLayer(framebuffer.id(), GL_COLOR_ATTACHMENT0, depths, 0, static_cast<GLint>(i));
+    if (glCheckNamedFramebufferStatus(framebuffer.id(), GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+      throw Error("lumigraph: depth-map framebuffer incomplete");
+    }
+    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer.id());
+    const Eigen::Vector2i content = ContentSize(views[i].camera, texture_size_);
+    glViewport(0, 0, lw, lh);
+    const float nothing[4] = {std::numeric_limits<float>::max(), 0, 0, 0};
+    glClearBufferfv(GL_COLOR, 0, nothing);
+    glClearDepth(1.0);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    // The view's camera at layer resolution, drawn into the layer's top-left content.
+    PinholeCamera layer_camera = views[i].camera;
+    const double sx = static_cast<double>(content.x()) / layer_camera.width;
+    const double sy = static_cast<double>(content.y()) / layer_camera.height;
+    layer_camera.fx *= sx;
+    layer_camera.cx *= sx;
+    layer_camera.fy *= sy;
+    layer_camera.cy *= sy;
+    layer_camera.width = lw;
+    layer_camera.height = lh;
+    const Rigid3 cam_from_gpu = Recentred(views[i].cam_from_local, gpu_origin_);
+    const Eigen::Matrix4f clip = ClipFromGpu(layer_camera, cam_from_gpu, radius, 4.0);
+    const Eigen::Matrix4f cam = ToFloat(cam_from_gpu.Matrix());
+    glUniformMatrix4fv(Uniform(program, "u_clip_from_local"), 1, GL_FALSE, clip.data());
+    glUniformMatrix4fv(Uniform(program, "u_cam_from_local"), 1, GL_FALSE, cam.data());
+    gpu_->mesh.Draw();
+  }
+  glUseProgram(0);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+
+  gpu_->lines = gl::LinkProgram({{GL_VERTEX_SHADER, "lines.vert", ShaderSource("lines.vert")},
+                                 {GL_FRAGMENT_SHADER, "lines.frag", ShaderSource("lines.frag")}});
+  const std::vector<float> lines = FrustumLines(views, gpu_origin_, 0.25 * bundle.scene.radius);
+  gpu_->frusta = gl::CreateBuffer();
+  glNamedBufferStorage(gpu_->frusta.id(), static_cast<GLsizeiptr>(lines.size() * sizeof(float)), lines.data(), 0);
+  gpu_->frusta_vertex_array = gl::CreateVertexArray();
+  const GLuint vao = gpu_->frusta_vertex_array.id();
+  glVertexArrayVertexBuffer(vao, 0, gpu_->frusta.id(), 0, 3 * sizeof(float));
+  glEnableVertexArrayAttrib(vao, 0);
+  glVertexArrayAttribFormat(vao, 0, 3, GL_FLOAT, GL_FALSE, 0);
+  glVertexArrayAttribBinding(vao, 0, 0);
+  gpu_->frusta_vertex_count = static_cast<GLsizei>(lines.size() / 3);
+  gpu_->present = gl::LinkProgram({{GL_VERTEX_SHADER, "fullscreen.vert", ShaderSource("fullscreen.vert")},
+                                   {GL_FRAGMENT_SHADER, "present.frag", ShaderSource("present.frag")}});
+  gpu_->empty_vertex_array = gl::CreateVertexArray();
+  gl::CheckErrors("loading the lumigraph");
+}
+
+LumigraphRenderer::~LumigraphRenderer() = default;
+
+Image LumigraphRenderer::Render(const PinholeCamera& camera, const Rigid3& cam_from_local,
+                                const BlendSettings& settings) {
+  Draw(camera, cam_from_local, settings);
+  return ReadBack();
+}
+
+Image LumigraphRenderer::ReadBack() const {
+  if (!gpu_->target) throw Error("lumigraph: nothing drawn yet");
+  return gpu_->target->ReadRgba();
+}
+
+void LumigraphRenderer::PresentToWindow(int width, int height) const {
+  if (!gpu_->target) return;
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  glViewport(0, 0, width, height);
+  glDisable(GL_DEPTH_TEST);
+  glUseProgram(gpu_->present.id());
+  glBindTextureUnit(0, gpu_->target->color_texture());
+  glUniform1i(Uniform(gpu_->present.id(), "u_image"), 0);
+  glBindVertexArray(gpu_->empty_vertex_array.id());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+  glUseProgram(0);
+  gl::CheckErrors("presenting to the window");
+}
+
+void LumigraphRenderer::DrawFrusta(const PinholeCamera& camera, const Rigid3& cam_from_local) {
+  if (!gpu_->target) return;
+  gpu_->target->Bind();
+  const Rigid3 cam_from_gpu = Recentred(cam_from_local, gpu_origin_);
+  const Eigen::Matrix4f clip = ClipFromGpu(camera, cam_from_gpu, scene_.radius, 8.0);
+  const GLuint program = gpu_->lines.id();
+  glUseProgram(program);
+  glUniformMatrix4fv(Uniform(program, "u_clip_from_local"), 1, GL_FALSE, clip.data());
+  glBindVertexArray(gpu_->frusta_vertex_array.id());
+  glDrawArrays(GL_LINES, 0, gpu_->frusta_vertex_count);
+  glBindVertexArray(0);
+  glUseProgram(0);
+  gl::CheckErrors("drawing camera frusta");
+}
+
+void LumigraphRenderer::Draw(const PinholeCamera& camera, const Rigid3& cam_from_local,
+                             const BlendSettings& settings) {
+  if (settings.k < 1 || settings.k > 16) throw Error("lumigraph: k must be 1..16");
+  const double alpha = settings.alpha > 0.0 ? settings.alpha : auto_alpha_;
+  if (!(alpha >= 1.0 && alpha <= 1e4)) throw Error("lumigraph: alpha must be in [1, 10000]");
+  if (!gpu_->target || gpu_->target->width() != camera.width || gpu_->target->height() != camera.height) {
+    gpu_->target = std::make_unique<OffscreenTarget>(camera.width, camera.height);
+  }
+  gpu_->target->Bind();
+  glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_CULL_FACE);
+
+  const Rigid3 cam_from_gpu = Recentred(cam_from_local, gpu_origin_);
+  const GLuint program = gpu_->blend.id();
+  glUseProgram(program);
+  const Eigen::Matrix4f clip = ClipFromGpu(camera, cam_from_gpu, scene_.radius, 4.0);
+  glUniformMatrix4fv(Uniform(program, "u_clip_from_local"), 1, GL_FALSE, clip.data());
+  const Eigen::Vector3f eye = CameraCenter(cam_from_gpu).cast<float>();
+  glUniform3fv(Uniform(program, "u_eye"), 1, eye.data());
+  glUniform1i(Uniform(program, "u_view_count"), gpu_->view_count);
+  glUniform1i(Uniform(program, "u_mode"), static_cast<int>(settings.mode));
+  glUniform1f(Uniform(program, "u_alpha"), static_cast<float>(alpha));
+  glUniform1i(Uniform(program, "u_k"), settings.k);
+  glUniform1i(Uniform(program, "u_occlusion"), settings.occlusion ? 1 : 0);
+  glUniform1f(Uniform(program, "u_depth_epsilon"), static_cast<float>(settings.depth_epsilon));
+  glUniform1i(Uniform(program, "u_fallback"), static_cast<int>(settings.fallback));
+  glUniform1f(Uniform(program, "u_border_fade"), static_cast<float>(settings.border_fade));
+  glUniform1f(Uniform(program, "u_viewer_focal"), static_cast<float>(std::min(camera.fx, camera.fy)));
+  glBindTextureUnit(0, gpu_->colors.id());
+  glBindTextureUnit(1, gpu_->depths.id());
+  glUniform1i(Uniform(program, "u_colors"), 0);
+  glUniform1i(Uniform(program, "u_depths"), 1);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, gpu_->views.id());
+  gpu_->mesh.Draw();
+  glUseProgram(0);
+  gl::CheckErrors("rendering the lumigraph");
+}
+
+}  // namespace ulr

@@ -1,0 +1,96 @@
+// The unstructured lumigraph renderer (Berrier et al., section IV, on GL 4.5): all views in
+// one texture array, per-view depth maps of the proxy for occlusion, cameras in a
+// shader storage buffer (no camera limit), and per-pixel blending over every view.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "io/bundle/bundle.h"
+#include "io/image/image.h"
+
+namespace ulr {
+
+enum class BlendMode : int {
+  kImproved = 0,  // Berrier et al.: w = 1/(1 - c^alpha) - 1 over all views
+  kBuehler = 1,   // Buehler et al. 2001: k nearest by angle, w = 1/penalty - 1/thresh
+  kDiffuse = 2,   // view-independent: weights by alignment with the surface normal
+};
+
+enum class Fallback : int {
+  kNearestView = 0,  // where no view has weight: the nearest unoccluded view that sees p
+  kMeshColor = 1,    // the bare, grey-shaded proxy
+  kTransparent = 2,  // alpha 0
+};
+
+// Per-frame settings (what `ulr view` changes live).
+struct BlendSettings {
+  BlendMode mode = BlendMode::kImproved;
+  double alpha = 0.0;             // exponent of the improved weight; 0 = automatic
+  int k = 4;                      // Buehler's k nearest views (1..16)
+  bool occlusion = true;          // per-view depth test
+  double depth_epsilon = 0.005;   // relative depth tolerance of the occlusion test
+  double border_fade = 0.04;      // fade width at image borders, fraction of the short side
+  Fallback fallback = Fallback::kNearestView;
+};
+
+// Load-time options: what goes to the GPU.
+struct LumigraphLoadOptions {
+  int texture_size = 1024;       // longest side of a view on the GPU (never upscaled)
+  double gpu_memory_mib = 2048;  // budget for colour + depth: texture_size shrinks to fit
+};
+
+// GPU memory the views take at a texture size: RGBA8 with mipmaps plus R32F depth.
+struct GpuMemoryEstimate {
+  int texture_size;
+  int layer_width;
+  int layer_height;
+  double color_bytes;
+  double depth_bytes;
+  double total_bytes() const { return color_bytes + depth_bytes; }
+};
+GpuMemoryEstimate EstimateGpuMemory(const std::vector<BundleView>& views, int texture_size);
+// The largest texture size <= requested whose estimate fits the budget (at least 16).
+int FitTextureSize(const std::vector<BundleView>& views, int requested, double budget_bytes);
+
+// `fragment_source` with the weight functions (lumigraph_weights.glsl) prepended.
+std::string WithWeights(std::string_view fragment_source);
+
+class LumigraphRenderer {
+ public:
+  // Needs a current GL 4.5 context for its whole life. Reads every blend-set view's
+  // image (and mask) and renders the depth maps. Throws ulr::Error on unreadable images.
+  LumigraphRenderer(const Bundle& bundle, const std::filesystem::path& bundle_directory,
+                    const LumigraphLoadOptions& options);
+  ~LumigraphRenderer();
+
+  // RGBA float of the camera's size: linear colour, alpha coverage of the proxy.
+  // Draw() then ReadBack().
+  Image Render(const PinholeCamera& camera, const Rigid3& cam_from_local,
+               const BlendSettings& settings);
+
+  // Draws into the renderer's offscreen target (sized to the camera).
+  void Draw(const PinholeCamera& camera, const Rigid3& cam_from_local, const BlendSettings& settings);
+  // Adds the source cameras as frusta (Berrier et al., Fig. 2) to what Draw() drew.
+  void DrawFrusta(const PinholeCamera& camera, const Rigid3& cam_from_local);
+  Image ReadBack() const;
+  // Copies the target to the current default framebuffer (a window), flipping rows.
+  void PresentToWindow(int framebuffer_width, int framebuffer_height) const;
+
+  double auto_alpha() const { return auto_alpha_; }
+  int texture_size() const { return texture_size_; }
+  const GpuMemoryEstimate& gpu_memory() const { return memory_; }
+
+ private:
+  struct Gpu;
+  std::unique_ptr<Gpu> gpu_;
+  Eigen::Vector3d gpu_origin_;  // subtracted (in double) before anything becomes float
+  SceneFrame scene_;
+  double auto_alpha_ = 16.0;
+  int texture_size_ = 0;
+  GpuMemoryEstimate memory_{};
+};
+
+}  // namespace ulr

@@ -1,0 +1,71 @@
+// Synthetic scenes that several tests read, made once per build rather than once per
+// test: ctest runs every test in a process of its own, where a suite's SetUpTestSuite
+// would synthesize its scenes again for each test.
+#pragma once
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "io/core/atomic_file.h"
+#include "io/core/error.h"
+#include "pipeline/progress.h"
+#include "pipeline/synth/synth.h"
+
+namespace ulr::testing {
+
+// An exclusive lock on a file, held for the object's lifetime (flock: released by the
+// kernel if the process dies, so a killed test never blocks the next run).
+class FileLock {
+ public:
+  explicit FileLock(const std::filesystem::path& path) : fd_(::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644)) {
+    if (fd_ < 0 || ::flock(fd_, LOCK_EX) != 0) ThrowIn(path, "cannot lock");
+  }
+  ~FileLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  FileLock(const FileLock&) = delete;
+  FileLock& operator=(const FileLock&) = delete;
+
+ private:
+  int fd_;
+};
+
+// Which build of the test binary is running: the scene options are compiled into it,
+// so a scene made by another build may differ.
+inline std::string TestBinaryIdentity() {
+  struct stat info {};
+  if (::stat("/proc/self/exe", &info) != 0) return "unknown";
+  return StrCat(std::filesystem::read_symlink("/proc/self/exe").string(), " ", info.st_size, " ",
+                info.st_mtim.tv_sec, ".", info.st_mtim.tv_nsec);
+}
+
+// The scene `name` synthesized with `options` (its output and force are set here),
+// under ULR_TEST_SCENE_DIR. Made again when a different build of the test binary made
+// it; test processes running at once wait for the first to make it. Tests only read
+// it: anything they write goes to a TempDir.
+inline std::filesystem::path SharedScene(const std::string& name, SynthOptions options) {
+  namespace fs = std::filesystem;
+  const fs::path root = ULR_TEST_SCENE_DIR;
+  fs::create_directories(root);
+  const fs::path dir = root / name;
+  const fs::path stamp = root / (name + ".made-by");
+  const std::string identity = TestBinaryIdentity();
+  Progress::SetQuiet(true);
+  FileLock lock(root / (name + ".lock"));
+  std::error_code ec;
+  if (fs::exists(stamp, ec) && ReadWholeFile(stamp) == identity && fs::is_directory(dir, ec)) return dir;
+  fs::remove(stamp, ec);
+  options.output = dir;
+  options.force = true;
+  RunSynth(options);
+  WriteFileAtomically(stamp, identity);
+  return dir;
+}
+
+}  // namespace ulr::testing

@@ -1,0 +1,54 @@
+# How the GoogleTest suites become CTest tests: every test gets labels and a timeout.
+#
+# Labels (`ctest -L NAME`):
+#   unit   - no GL, no COLMAP, seconds: `ctest -L unit` is the quick check while editing
+#   gl     - renders through EGL (Mesa llvmpipe here)
+#   colmap - runs the colmap tool (real or a stand-in script)
+#   slow   - a minute or more: end-to-end reconstructions
+# A test is `unit` unless a pattern below claims it; a pattern is a GoogleTest filter.
+set(ULR_TESTS_GL
+  "LumigraphTest.*" "BlendWeights.*OnTheGpu" "HeadlessContext.*" "Projection.*" "SynthTest.*"
+  "ImportColmapTest.*" "ImportPszTest.*" "ImportPszRealData.C4040z*" "EvalTest.*" "Cli.*")
+set(ULR_TESTS_COLMAP "ColmapCli.*" "CameraModelSelection.*" "DenseStereo.*"
+  "Reconstruct.*" "Cli.Reconstruct*" "ImportPszRealData.C4040z*")
+set(ULR_TESTS_SLOW "Reconstruct.SyntheticCaptureThroughALens" "Reconstruct.MiddleburyTempleRingAgainstItsMeasuredCameras")
+
+set(ULR_TIMEOUT_UNIT 60)
+set(ULR_TIMEOUT_GL 300)
+set(ULR_TIMEOUT_COLMAP 300)
+set(ULR_TIMEOUT_SLOW 900)
+
+function(ulr_join_filter out)
+  list(JOIN ARGN ":" joined)
+  set(${out} "${joined}" PARENT_SCOPE)
+endfunction()
+
+# Registers TARGET's tests with CTest, each in exactly one group below, so that the
+# filters never overlap and a new suite falls into `unit` by default. gl, colmap and
+# slow tests get a CTest test each (they are seconds to minutes long, and a failure
+# names itself); unit tests one per suite, since starting a test process (the libraries'
+# relocations, ~0.4 s) costs more than most unit tests.
+function(ulr_add_gtests target)
+  ulr_join_filter(slow ${ULR_TESTS_SLOW})
+  ulr_join_filter(colmap ${ULR_TESTS_COLMAP})
+  ulr_join_filter(gl ${ULR_TESTS_GL})
+  set(common DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
+  gtest_discover_tests(${target} ${common} TEST_FILTER "${slow}"
+                       PROPERTIES LABELS "slow;colmap;gl" TIMEOUT ${ULR_TIMEOUT_SLOW})
+  gtest_discover_tests(${target} ${common} TEST_FILTER "${colmap}-${slow}"
+                       PROPERTIES LABELS "colmap" TIMEOUT ${ULR_TIMEOUT_COLMAP})
+  gtest_discover_tests(${target} ${common} TEST_FILTER "${gl}-${slow}:${colmap}"
+                       PROPERTIES LABELS "gl" TIMEOUT ${ULR_TIMEOUT_GL})
+
+  set(suites ${CMAKE_CURRENT_BINARY_DIR}/${target}_unit_suites.cmake)
+  add_custom_command(TARGET ${target} POST_BUILD
+                     COMMAND ${CMAKE_COMMAND} -DBINARY=$<TARGET_FILE:${target}> "-DFILTER=*"
+                             "-DEXCLUDE=${slow}:${colmap}:${gl}" -DLABELS=unit -DTIMEOUT=${ULR_TIMEOUT_UNIT}
+                             -DOUTPUT=${suites} -P ${PROJECT_SOURCE_DIR}/tests/discover_suites.cmake
+                     BYPRODUCTS ${suites} VERBATIM)
+  # Read by ctest; a binary that has not been built yet shows as a failing test.
+  set(loader ${CMAKE_CURRENT_BINARY_DIR}/${target}_unit_suites_loader.cmake)
+  file(WRITE ${loader} "if(EXISTS [=[${suites}]=])\n  include([=[${suites}]=])\nelse()\n"
+                       "  add_test(${target}_NOT_BUILT ${target}_NOT_BUILT)\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${loader})
+endfunction()
