@@ -1,15 +1,14 @@
 #include "io/core/atomic_file.h"
 
 #include <gtest/gtest.h>
-#include <sys/resource.h>
 #include <unistd.h>
 
-#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "io/core/error.h"
+#include "tests/file_size_limit.h"
 
 namespace ulr {
 namespace {
@@ -67,31 +66,12 @@ TEST_F(AtomicFileTest, StagingKeepsTheExtensionForWritersThatChooseByIt) {
   EXPECT_EQ(Others("frame.png"), std::vector<std::string>{});
 }
 
-// A full disk, as a file-size limit with SIGXFSZ ignored (writes then fail with EFBIG).
-// Only the soft limit is lowered, so it can be put back.
-class FileSizeLimit {
- public:
-  explicit FileSizeLimit(rlim_t bytes) {
-    ::getrlimit(RLIMIT_FSIZE, &saved_);
-    previous_handler_ = std::signal(SIGXFSZ, SIG_IGN);
-    const rlimit limit{bytes, saved_.rlim_max};
-    ::setrlimit(RLIMIT_FSIZE, &limit);
-  }
-  ~FileSizeLimit() {
-    ::setrlimit(RLIMIT_FSIZE, &saved_);
-    std::signal(SIGXFSZ, previous_handler_);
-  }
-
- private:
-  rlimit saved_{};
-  void (*previous_handler_)(int) = SIG_DFL;
-};
-
+// A full disk (tests/file_size_limit.h) fails the write, naming the file.
 TEST_F(AtomicFileTest, AFullDiskIsAnErrorNamingTheFileAndKeepsTheOldOne) {
   WriteFileAtomically(dir_ / "model.bin", "old");
   std::string message;
   {
-    const FileSizeLimit limit(64 * 1024);
+    const testing::FileSizeLimit limit(64 * 1024);
     try {
       WriteFileAtomically(dir_ / "model.bin", std::string(4 << 20, 'x'));
     } catch (const Error& e) {

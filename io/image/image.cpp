@@ -1,15 +1,17 @@
 #include "io/image/image.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <cctype>
-#include <string>
 #include <cmath>
 #include <memory>
+#include <string>
 #include <system_error>
+#include <vector>
 
 #include "io/core/atomic_file.h"
 #include "io/core/error.h"
@@ -146,9 +148,19 @@ void WriteImage(const std::filesystem::path& path, const Image& image, PixelDept
   std::string extension = path.extension().string();
   for (char& ch : extension) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   if (extension == ".jpg" || extension == ".jpeg") spec.attribute("Compression", "jpeg:95");
-  if (!output->open(file.staging_path().string(), spec) || !output->write_image(type, pixels) ||
-      !output->close()) {
+  // Encoded into memory where the writer allows it (PNG, JPEG, EXR, TIFF do), so the
+  // bytes reach the disk through AtomicFile, whose write errors are checked: OpenImageIO's
+  // own file writes do not report a full disk.
+  OIIO::Filesystem::IOVecOutput memory;
+  const bool in_memory = output->supports("ioproxy");
+  if (in_memory) output->set_ioproxy(&memory);
+  if (!output->open(in_memory ? path.string() : file.staging_path().string(), spec) ||
+      !output->write_image(type, pixels) || !output->close()) {
     ThrowIn(path, StrCat("cannot write image: ", output->geterror()));
+  }
+  if (in_memory) {
+    const std::vector<unsigned char>& bytes = memory.buffer();
+    file.Append({reinterpret_cast<const char*>(bytes.data()), bytes.size()});
   }
   file.Commit();
 }

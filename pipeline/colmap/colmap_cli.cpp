@@ -160,10 +160,13 @@ void RunColmap(const ColmapInstallation& colmap, const std::string& command,
   std::vector<std::string> argv = {colmap.executable.string(), command};
   argv.insert(argv.end(), args.begin(), args.end());
   {
+    // Appended, not replaced: the log keeps every call of the stage (a relaxed retry).
     std::ofstream header(log, std::ios::app);
     header << "\n$";
     for (const std::string& a : argv) header << " " << a;
     header << "\n";
+    header.close();
+    if (!header) ThrowIn(log, "cannot write the log");
   }
   const int status = Spawn(argv, log, progress);
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {

@@ -18,6 +18,7 @@
 #include "pipeline/eval/pose_comparison.h"
 #include "pipeline/progress.h"
 #include "pipeline/synth/synth.h"
+#include "tests/shared_scene.h"
 #include "tests/temp_dir.h"
 
 namespace ulr {
@@ -33,28 +34,27 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
   Progress::SetQuiet(true);
   testing::TempDir tmp;
   SynthOptions synth;
-  synth.output = tmp / "scene";
   synth.preset = "ci";
   synth.distortion = "opencv";
   // Photos are taken in a room, not in a void: with a black surround the features sit
   // in the middle of the frame only and the lens (principal point, distortion) cannot
   // be calibrated from them.
   synth.background = "cluttered";
-  RunSynth(synth);
+  const fs::path scene = testing::SharedScene("reconstruct-ci", synth);
 
   ReconstructOptions options;
-  options.photos = tmp / "scene/photos";
+  options.photos = scene / "photos";
   options.output = tmp / "bundle";
-  options.masks = tmp / "scene/photo_masks";  // the proxy is of the object, not the room
+  options.masks = scene / "photo_masks";  // the proxy is of the object, not the room
   const ReconstructSummary summary = RunReconstruct(options);
   const Bundle rec = ReadBundle(tmp / "bundle");
-  const Bundle truth = ReadBundle(tmp / "scene/bundle");
+  const Bundle truth = ReadBundle(scene / "bundle");
   std::cout << "registered " << summary.registered << " of " << summary.photos << "; proxy: "
             << summary.proxy_route << "\n";
   EXPECT_GE(summary.registered * 100, summary.photos * 95);
 
   // Cameras and proxy against the truth after a similarity alignment (`ulr eval --poses`).
-  const GeometryComparison geometry = CompareGeometry(tmp / "bundle", tmp / "scene/bundle");
+  const GeometryComparison geometry = CompareGeometry(tmp / "bundle", scene / "bundle");
   const PoseComparison& poses = geometry.poses;
   std::cout << "camera model " << summary.camera_model << "\n" << FormatGeometryComparison(geometry);
   // The targets are 0.2 degrees and 0.5% of the radius. COLMAP's mapper is not
@@ -76,11 +76,11 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
   // The test views scored on both bundles; on the reconstruction, carried into its frame
   // by the similarity that aligns its cameras with the truth's.
   EvalOptions eval;
-  eval.bundle = tmp / "scene/bundle";
-  eval.reference = tmp / "scene/test";
+  eval.bundle = scene / "bundle";
+  eval.reference = scene / "test";
   const double truth_psnr = RunEval(eval).mean_psnr_db;
   eval.bundle = tmp / "bundle";
-  eval.align_to = tmp / "scene/bundle";
+  eval.align_to = scene / "bundle";
   const double rec_psnr = RunEval(eval).mean_psnr_db;
   std::cout << "held-out test views: ground-truth geometry " << truth_psnr << " dB, reconstructed "
             << rec_psnr << " dB\n";
