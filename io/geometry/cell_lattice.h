@@ -89,7 +89,8 @@ class CellBuckets {
 
 // Points bucketed one cell each, for "is any point within `radius` of q" queries: the
 // cells are at least `radius` wide, so the 27 cells around q hold every candidate.
-// At most `max_cells_along` cells along the longest side keep memory bounded.
+// At most `max_cells_along` cells along the longest side keep memory bounded. `points`
+// is referenced, not copied: it must outlive the buckets.
 class PointBuckets {
  public:
   PointBuckets(const std::vector<Eigen::Vector3d>& points, double radius, int max_cells_along = 256);
