@@ -35,12 +35,6 @@ struct GpuView {
 };
 static_assert(sizeof(GpuView) == 128);
 
-// The GPU frame is the bundle's local frame re-centred once more, x_gpu = x_local -
-// origin: the same step as world to local.
-Rigid3 Recentred(const Rigid3& cam_from_local, const Eigen::Vector3d& origin) {
-  return CamFromLocal(cam_from_local, origin);
-}
-
 // Linear-light area resampling of an sRGB image into RGBA8 sRGB bytes, alpha = mask.
 std::vector<uint8_t> LayerBytes(const Image& photo, const Image* mask, Eigen::Vector2i content,
                                 int layer_width, int layer_height) {
@@ -200,7 +194,7 @@ LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem
     glTextureSubImage3D(colors, 0, 0, 0, static_cast<GLint>(i), lw, lh, 1, GL_RGBA,
                         GL_UNSIGNED_BYTE, bytes.data());
 
-    const Rigid3 cam_from_gpu = Recentred(v.cam_from_local, gpu_origin_);
+    const Rigid3 cam_from_gpu = CamFromLocal(v.cam_from_local, gpu_origin_);
     const Eigen::Matrix4f m = ToFloat(cam_from_gpu.Matrix());
     GpuView& g = gpu_views[i];
     std::copy(m.data(), m.data() + 16, g.cam_from_local);
@@ -273,7 +267,7 @@ LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem
     layer_camera.cy *= sy;
     layer_camera.width = lw;
     layer_camera.height = lh;
-    const Rigid3 cam_from_gpu = Recentred(views[i].cam_from_local, gpu_origin_);
+    const Rigid3 cam_from_gpu = CamFromLocal(views[i].cam_from_local, gpu_origin_);
     const Eigen::Matrix4f clip = ClipFromGpu(layer_camera, cam_from_gpu, radius, 4.0);
     const Eigen::Matrix4f cam = ToFloat(cam_from_gpu.Matrix());
     glUniformMatrix4fv(Uniform(program, "u_clip_from_local"), 1, GL_FALSE, clip.data());
@@ -332,7 +326,7 @@ void LumigraphRenderer::PresentToWindow(int width, int height) const {
 void LumigraphRenderer::DrawFrusta(const PinholeCamera& camera, const Rigid3& cam_from_local) {
   if (!gpu_->target) return;
   gpu_->target->Bind();
-  const Rigid3 cam_from_gpu = Recentred(cam_from_local, gpu_origin_);
+  const Rigid3 cam_from_gpu = CamFromLocal(cam_from_local, gpu_origin_);
   const Eigen::Matrix4f clip = ClipFromGpu(camera, cam_from_gpu, scene_.radius, 8.0);
   const GLuint program = gpu_->lines.id();
   glUseProgram(program);
@@ -360,7 +354,7 @@ void LumigraphRenderer::Draw(const PinholeCamera& camera, const Rigid3& cam_from
   glDepthFunc(GL_LESS);
   glDisable(GL_CULL_FACE);
 
-  const Rigid3 cam_from_gpu = Recentred(cam_from_local, gpu_origin_);
+  const Rigid3 cam_from_gpu = CamFromLocal(cam_from_local, gpu_origin_);
   const GLuint program = gpu_->blend.id();
   glUseProgram(program);
   const Eigen::Matrix4f clip = ClipFromGpu(camera, cam_from_gpu, scene_.radius, 4.0);

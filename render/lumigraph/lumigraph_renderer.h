@@ -86,7 +86,9 @@ class LumigraphRenderer {
  private:
   struct Gpu;
   std::unique_ptr<Gpu> gpu_;
-  Eigen::Vector3d gpu_origin_;  // subtracted (in double) before anything becomes float
+  // Subtracted (in double) before anything becomes float: the GPU frame is the local
+  // frame re-centred once more, x_gpu = x_local - origin, so poses go through CamFromLocal.
+  Eigen::Vector3d gpu_origin_;
   SceneFrame scene_;
   double auto_alpha_ = 16.0;
   int texture_size_ = 0;
