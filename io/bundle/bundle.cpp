@@ -85,7 +85,6 @@ OrderedJson ViewToJson(const BundleView& view) {
   return j;
 }
 
-
 void CheckScene(const SceneFrame& scene, const fs::path& file) {
   if (!scene.center.allFinite()) ThrowIn(file, "scene.center", "not finite");
   if (!(scene.radius > 0.0) || !std::isfinite(scene.radius)) {

@@ -2,11 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <set>
 
+#include "io/core/atomic_file.h"
 #include "io/core/error.h"
+#include "io/core/hash.h"
 #include "io/image/image.h"
 #include "pipeline/progress.h"
 
@@ -19,18 +20,6 @@ bool HasPhotoExtension(const fs::path& file) {
   std::string ext = file.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   return kExtensions.count(ext) > 0;
-}
-
-std::string FileBytes(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), {});
-}
-
-// FNV-1a: a cheap fingerprint; equal fingerprints are confirmed byte by byte.
-uint64_t Fingerprint(const std::string& bytes) {
-  uint64_t h = 1469598103934665603ull;
-  for (const char c : bytes) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ull;
-  return h;
 }
 
 std::string GroupLabel(const PhotoMetadata& m) {
@@ -69,10 +58,11 @@ PhotoSurvey SurveyPhotos(const fs::path& folder, bool skip_unreadable) {
     try {
       CheckImageDecodes(file);
       const PhotoMetadata m = ReadPhotoMetadata(file);
-      const std::string bytes = FileBytes(file);
-      auto& same_print = seen[Fingerprint(bytes)];
+      const std::string bytes = ReadWholeFile(file);
+      // Equal fingerprints are confirmed byte by byte.
+      auto& same_print = seen[Fnv1a64(bytes)];
       const auto copy = std::find_if(same_print.begin(), same_print.end(),
-                                     [&](const auto& s) { return FileBytes(s.second) == bytes; });
+                                     [&](const auto& s) { return ReadWholeFile(s.second) == bytes; });
       if (copy != same_print.end()) {
         survey.duplicates.emplace_back(name, copy->first);
         continue;

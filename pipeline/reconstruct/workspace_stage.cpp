@@ -7,18 +7,11 @@
 
 #include "io/core/atomic_file.h"
 #include "io/core/error.h"
+#include "io/core/hash.h"
 #include "pipeline/progress.h"
 
 namespace ulr {
 namespace {
-
-// 64-bit FNV-1a: stable across compilers and runs (std::hash is neither), which is all
-// a stamp needs; it guards against stale work, not against an adversary.
-uint64_t Fnv1a(std::string_view text) {
-  uint64_t hash = 14695981039346656037ull;
-  for (const unsigned char c : text) hash = (hash ^ c) * 1099511628211ull;
-  return hash;
-}
 
 std::string Hex(uint64_t value) {
   char hex[17];
@@ -34,7 +27,7 @@ WorkspaceStage::WorkspaceStage(const std::filesystem::path& workspace, std::stri
       name_(std::move(name)),
       // Each part ends in a newline, so no two different input lists run together into
       // the same text.
-      key_(Hex(Fnv1a(StrCat(name_, "\n", ULR_VERSION, "\n", upstream ? upstream->key_ : "-", "\n", inputs)))),
+      key_(Hex(Fnv1a64(StrCat(name_, "\n", ULR_VERSION, "\n", upstream ? upstream->key_ : "-", "\n", inputs)))),
       times_(times),
       start_(std::chrono::steady_clock::now()) {}
 
