@@ -7,14 +7,15 @@ add_library(ulr_io STATIC ${ULR_IO_SOURCES})
 target_include_directories(ulr_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ulr_io
   PUBLIC Eigen3::Eigen
-  PRIVATE nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO pugixml::pugixml PkgConfig::LIBZIP)
+  PRIVATE nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO pugixml::pugixml PkgConfig::LIBZIP
+          PkgConfig::SQLITE3)
 target_compile_definitions(ulr_io PUBLIC ULR_VERSION="${PROJECT_VERSION}")
 
 if(ULR_BUILD_TESTS)
   file(GLOB_RECURSE ULR_IO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
   add_executable(ulr_io_test ${ULR_IO_TESTS})
   target_link_libraries(ulr_io_test PRIVATE ulr_io nlohmann_json::nlohmann_json
-                        OpenImageIO::OpenImageIO PkgConfig::LIBZIP GTest::gtest_main)
+                        OpenImageIO::OpenImageIO PkgConfig::LIBZIP PkgConfig::SQLITE3 GTest::gtest_main)
   target_compile_definitions(ulr_io_test PRIVATE ULR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   ulr_add_gtests(ulr_io_test)
 endif()

@@ -30,7 +30,7 @@ void AddSynthCommand(CLI::App& app, ulr::SynthOptions& o) {
       ->required();
   cmd->add_option("--preset", o.preset,
                   "Capture preset: paper (132 photos, 1024x768, Berrier et al.'s rings), ci (66, "
-                  "320x240), sparse (12, 256x192), dense (297, 320x240), tiny (9, 128x96)")
+                  "320x240), sparse (12, 256x192), dense (297, 320x240), tiny (9, 128x96), large (24, 4000x3000)")
       ->capture_default_str();
   cmd->add_option("--object", o.object, "Object: jug (glossy bronze, handle, concave) or stone (matte)")
       ->capture_default_str();
@@ -206,7 +206,8 @@ void AddImportColmapCommand(CLI::App& app, ulr::ImportColmapOptions& o) {
       ->required();
   cmd->add_option("--images", o.images, "Folder of the photos, named as in the model")->required();
   cmd->add_option("--mesh", o.mesh, "Proxy mesh (PLY) in the model's frame")->required();
-  cmd->add_option("--masks", o.masks, "Object masks: NAME.png per photo (COLMAP's mask_path layout)");
+  cmd->add_option("--masks", o.masks,
+                  "Object masks (white = object): NAME.png (COLMAP's layout), NAME, STEM.png/.jpg/... or STEM_mask.*");
   cmd->add_option("--holdout-every", o.holdout_every,
                   "Hold out every Nth photo for `ulr eval` (0: none)")->capture_default_str();
   cmd->add_option("--max-size", o.max_size, "Longest side of undistorted images (0: keep)")
@@ -234,13 +235,15 @@ void AddImportPszCommand(CLI::App& app, ulr::ImportPszOptions& o) {
 
 void AddReconstructCommand(CLI::App& app, ulr::ReconstructOptions& o) {
   CLI::App* cmd = app.add_subcommand(
-      "reconstruct", "Photos -> lumigraph bundle through COLMAP (CPU: SIFT, exhaustive matching, mapper, "
-                     "a Poisson proxy from the sparse points), resumable in a workspace.");
+      "reconstruct", "Photos -> lumigraph bundle through COLMAP (CPU: SIFT on a working-size copy, planned "
+                     "matching, mapper, a Poisson proxy from the sparse points), every input checked first, "
+                     "resumable in a workspace.");
   cmd->add_option("photos", o.photos, "Folder of photos")->required();
   cmd->add_option("output", o.output, "Bundle directory to create (must not exist, unless --force)")->required();
   cmd->add_option("--workspace", o.workspace, "COLMAP's files and logs (default: OUTPUT.workspace)");
-  cmd->add_option("--masks", o.masks, "Object masks: NAME.png per photo (COLMAP's mask_path layout); the proxy "
-                                      "is built inside them and they go into the bundle");
+  cmd->add_option("--masks", o.masks, "Object masks (white = object), one per photo, named NAME.png (COLMAP's "
+                                      "layout), like the photo, STEM.png/.jpg/... or STEM_mask.*; the proxy is built "
+                                      "inside them and they go into the bundle");
   cmd->add_flag("--mask-features", o.mask_features,
                 "Also hide the background from feature extraction (turntable captures)");
   cmd->add_option("--mesh", o.mesh, "Your own proxy mesh (PLY) in the reconstruction's frame");
@@ -252,13 +255,18 @@ void AddReconstructCommand(CLI::App& app, ulr::ReconstructOptions& o) {
                   "COLMAP camera model for every camera")
       ->capture_default_str();
   cmd->add_option("--matcher", o.matcher,
-                  "auto (exhaustive up to 120 photos, else vocab-tree), exhaustive or vocab-tree")
+                  "auto (exhaustive up to 25 photos, plan up to 150, else vocab-tree), exhaustive, plan (a "
+                  "cheap first pass picks each photo's neighbours) or vocab-tree")
+      ->capture_default_str();
+  cmd->add_option("--working-size", o.working_size,
+                  "Longest side SfM sees (SIFT on a downscaled copy; 0: 2000 px)")->capture_default_str();
+  cmd->add_option("--max-size", o.max_size, "Longest side of the bundle's undistorted photos (0: keep)")
       ->capture_default_str();
   cmd->add_option("--proxy", o.proxy,
                   "Proxy points: auto (dense stereo where COLMAP has CUDA, else sparse), sparse or dense")
       ->capture_default_str();
   cmd->add_option("--max-reprojection-error", o.max_reprojection_error,
-                  "Pixels: the mapper drops observations beyond this")->capture_default_str();
+                  "Pixels of the working size: the mapper drops observations beyond this")->capture_default_str();
   cmd->add_flag("--skip-bad-photos", o.skip_bad_photos,
                 "Leave out photos that do not decode instead of stopping");
   cmd->add_flag("--force", o.force, "Replace an existing bundle");
@@ -331,8 +339,9 @@ int main(int argc, char** argv) {
       std::cout << "wrote " << s.output.string() << ": COLMAP " << s.colmap_version << " registered "
                 << s.registered << " of " << s.photos << " photos";
       if (!s.unregistered.empty()) std::cout << " (left out: " << s.unregistered.front() << ", ...)";
-      std::cout << "; proxy: " << s.proxy_route << "\n  camera model " << s.camera_model << "\n  matching: "
-                << s.matcher << "\n";
+      std::cout << "; proxy: " << s.proxy_route << "\n  camera model " << s.camera_model << "\n  features: "
+                << s.features << "\n  matching: " << s.matcher << "\n";
+      if (!s.masks.empty()) std::cout << "  masks: " << s.masks << "\n";
       for (const ulr::StageTime& t : s.stages) {
         std::cout << "  " << t.stage << ": " << t.seconds << " s" << (t.reused ? " (reused)" : "") << "\n";
       }

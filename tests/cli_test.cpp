@@ -10,9 +10,8 @@
 #include <utility>
 #include <vector>
 
-#include <random>
-
 #include "io/image/image.h"
+#include "tests/noise_image.h"
 #include "tests/temp_dir.h"
 
 namespace {
@@ -75,7 +74,8 @@ TEST(Cli, HelpExplainsEveryCommandAndOption) {
       {"eval", {"--reference", "--json", "--pictures", "--poses", "--align-to", "--mode"}},
       {"view", {"--mode", "--alpha"}},
       {"import-colmap", {"--masks", "--holdout-every", "--force"}},
-      {"reconstruct", {"--masks", "--mesh", "--workspace", "--camera-model", "--matcher", "--force"}},
+      {"reconstruct", {"--masks", "--mesh", "--workspace", "--camera-model", "--matcher", "--working-size",
+                       "--max-size", "--force"}},
       {"import-psz", {"--photos", "--mesh", "--chunk", "--allow-missing-photos", "--force"}},
   };
   for (const auto& [command, options] : commands) {
@@ -275,12 +275,9 @@ namespace {
 
 void WriteNoisePhotos(const fs::path& folder, int count, int width, int height) {
   fs::create_directories(folder);
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
   for (int i = 0; i < count; ++i) {
-    ulr::Image image(width, height, 3);
-    for (float& v : image.data) v = unit(rng);
-    ulr::WriteImage(folder / ("noise_" + std::to_string(i) + ".png"), image);
+    ulr::WriteImage(folder / ("noise_" + std::to_string(i) + ".png"),
+                    ulr::testing::NoiseImage(width, height, static_cast<uint32_t>(7 + i)));
   }
 }
 
@@ -357,12 +354,16 @@ TEST(Cli, ReconstructSaysWhichPhotosFailedToRegister) {
   TempDir tmp;
   // Unrelated photos: features everywhere, but no two photos show the same scene.
   WriteNoisePhotos(tmp / "photos", 5, 96, 72);
-  const CommandResult r = Ulr("reconstruct " + (tmp / "photos").string() + " " + (tmp / "out").string());
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_TRUE(r.output.find("registered none of the 5 photos") != std::string::npos ||
-              r.output.find("registered only") != std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("try"), std::string::npos) << r.output;
-  ExpectNothingWritten(tmp / "out");
+  // Every matching route gets as far as the mapper, whose failure is explained.
+  for (const std::string matcher : {"auto", "plan", "vocab-tree"}) {
+    const CommandResult r = Ulr("reconstruct " + (tmp / "photos").string() + " " + (tmp / "out").string() +
+                                " --matcher " + matcher + " --workspace " + (tmp / ("ws-" + matcher)).string());
+    EXPECT_EQ(r.exit_code, 1) << matcher;
+    EXPECT_TRUE(r.output.find("registered none of the 5 photos") != std::string::npos ||
+                r.output.find("registered only") != std::string::npos) << matcher << ":\n" << r.output;
+    EXPECT_NE(r.output.find("try"), std::string::npos) << r.output;
+    ExpectNothingWritten(tmp / "out");
+  }
 }
 
 TEST(Cli, ImportPszRefusesWhatIsNotAProject) {
@@ -373,4 +374,35 @@ TEST(Cli, ImportPszRefusesWhatIsNotAProject) {
   EXPECT_NE(r.output.find("scan.psz: not a readable zip archive"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(tmp / "out"));
   EXPECT_EQ(Ulr("import-psz --help").exit_code, 0);
+}
+
+// Every input problem is found before COLMAP runs: a stand-in colmap that records each
+// call is never called, and the one error lists each problem with its file.
+TEST(Cli, ReconstructChecksEveryInputBeforeColmapRuns) {
+  TempDir tmp;
+  WriteNoisePhotos(tmp / "photos", 4, 64, 48);
+  fs::create_directories(tmp / "masks");
+  ulr::Image mask(64, 48, 1, 0.0f);
+  ulr::WriteImage(tmp / "masks/noise_0.png", mask);                       // stem.png: found
+  ulr::WriteImage(tmp / "masks/noise_1_mask.png", ulr::Image(32, 24, 1));  // the wrong size
+  const fs::path colmap = tmp / "colmap";
+  std::ofstream(colmap) << "#!/bin/sh\necho \"$@\" >> " << (tmp / "colmap-calls").string()
+                        << "\necho 'COLMAP 3.8 -- Structure-from-Motion and Multi-View Stereo'\n"
+                           "echo '(Commit Unknown on Unknown without CUDA)'\n";
+  fs::permissions(colmap, fs::perms::owner_all);
+  const CommandResult r =
+      Ulr("reconstruct " + (tmp / "photos").string() + " " + (tmp / "out").string() + " --masks " +
+              (tmp / "masks").string() + " --mesh " + (tmp / "missing.ply").string() + " --workspace " +
+              (tmp / "masks/ws").string(),
+          "ULR_COLMAP=" + colmap.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_FALSE(fs::exists(tmp / "colmap-calls")) << "colmap ran before the inputs were checked";
+  for (const std::string& expected :
+       {std::string("no mask for noise_2.png"), std::string("no mask for noise_3.png"),
+        (tmp / "masks/noise_1_mask.png").string() + ": mask is 32x24", (tmp / "missing.ply").string(),
+        std::string("the workspace is inside the mask folder"), std::string("5 problems")}) {
+    EXPECT_NE(r.output.find(expected), std::string::npos) << expected << " in:\n" << r.output;
+  }
+  ExpectNothingWritten(tmp / "out");
+  EXPECT_FALSE(fs::exists(tmp / "masks/ws"));
 }

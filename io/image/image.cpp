@@ -80,6 +80,12 @@ PhotoMetadata ReadPhotoMetadata(const std::filesystem::path& path) {
   m.focal_length_mm = std::max(0.0f, spec.get_float_attribute("Exif:FocalLength", 0.0f));
   m.focal_length_px = FocalLengthPixels(spec, m.focal_length_mm);
   m.orientation = spec.get_int_attribute("Orientation", 1);
+  // "YYYY:MM:DD HH:MM:SS" sorts as text; the sub-seconds order a burst.
+  m.capture_time = spec.get_string_attribute("Exif:DateTimeOriginal");
+  if (!m.capture_time.empty()) {
+    const std::string subsec = spec.get_string_attribute("Exif:SubsecTimeOriginal");
+    if (!subsec.empty()) m.capture_time += "." + subsec;
+  }
   input->close();
   return m;
 }

@@ -50,6 +50,7 @@ struct PhotoMetadata {
   // (diagonal convention); 0 when the header does not say or says something absurd.
   double focal_length_px = 0.0;
   int orientation = 1;           // EXIF Orientation, 1 = as stored
+  std::string capture_time;      // EXIF DateTimeOriginal[.SubsecTimeOriginal]; empty when absent
 };
 PhotoMetadata ReadPhotoMetadata(const std::filesystem::path& path);
 

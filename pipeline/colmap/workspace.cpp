@@ -9,9 +9,12 @@
 namespace ulr {
 namespace fs = std::filesystem;
 
+fs::path WorkspacePath(const fs::path& output, const fs::path& requested) {
+  return requested.empty() ? fs::path(fs::absolute(output).lexically_normal().string() + ".workspace") : requested;
+}
+
 fs::path PrepareWorkspace(const fs::path& output, const fs::path& requested) {
-  const fs::path workspace =
-      requested.empty() ? fs::path(fs::absolute(output).lexically_normal().string() + ".workspace") : requested;
+  const fs::path workspace = WorkspacePath(output, requested);
   std::error_code ec;
   fs::create_directories(workspace, ec);
   if (ec || !fs::is_directory(workspace)) ThrowIn(workspace, StrCat("cannot create the workspace: ", ec.message()));

@@ -7,7 +7,9 @@
 namespace ulr {
 
 // `requested` if given, else OUTPUT.workspace beside the output (absolute, so that
-// COLMAP's logs name it fully); created if missing.
+// COLMAP's logs name it fully).
+std::filesystem::path WorkspacePath(const std::filesystem::path& output, const std::filesystem::path& requested = {});
+// WorkspacePath, created if missing.
 std::filesystem::path PrepareWorkspace(const std::filesystem::path& output, const std::filesystem::path& requested = {});
 
 // `requested` if positive, else every core the machine has (at least 1).

@@ -10,7 +10,7 @@ struct ImportColmapOptions {
   std::filesystem::path sparse;   // COLMAP model directory (cameras/images .bin or .txt)
   std::filesystem::path images;   // the photos, named as in the model
   std::filesystem::path mesh;     // the proxy mesh (PLY), in the model's frame
-  std::filesystem::path masks;    // optional: object masks, NAME.png or NAME (COLMAP's mask_path)
+  std::filesystem::path masks;    // optional: object masks, any naming FindMask knows (io/image/mask.h)
   std::filesystem::path output;   // bundle directory to create
   int holdout_every = 0;          // every Nth photo is held out for `ulr eval` (0: none)
   int max_size = 0;               // longest side of undistorted images (0: the photos')

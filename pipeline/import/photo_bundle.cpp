@@ -7,25 +7,11 @@
 
 #include "io/core/error.h"
 #include "io/image/image.h"
+#include "io/image/mask.h"
 #include "pipeline/progress.h"
 
 namespace ulr {
 namespace fs = std::filesystem;
-
-fs::path FindMask(const fs::path& masks, const std::string& image_name) {
-  // COLMAP's convention is NAME.png (e.g. IMG_1.JPG.png); also accept the stem.
-  for (const fs::path& candidate :
-       {masks / (image_name + ".png"), masks / fs::path(image_name).replace_extension(".png")}) {
-    if (fs::exists(candidate)) return candidate;
-  }
-  return {};
-}
-
-fs::path RequireMask(const fs::path& masks, const std::string& image_name) {
-  fs::path file = FindMask(masks, image_name);
-  if (file.empty()) ThrowIn(masks, StrCat("no mask for ", image_name, " (expected ", image_name, ".png)"));
-  return file;
-}
 
 Bundle WriteBundleFromPhotos(const std::vector<DistortedPhoto>& photos, const TriangleMesh& mesh,
                              const PhotoBundleOptions& options, const fs::path& directory,
@@ -78,7 +64,7 @@ Bundle WriteBundleFromPhotos(const std::vector<DistortedPhoto>& photos, const Tr
                                         [](float v) { return v == 0.0f; });
     if (!p.mask.empty() || lens_clips) {
       view.mask = fs::path("masks") / (p.name + ".png");
-      const Image mask = p.mask.empty() ? undistorter->valid() : undistorter->UndistortMask(ReadImage(p.mask));
+      const Image mask = p.mask.empty() ? undistorter->valid() : undistorter->UndistortMask(ReadMask(p.mask));
       WriteImage(directory / view.mask, mask);
     }
     const bool heldout = options.holdout_every >= 2 &&

@@ -1,7 +1,6 @@
 // The one bundle writer every importer uses (import-colmap, import-psz, reconstruct):
 // photos undistorted to pinhole through exact maps (any lens, COLMAP's or Agisoft's),
-// masks through the same maps, poses and mesh re-centred in double on the mesh. And
-// where a photo's mask is found.
+// masks through the same maps, poses and mesh re-centred in double on the mesh.
 #pragma once
 
 #include <filesystem>
@@ -18,17 +17,11 @@ namespace ulr {
 struct ColmapBundleInputs {
   const ColmapModel* model = nullptr;  // registered images and their cameras
   std::filesystem::path images;        // the photos, named as in the model
-  std::filesystem::path masks;         // optional object masks (NAME.png)
+  std::filesystem::path masks;         // optional object masks (any naming FindMask knows)
   TriangleMesh mesh;                   // the proxy, in the model's frame
   int holdout_every = 0;               // every Nth image held out (0: none)
   int max_size = 0;                    // longest side of undistorted images (0: keep)
 };
-
-// The mask of a photo: MASKS/NAME.png (COLMAP's mask_path layout, e.g. IMG_1.JPG.png) or
-// MASKS/STEM.png; empty when neither exists.
-std::filesystem::path FindMask(const std::filesystem::path& masks, const std::string& image_name);
-// FindMask, or ulr::Error naming the mask folder and the file expected there.
-std::filesystem::path RequireMask(const std::filesystem::path& masks, const std::string& image_name);
 
 // One photo to undistort into a bundle, whatever it came from (COLMAP, Agisoft).
 struct DistortedPhoto {

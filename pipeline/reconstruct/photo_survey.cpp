@@ -9,6 +9,7 @@
 #include "io/core/error.h"
 #include "io/core/hash.h"
 #include "io/image/image.h"
+#include "pipeline/colmap/matching_plan.h"
 #include "pipeline/progress.h"
 
 namespace ulr {
@@ -33,12 +34,22 @@ std::string GroupLabel(const PhotoMetadata& m) {
 
 }  // namespace
 
-PhotoSurvey SurveyPhotos(const fs::path& folder, bool skip_unreadable) {
+std::vector<fs::path> PhotoFilesIn(const fs::path& folder) {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(folder)) {
+    if (entry.is_regular_file() && HasPhotoExtension(entry.path())) files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+PhotoSurvey SurveyPhotos(const fs::path& folder, bool skip_unreadable, const std::set<std::string>& not_photos) {
   if (!fs::is_directory(folder)) ThrowIn(folder, "not a folder of photos");
   std::vector<fs::path> candidates;
   PhotoSurvey survey;
   for (const auto& entry : fs::directory_iterator(folder)) {
     if (!entry.is_regular_file()) continue;
+    if (not_photos.count(entry.path().filename().string())) continue;
     if (HasPhotoExtension(entry.path())) candidates.push_back(entry.path());
     else ++survey.other_files;
   }
@@ -49,6 +60,7 @@ PhotoSurvey SurveyPhotos(const fs::path& folder, bool skip_unreadable) {
   }
 
   std::map<std::string, CameraGroup> groups;  // by label: ordered, so reproducible
+  std::map<std::string, std::string> times;   // photo -> EXIF capture time
   std::map<uint64_t, std::vector<std::pair<std::string, fs::path>>> seen;
   std::vector<std::string> failures;
   Progress progress("checking photos", candidates.size());
@@ -78,6 +90,7 @@ PhotoSurvey SurveyPhotos(const fs::path& folder, bool skip_unreadable) {
       }
       group.photos.push_back(name);
       survey.photos.push_back(name);
+      times[name] = m.capture_time;
     } catch (const Error& e) {
       failures.push_back(e.what());
       survey.unreadable.push_back(StrCat(name, ": ", e.what()));
@@ -91,6 +104,15 @@ PhotoSurvey SurveyPhotos(const fs::path& folder, bool skip_unreadable) {
                            "\nreplace them, move them out of the folder, or pass --skip-bad-photos"));
   }
   for (auto& [label, group] : groups) survey.groups.push_back(std::move(group));
+  survey.capture_order = survey.photos;
+  const bool timed = !times.empty() && std::all_of(times.begin(), times.end(), [](const auto& t) {
+    return !t.second.empty();
+  });
+  std::sort(survey.capture_order.begin(), survey.capture_order.end(), [&](const std::string& a, const std::string& b) {
+    if (timed && times[a] != times[b]) return times[a] < times[b];
+    return NaturalLess(a, b);
+  });
+  survey.capture_order_source = timed ? "EXIF capture time" : "file names";
   return survey;
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -24,12 +25,22 @@ struct PhotoSurvey {
   std::vector<std::string> unreadable;   // "NAME: why" (only when skipping them)
   std::vector<std::pair<std::string, std::string>> duplicates;  // (left out, copy of)
   std::vector<std::string> rotated;      // EXIF orientation other than "as stored"
+  // The photos in the order they were taken: by EXIF capture time where every photo has
+  // one (ties and the rest by name), else by name read as a person does (IMG_9 before
+  // IMG_10).
+  std::vector<std::string> capture_order;
+  std::string capture_order_source;      // "EXIF capture time" or "file names"
   int other_files = 0;                   // files without a photo extension, ignored
 };
 
 // Throws ulr::Error naming the folder when it holds no photo, and naming every photo that
 // does not decode unless `skip_unreadable` (then they are listed in `unreadable`).
-PhotoSurvey SurveyPhotos(const std::filesystem::path& folder, bool skip_unreadable);
+// Files named in `not_photos` (e.g. masks kept beside the photos) are left out.
+PhotoSurvey SurveyPhotos(const std::filesystem::path& folder, bool skip_unreadable,
+                         const std::set<std::string>& not_photos = {});
+
+// The files of `folder` with a photo extension (.jpg, .png, .tif, ...; any case), sorted.
+std::vector<std::filesystem::path> PhotoFilesIn(const std::filesystem::path& folder);
 
 // One line per finding worth a warning (copies, unreadable photos skipped, rotations,
 // several cameras), for stderr.

@@ -7,18 +7,18 @@
 
 #include "io/core/error.h"
 #include "io/image/image.h"
+#include "io/image/mask.h"
 #include "pipeline/colmap/poisson_proxy.h"
-#include "pipeline/import/photo_bundle.h"
 #include "pipeline/reconstruct/visual_hull.h"
 
 namespace ulr {
 namespace fs = std::filesystem;
 
 // Sparse points fit to be a surface sample: seen in 3 photos, within 2 px.
-std::vector<uint64_t> ReliablePoints(const ColmapModel& model) {
+std::vector<uint64_t> ReliablePoints(const ColmapModel& model, double max_error_px) {
   std::vector<uint64_t> ids;
   for (const auto& [id, point] : model.points3D) {
-    if (point.track.size() >= 3 && point.error < 2.0) ids.push_back(id);
+    if (point.track.size() >= 3 && point.error < max_error_px) ids.push_back(id);
   }
   return ids;
 }
@@ -31,7 +31,7 @@ std::vector<uint64_t> PointsInsideMasks(const ColmapModel& model, const std::vec
   for (const uint64_t id : ids) votes[id] = {0, 0};
   for (const auto& [image_id, image] : model.images) {
     const fs::path file = RequireMask(masks, image.name);
-    const Image mask = ReadImage(file);
+    const Image mask = ReadMask(file);
     for (const ColmapPoint2D& p : image.points2D) {
       const auto vote = votes.find(p.point3D_id);
       if (vote == votes.end()) continue;

@@ -13,8 +13,9 @@
 
 namespace ulr {
 
-// Sparse points fit to be a surface sample: seen in 3 photos, within 2 px.
-std::vector<uint64_t> ReliablePoints(const ColmapModel& model);
+// Sparse points fit to be a surface sample: seen in 3 photos, mean reprojection error
+// under `max_error_px` (2 px of the image SIFT saw, in the model's pixels).
+std::vector<uint64_t> ReliablePoints(const ColmapModel& model, double max_error_px = 2.0);
 
 // Keeps the points that fall inside the object mask in most of the photos that see
 // them (one mask in memory at a time: masks of 300 large photos would not fit).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
@@ -11,19 +12,24 @@
 #include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
+#include "io/colmap/colmap_database.h"
 #include "io/colmap/colmap_model.h"
 #include "io/core/atomic_directory.h"
 #include "io/core/atomic_file.h"
 #include "io/core/error.h"
 #include "io/image/image.h"
+#include "io/image/mask.h"
 #include "io/ply/ply.h"
 #include "pipeline/colmap/camera_model_selection.h"
 #include "pipeline/colmap/colmap_cli.h"
 #include "pipeline/colmap/dense_stereo.h"
+#include "pipeline/colmap/feature_budget.h"
+#include "pipeline/colmap/matching_plan.h"
 #include "pipeline/colmap/poisson_proxy.h"
 #include "pipeline/colmap/workspace.h"
 #include "pipeline/import/photo_bundle.h"
 #include "pipeline/progress.h"
+#include "pipeline/reconstruct/input_checks.h"
 #include "pipeline/reconstruct/photo_survey.h"
 #include "pipeline/reconstruct/proxy_points.h"
 #include "pipeline/reconstruct/visual_hull.h"
@@ -33,11 +39,20 @@ namespace ulr {
 namespace fs = std::filesystem;
 namespace {
 
-// Exhaustive matching costs n^2/2 pairs (their cost per pair: docs/benchmarks.md);
-// above this a vocabulary tree built from the photos themselves picks the pairs worth
-// matching.
-constexpr size_t kMaxExhaustivePhotos = 120;
+// Exhaustive matching costs n^2/2 pairs (their cost per pair: docs/benchmarks.md). Up
+// to 25 photos (300 pairs) a first pass would cost more than it saves; up to 150 the
+// first pass over every pair (about 13 ms each) stays cheap; beyond, a vocabulary tree
+// picks candidates at a cost linear in the photos.
+constexpr size_t kMaxExhaustivePhotos = 25;
+constexpr size_t kMaxPlannedPhotos = 150;
 constexpr int kVocabTreeNeighbours = 30;
+// The vocabulary tree is trained (k-means, the builder's cost) on this many photos'
+// descriptors; every photo is then indexed and queried.
+constexpr int kVocabTreeTrainingPhotos = 100;
+// The first pass: a few hundred of the coarsest features on a small copy of each photo
+// give which pairs overlap (the plan), not the poses.
+constexpr int kFirstPassFeatures = 256;
+constexpr int kFirstPassWorkingSize = 640;
 
 std::string Join(const std::vector<std::string>& args) {
   std::string s;
@@ -57,6 +72,169 @@ ColmapModel LargestModel(const fs::path& sparse) {
   return best;
 }
 
+// One feature_extractor call per camera group (its own intrinsics, started from the
+// EXIF focal length where there is one), SIFT at each group's budget.
+struct FeatureRun {
+  std::vector<std::string> args;
+  const CameraGroup* group = nullptr;
+  FeatureBudget budget;
+};
+
+std::vector<FeatureRun> PlanFeatureRuns(const PhotoSurvey& survey, const ReconstructOptions& options,
+                                        const fs::path& database, const fs::path& workspace, const char* prefix,
+                                        const fs::path& mask_path, int working_size, int max_features,
+                                        const std::string& threads) {
+  const std::string model_name = options.camera_model == "auto" ? "SIMPLE_RADIAL" : options.camera_model;
+  std::vector<FeatureRun> runs;
+  for (size_t g = 0; g < survey.groups.size(); ++g) {
+    const CameraGroup& group = survey.groups[g];
+    const fs::path list = workspace / StrCat(prefix, "camera_", g + 1, "_photos.txt");
+    WriteFileAtomically(list, Join(group.photos));
+    FeatureRun run;
+    run.group = &group;
+    run.budget = FeatureBudgetFor(std::max(group.width, group.height), working_size);
+    if (max_features > 0) run.budget.max_features = std::min(run.budget.max_features, max_features);
+    run.args = {"--database_path", database.string(), "--image_path", fs::absolute(options.photos).string(),
+                "--image_list_path", list.string(), "--ImageReader.camera_model", model_name,
+                "--ImageReader.single_camera", "1", "--SiftExtraction.use_gpu", "0", "--SiftExtraction.num_threads",
+                threads};
+    const std::vector<std::string> budget = run.budget.ColmapArgs();
+    run.args.insert(run.args.end(), budget.begin(), budget.end());
+    if (group.focal_length_px > 0 && model_name == "SIMPLE_RADIAL") {
+      run.args.insert(run.args.end(), {"--ImageReader.camera_params",
+                                       StrCat(group.focal_length_px, ",", 0.5 * group.width, ",",
+                                              0.5 * group.height, ",0")});
+    }
+    if (!mask_path.empty()) run.args.insert(run.args.end(), {"--ImageReader.mask_path", mask_path.string()});
+    runs.push_back(std::move(run));
+  }
+  return runs;
+}
+
+// Runs each feature_extractor call into a fresh `database`, appending to `log`.
+void ExtractFeatures(const ColmapInstallation& colmap, const std::vector<FeatureRun>& runs, const fs::path& database,
+                     const fs::path& log, const char* stage) {
+  // COLMAP would add to an old database; SQLite would replay an old journal into a new one.
+  for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(database.string() + suffix);
+  for (const FeatureRun& run : runs) {
+    LogProgress progress = FeatureExtractionProgress(run.group->photos.size());
+    progress.stage = stage;
+    RunColmap(colmap, "feature_extractor", run.args, log, &progress);
+  }
+}
+
+// Full-resolution pixels per working-size pixel (the largest over the camera groups).
+// Keypoints come back in full-resolution pixels, but they are only as precise as the
+// image SIFT saw: every pixel tolerance (RANSAC, the mapper's filters, which points are
+// reliable) is meant in working-size pixels and scales by this.
+double FullPixelsPerWorkingPixel(const std::vector<FeatureRun>& runs) {
+  double scale = 1.0;
+  for (const FeatureRun& run : runs) {
+    scale = std::max(scale, std::max(run.group->width, run.group->height) / double(run.budget.working_size));
+  }
+  return scale;
+}
+
+// Lowers the peak threshold of every group whose median photo found too few features
+// (LowerThresholdIfStarved); returns whether any changed, with a line on stderr each.
+bool LowerStarvedThresholds(const fs::path& database, std::vector<FeatureRun>& runs) {
+  const ColmapViewGraph graph = ReadColmapViewGraph(database);
+  bool changed = false;
+  for (FeatureRun& run : runs) {
+    std::vector<int> counts;
+    for (const std::string& name : run.group->photos) {
+      const auto count = graph.features.find(name);
+      counts.push_back(count == graph.features.end() ? 0 : count->second);
+    }
+    std::nth_element(counts.begin(), counts.begin() + static_cast<std::ptrdiff_t>(counts.size() / 2), counts.end());
+    const int median = counts[counts.size() / 2];
+    const std::optional<FeatureBudget> lower = LowerThresholdIfStarved(run.budget, median);
+    if (!lower) continue;
+    std::fprintf(stderr, "reconstruct: %s: %d features in the median photo, under a quarter of %d: SIFT again at "
+                         "peak threshold %.4f\n", run.group->label.c_str(), median, run.budget.max_features,
+                 lower->peak_threshold);
+    const std::vector<std::string> old_args = run.budget.ColmapArgs(), new_args = lower->ColmapArgs();
+    for (size_t i = 0; i < old_args.size(); ++i) std::replace(run.args.begin(), run.args.end(), old_args[i], new_args[i]);
+    run.budget = *lower;
+    changed = true;
+  }
+  return changed;
+}
+
+// COLMAP reads a feature mask as MASKS/NAME.png with 0 = no features there: the user's
+// masks, whatever their naming and format, rewritten so (0 and 255).
+fs::path WriteFeatureMasks(const PhotoSurvey& survey, const ReconstructOptions& options, const fs::path& workspace) {
+  const fs::path folder = workspace / "feature_masks";
+  fs::create_directories(folder);
+  Progress progress("feature masks", survey.photos.size());
+  for (const std::string& name : survey.photos) {
+    WriteImage(folder / (name + ".png"), ReadMask(RequireMask(options.masks, name)));
+    progress.Advance();
+  }
+  return folder;
+}
+
+// "726 per photo (412-901); SIFT at 320 px (...)".
+std::string DescribeFeatures(const fs::path& database, const std::vector<FeatureRun>& runs) {
+  const ColmapViewGraph graph = ReadColmapViewGraph(database);
+  if (graph.features.empty()) return "none";
+  int low = std::numeric_limits<int>::max(), high = 0;
+  double sum = 0;
+  for (const auto& [name, count] : graph.features) {
+    low = std::min(low, count);
+    high = std::max(high, count);
+    sum += count;
+  }
+  std::string budgets;
+  for (const FeatureRun& run : runs) budgets += (budgets.empty() ? "" : "; ") + run.budget.Describe();
+  return StrCat(std::lround(sum / static_cast<double>(graph.features.size())), " per photo (", low, "-", high,
+                "); ", budgets);
+}
+
+// The planned route: a first pass (few features on small copies, every pair) in its own
+// database, the plan from its view graph, then the full features matched on the planned
+// pairs only. With feature masks the first pass uses them too: on a turntable the room
+// is the same in every photo and would link every pair. Returns the summary line.
+std::string MatchByPlan(const ColmapInstallation& colmap, const PhotoSurvey& survey, const ReconstructOptions& options,
+                        const fs::path& workspace, const fs::path& feature_masks, const fs::path& pair_list,
+                        const std::vector<std::string>& match_args, const std::string& threads) {
+  const fs::path first_db = workspace / "first_pass.db";
+  const std::vector<FeatureRun> runs = PlanFeatureRuns(survey, options, first_db, workspace, "first_pass_",
+                                                       feature_masks, kFirstPassWorkingSize, kFirstPassFeatures,
+                                                       threads);
+  fs::remove(workspace / "first_pass_features.log");
+  ExtractFeatures(colmap, runs, first_db, workspace / "first_pass_features.log", "first pass: features");
+  const size_t n = survey.photos.size();
+  // Blocks of 25 photos: COLMAP's matching costs less per pair in larger blocks.
+  const size_t blocks = (n + 24) / 25;
+  const LogProgress first = MatchingProgress("first pass: matching (blocks)", blocks * blocks);
+  fs::remove(workspace / "first_pass_matcher.log");
+  RunColmap(colmap, "exhaustive_matcher",
+            {"--database_path", first_db.string(), "--SiftMatching.use_gpu", "0", "--SiftMatching.num_threads",
+             threads, "--ExhaustiveMatching.block_size", "25"},
+            workspace / "first_pass_matcher.log", &first);
+  const MatchingPlan plan = PlanMatchingPairs(survey.capture_order, ReadColmapViewGraph(first_db));
+  WriteFileAtomically(pair_list, PairListText(plan));
+  // matches_importer logs one line per 1225 pairs: in chunks of a tenth, progress moves.
+  const size_t chunk = std::max<size_t>(100, (plan.pairs.size() + 9) / 10);
+  const fs::path log = workspace / "matches_importer.log";
+  fs::remove(log);
+  Progress progress("matching (planned pairs)", plan.pairs.size());
+  for (size_t begin = 0; begin < plan.pairs.size(); begin += chunk) {
+    MatchingPlan part;
+    part.pairs.assign(plan.pairs.begin() + static_cast<std::ptrdiff_t>(begin),
+                      plan.pairs.begin() + static_cast<std::ptrdiff_t>(std::min(begin + chunk, plan.pairs.size())));
+    const fs::path list = workspace / "matching_pairs_chunk.txt";
+    WriteFileAtomically(list, PairListText(part));
+    std::vector<std::string> args = match_args;
+    args.insert(args.end(), {"--match_list_path", list.string()});
+    RunColmap(colmap, "matches_importer", args, log);
+    progress.Advance(part.pairs.size());
+  }
+  fs::remove(workspace / "matching_pairs_chunk.txt");
+  return StrCat("plan: ", plan.Describe(n), ", guided; capture order from ", survey.capture_order_source);
+}
+
 }  // namespace
 
 void ReconstructOptions::Check() const {
@@ -73,103 +251,137 @@ void ReconstructOptions::Check() const {
   if (proxy != "auto" && proxy != "sparse" && proxy != "dense") {
     throw Error(StrCat("--proxy: '", proxy, "' (choose auto, sparse or dense)"));
   }
-  if (matcher != "auto" && matcher != "exhaustive" && matcher != "vocab-tree") {
-    throw Error(StrCat("--matcher: '", matcher, "' (choose auto, exhaustive or vocab-tree)"));
+  if (matcher != "auto" && matcher != "exhaustive" && matcher != "plan" && matcher != "vocab-tree") {
+    throw Error(StrCat("--matcher: '", matcher, "' (choose auto, exhaustive, plan or vocab-tree)"));
   }
+  if (working_size < 0) throw Error("--working-size: must be >= 0 (0: 2000 px)");
+  if (working_size > 0 && working_size < 200) throw Error("--working-size: at least 200 px");
+  if (max_size < 0) throw Error("--max-size: must be >= 0 (0: keep)");
 }
 
 ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
-  options.Check();
+  // Everything checked before COLMAP first runs; every problem at once.
+  const auto inputs_start = std::chrono::steady_clock::now();
+  const CheckedInputs inputs = CheckReconstructInputs(options);
+  const double inputs_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - inputs_start).count();
+  for (const std::string& w : inputs.warnings) std::fprintf(stderr, "reconstruct: %s\n", w.c_str());
+  const PhotoSurvey& survey = inputs.survey;
+  const std::vector<std::string>& photos = survey.photos;
   const ColmapInstallation colmap = FindColmap();
   CheckColmapVersion(colmap);
-  const auto survey_start = std::chrono::steady_clock::now();
-  const PhotoSurvey survey = SurveyPhotos(options.photos, options.skip_bad_photos);
-  const double survey_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - survey_start).count();
-  for (const std::string& w : SurveyWarnings(survey)) std::fprintf(stderr, "reconstruct: %s\n", w.c_str());
-  const std::vector<std::string>& photos = survey.photos;
-  if (photos.size() < 3) {
-    ThrowIn(options.photos, StrCat("found ", photos.size(), " usable photos; a reconstruction needs at least 3 "
-                                   "overlapping ones"));
-  }
-  // Refuse an existing output before minutes of work, not after.
-  { AtomicDirectory probe(options.output, {options.force, {kBundleFileName}}); }
   const fs::path workspace = PrepareWorkspace(options.output, options.workspace);
   const std::string threads = std::to_string(WorkerThreads(options.threads));
   const fs::path database = workspace / "database.db";
   ReconstructSummary summary;
   summary.photos = static_cast<int>(photos.size());
   summary.colmap_version = colmap.version;
-  summary.stages.push_back({"photos", survey_seconds, false});
+  summary.masks = inputs.masks;
+  summary.stages.push_back({"inputs", inputs_seconds, false});
 
-  // Features: one COLMAP camera per group of photos from one body, focal length and size,
-  // started from the EXIF focal length where there is one.
-  const std::string model_name = options.camera_model == "auto" ? "SIMPLE_RADIAL" : options.camera_model;
-  std::vector<std::vector<std::string>> feature_runs;
-  for (size_t g = 0; g < survey.groups.size(); ++g) {
-    const CameraGroup& group = survey.groups[g];
-    const fs::path list = workspace / StrCat("camera_", g + 1, "_photos.txt");
-    WriteFileAtomically(list, Join(group.photos));
-    std::vector<std::string> args = {
-        "--database_path", database.string(), "--image_path", fs::absolute(options.photos).string(),
-        "--image_list_path", list.string(), "--ImageReader.camera_model", model_name,
-        "--ImageReader.single_camera", "1", "--SiftExtraction.use_gpu", "0", "--SiftExtraction.num_threads",
-        threads,
-        // Small or low-contrast photos give few features at COLMAP's default threshold.
-        "--SiftExtraction.peak_threshold", "0.002"};
-    if (group.focal_length_px > 0 && model_name == "SIMPLE_RADIAL") {
-      args.insert(args.end(), {"--ImageReader.camera_params",
-                               StrCat(group.focal_length_px, ",", 0.5 * group.width, ",", 0.5 * group.height, ",0")});
-    }
-    if (options.mask_features) {
-      args.insert(args.end(), {"--ImageReader.mask_path", fs::absolute(options.masks).string()});
-    }
-    feature_runs.push_back(std::move(args));
-  }
-  std::string feature_inputs;
-  for (size_t g = 0; g < feature_runs.size(); ++g) feature_inputs += Join(feature_runs[g]) + Join(survey.groups[g].photos);
+  // Features.
+  const fs::path feature_masks = options.mask_features ? workspace / "feature_masks" : fs::path();
+  std::vector<FeatureRun> feature_runs = PlanFeatureRuns(
+      survey, options, database, workspace, "", feature_masks, options.working_size, 0, threads);
+  std::string feature_inputs = summary.masks + "\n";
+  for (const FeatureRun& run : feature_runs) feature_inputs += Join(run.args) + Join(run.group->photos);
   const std::string tool = StrCat("colmap ", colmap.version, colmap.cuda ? " CUDA" : "", "\n");
   WorkspaceStage features(workspace, "features", tool + feature_inputs, nullptr, summary.stages);
   const bool features_done = features.Done() && fs::exists(database);
-  if (!features_done) {
-    fs::remove(database);  // COLMAP would add to it
-    fs::remove(workspace / "feature_extractor.log");
-    for (size_t g = 0; g < feature_runs.size(); ++g) {
-      const LogProgress progress = FeatureExtractionProgress(survey.groups[g].photos.size());
-      RunColmap(colmap, "feature_extractor", feature_runs[g], workspace / "feature_extractor.log", &progress);
+  const fs::path features_note = workspace / "features.txt";
+  if (!features_done || !fs::exists(features_note)) {
+    if (options.mask_features) WriteFeatureMasks(survey, options, workspace);
+    const fs::path log = workspace / "feature_extractor.log";
+    fs::remove(log);
+    ExtractFeatures(colmap, feature_runs, database, log, "features");
+    // At most twice: 0.0067 -> 0.0033 -> 0.002.
+    for (int retry = 0; retry < 2 && LowerStarvedThresholds(database, feature_runs); ++retry) {
+      ExtractFeatures(colmap, feature_runs, database, log, "features (lower threshold)");
     }
+    WriteFileAtomically(features_note, DescribeFeatures(database, feature_runs) + "\n");
   }
   features.Finish(features_done);
+  {
+    std::ifstream in(features_note);
+    std::getline(in, summary.features);
+  }
+  if (!Progress::Quiet()) std::fprintf(stderr, "reconstruct: features %s\n", summary.features.c_str());
 
   // Matching.
+  std::string route = options.matcher;
+  if (route == "auto") {
+    route = photos.size() <= kMaxExhaustivePhotos ? "exhaustive"
+            : photos.size() <= kMaxPlannedPhotos  ? "plan"
+                                                  : "vocab-tree";
+  }
+  // COLMAP's pair list separates names by a space.
+  const bool names_with_spaces = std::any_of(photos.begin(), photos.end(), [](const std::string& p) {
+    return p.find(' ') != std::string::npos;
+  });
+  if (route == "plan" && names_with_spaces) {
+    std::fprintf(stderr, "reconstruct: photo names with spaces: matching every pair instead of a plan\n");
+    route = "exhaustive";
+  }
+  // About 100 visual words per photo keeps retrieval selective; k-means needs at least
+  // ten descriptors a word (COLMAP's builder crashes with fewer than its words), and a
+  // tree of fewer words than its branching (256) retrieves nothing.
+  size_t training_features = 0;
+  {
+    const ColmapViewGraph graph = ReadColmapViewGraph(database);
+    for (const auto& [name, count] : graph.features) training_features += static_cast<size_t>(count);
+    training_features = training_features * std::min<size_t>(photos.size(), kVocabTreeTrainingPhotos) / photos.size();
+  }
+  const size_t visual_words = std::min(std::clamp<size_t>(photos.size() * 100, 1000, 65536), training_features / 10);
+  if (route == "vocab-tree" && visual_words < 256) {
+    std::fprintf(stderr, "reconstruct: %zu features in all: too few for a vocabulary tree; matching every pair\n",
+                 training_features);
+    route = "exhaustive";
+  }
+  const double pixel_scale = FullPixelsPerWorkingPixel(feature_runs);
+  const auto scaled = [&](double working_pixels) { return std::to_string(working_pixels * pixel_scale); };
   const std::vector<std::string> sift_args = {"--database_path", database.string(), "--SiftMatching.use_gpu", "0",
                                               "--SiftMatching.guided_matching", "1",
-                                              "--SiftMatching.num_threads", threads};
-  const bool exhaustive = options.matcher == "exhaustive" ||
-                          (options.matcher == "auto" && photos.size() <= kMaxExhaustivePhotos);
+                                              "--SiftMatching.num_threads", threads,
+                                              "--SiftMatching.max_error", scaled(4.0)};  // COLMAP's 4 px
   const fs::path vocab_tree = workspace / "vocab_tree.bin";
+  const fs::path pair_list = workspace / "matching_pairs.txt";
   std::vector<std::string> match_args = sift_args;
-  if (exhaustive) {
+  if (route == "exhaustive") {
     // Small blocks: the same pairs, but progress in finer steps.
     match_args.insert(match_args.end(), {"--ExhaustiveMatching.block_size", "10"});
+  } else if (route == "plan") {
+    match_args.insert(match_args.end(), {"--match_type", "pairs"});  // the list: per chunk, below
   } else {
     match_args.insert(match_args.end(), {"--VocabTreeMatching.vocab_tree_path", vocab_tree.string(),
                                          "--VocabTreeMatching.num_images", std::to_string(kVocabTreeNeighbours)});
   }
-  summary.matcher = exhaustive ? StrCat("exhaustive (", photos.size() * (photos.size() - 1) / 2, " pairs), guided")
-                               : StrCat("vocabulary tree from the photos, ", kVocabTreeNeighbours,
-                                        " nearest per photo, guided");
-  WorkspaceStage matching(workspace, "matching", Join(match_args), &features, summary.stages);
+  WorkspaceStage matching(workspace, "matching", route + "\n" + Join(match_args), &features, summary.stages);
   const bool matching_done = matching.Done();
+  const size_t all_pairs = photos.size() * (photos.size() - 1) / 2;
+  if (route == "exhaustive") summary.matcher = StrCat("exhaustive (", all_pairs, " pairs), guided");
+  if (route == "vocab-tree") {
+    summary.matcher = StrCat("vocabulary tree trained on ", std::min<size_t>(photos.size(), kVocabTreeTrainingPhotos),
+                             " photos, ", kVocabTreeNeighbours, " nearest per photo, guided");
+  }
+  if (matching_done && route == "plan") {
+    std::ifstream in(workspace / "matching_plan.txt");
+    std::getline(in, summary.matcher);
+  }
   if (!matching_done) {
-    if (exhaustive) {
+    ClearColmapMatches(database);  // matchers skip pairs that have matches: other options would not apply
+    if (route == "exhaustive") {
       const size_t blocks = (photos.size() + 9) / 10;
       const LogProgress progress = MatchingProgress("matching (blocks)", blocks * blocks);
       RunColmap(colmap, "exhaustive_matcher", match_args, workspace / "exhaustive_matcher.log", &progress);
+    } else if (route == "plan") {
+      if (options.mask_features && !fs::is_directory(feature_masks)) WriteFeatureMasks(survey, options, workspace);
+      summary.matcher = MatchByPlan(colmap, survey, options, workspace, feature_masks, pair_list, match_args, threads);
+      WriteFileAtomically(workspace / "matching_plan.txt", summary.matcher + "\n");
     } else {
-      // About 100 visual words per photo's worth of features keeps retrieval selective.
       RunColmap(colmap, "vocab_tree_builder",
                 {"--database_path", database.string(), "--vocab_tree_path", vocab_tree.string(),
-                 "--num_visual_words", std::to_string(std::clamp<size_t>(photos.size() * 100, 1000, 65536))},
+                 "--num_visual_words", std::to_string(visual_words),
+                 // COLMAP 3.8 refuses a sample larger than the photos.
+                 "--max_num_images", std::to_string(std::min<size_t>(photos.size(), kVocabTreeTrainingPhotos))},
                 workspace / "vocab_tree_builder.log");
       const LogProgress progress = MatchingProgress("matching (photos)", photos.size());
       RunColmap(colmap, "vocab_tree_matcher", match_args, workspace / "vocab_tree_matcher.log", &progress);
@@ -180,8 +392,14 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
   // Mapping, with a relaxed retry.
   const fs::path sparse = workspace / "sparse";
   const fs::path relaxed = workspace / "sparse_relaxed";
-  const std::string filter = std::to_string(options.max_reprojection_error);
-  WorkspaceStage mapping(workspace, "mapping", filter, &matching, summary.stages);
+  const std::string filter = scaled(options.max_reprojection_error);
+  // COLMAP's defaults (4 px to start and merge tracks, 12 px for a new photo's pose),
+  // in working-size pixels.
+  const std::vector<std::string> tolerances = {
+      "--Mapper.filter_max_reproj_error", filter, "--Mapper.init_max_error", scaled(4.0),
+      "--Mapper.abs_pose_max_error", scaled(12.0), "--Mapper.tri_merge_max_reproj_error", scaled(4.0),
+      "--Mapper.tri_complete_max_reproj_error", scaled(4.0)};
+  WorkspaceStage mapping(workspace, "mapping", Join(tolerances), &matching, summary.stages);
   const bool mapping_done = mapping.Done();
   if (!mapping_done) {
     const auto map = [&](const fs::path& out, std::vector<std::string> extra, const char* log) {
@@ -189,10 +407,10 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
       fs::create_directories(out);
       std::vector<std::string> args = {"--database_path", database.string(), "--image_path",
                                        fs::absolute(options.photos).string(), "--output_path", out.string(),
-                                       "--Mapper.num_threads", threads,
-                                       // Reflections give matches that fit no single 3-D point;
-                                       // COLMAP's 4 px lets them bend the poses.
-                                       "--Mapper.filter_max_reproj_error", filter};
+                                       "--Mapper.num_threads", threads};
+      // Reflections give matches that fit no single 3-D point; COLMAP's 4 px filter lets
+      // them bend the poses (hence --max-reprojection-error, 1.5 px).
+      args.insert(args.end(), tolerances.begin(), tolerances.end());
       args.insert(args.end(), extra.begin(), extra.end());
       try {
         const LogProgress progress = MappingProgress(photos.size());
@@ -278,7 +496,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
       sparse_cloud = DenseStereoPoints(colmap, final_model, fs::absolute(options.photos), workspace, 2000);
       selection = StrCat("dense stereo: ", sparse_cloud.vertices.size(), " fused points");
     } else {
-      ids = ReliablePoints(model);
+      ids = ReliablePoints(model, 2.0 * pixel_scale);
       selection = StrCat("sparse: ", ids.size(), " reliable points");
       if (!options.masks.empty()) {
         ids = PointsInsideMasks(model, ids, options.masks);
@@ -325,7 +543,10 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
   provenance.versions = {{"colmap", colmap.version + (colmap.cuda ? " (CUDA)" : " (no CUDA)")}};
   provenance.options_json = nlohmann::json{{"camera_model", summary.camera_model},
                                            {"matcher", summary.matcher},
+                                           {"features", summary.features},
+                                           {"masks", summary.masks},
                                            {"max_reprojection_error_px", options.max_reprojection_error},
+                                           {"full_pixels_per_working_pixel", pixel_scale},
                                            {"cameras", survey.groups.size()},
                                            {"proxy", summary.proxy_route},
                                            {"registered", summary.registered},
@@ -333,7 +554,8 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
                                            {"holdout_every", options.holdout_every}}
                                 .dump();
   AtomicDirectory out(options.output, {options.force, {kBundleFileName}});
-  WriteBundleFromColmap({&model, options.photos, options.masks, mesh, options.holdout_every, 0}, out.staging(),
+  WriteBundleFromColmap({&model, options.photos, options.masks, mesh, options.holdout_every, options.max_size},
+                        out.staging(),
                         provenance);
   out.Commit();
   bundle_stage.Finish(false);

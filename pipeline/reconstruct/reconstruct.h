@@ -2,11 +2,15 @@
 //
 // Stages (each skipped when its stamp in the workspace says it already ran with the
 // same inputs and options; each COLMAP call's log kept there):
-//   photos     every photo decoded, copies left out, grouped by camera (EXIF body,
-//              focal length, size): photo_survey.h
-//   features   feature_extractor per camera group, CPU SIFT (no CUDA needed)
-//   matching   exhaustive (guided) up to 120 photos, else a vocabulary tree built
-//              from the photos themselves
+//   inputs     before COLMAP runs: every photo decoded, copies left out, grouped by
+//              camera (EXIF body, focal length, size; photo_survey.h); every mask, --mesh,
+//              the places and the free space checked, all problems at once (input_checks.h)
+//   features   feature_extractor per camera group, CPU SIFT (no CUDA needed) on the photo
+//              downscaled to the working size, features budgeted by size: feature_budget.h
+//   matching   up to 25 photos exhaustive; up to 150 a plan: a first pass (256 features,
+//              every pair) gives the view graph, then each photo is matched with its 12
+//              strongest partners and 2 capture-order neighbours each side
+//              (matching_plan.h); beyond, a vocabulary tree trained on a subsample
 //   mapping    mapper (observations beyond 1.5 px dropped); when it registers under
 //              95% of the photos, again with relaxed initial-pair settings, keeping
 //              the larger model
@@ -31,8 +35,10 @@ struct ReconstructOptions {
   std::filesystem::path photos;     // folder of photos
   std::filesystem::path output;     // bundle directory to create
   std::filesystem::path workspace;  // COLMAP's files and logs; default: OUTPUT.workspace beside it
-  // Optional object masks, NAME.png (COLMAP's mask_path layout): the proxy is built from
-  // points inside them, and they go into the bundle for blending and scoring.
+  // Optional object masks, one per photo, named NAME.png (COLMAP's layout), like the
+  // photo, STEM.png/.jpg/... or STEM_mask.* (io/image/mask.h), white = object, read
+  // at a 50% threshold: the proxy is built from points inside them, and they go into
+  // the bundle for blending and scoring.
   std::filesystem::path masks;
   // Also hide the background from COLMAP's features. Right for a turntable (the room
   // does not turn with the object); wrong for a walk-around, where the room's features
@@ -42,10 +48,16 @@ struct ReconstructOptions {
   // COLMAP camera model; "auto": SIMPLE_RADIAL, then OPENCV and FULL_OPENCV while they
   // lower the reprojection error by 1% with physical parameters (camera_model_selection.h)
   std::string camera_model = "auto";
-  double max_reprojection_error = 1.5;  // px: mapper drops observations beyond this
-  // auto: exhaustive up to 120 photos, else vocab-tree (a tree built from the photos,
-  // 30 candidates per photo); or either one by name
+  // Pixels of the working size (what SIFT saw): the mapper drops observations beyond it.
+  double max_reprojection_error = 1.5;
+  // auto: exhaustive up to 25 photos, plan up to 150, else vocab-tree; or one by name:
+  // exhaustive (every pair), plan (first pass + neighbours, matching_plan.h), vocab-tree
+  // (a tree trained on a subsample of the photos, 30 candidates per photo)
   std::string matcher = "auto";
+  // Longest side SfM sees (SIFT on the downscaled photo; poses in full-resolution pixels);
+  // 0: 2000 px (feature_budget.h). Photos smaller than this are used as they are.
+  int working_size = 0;
+  int max_size = 0;                 // longest side of the bundle's undistorted photos (0: keep)
   // Proxy points: auto = dense stereo where COLMAP has CUDA, else sparse; or by name
   std::string proxy = "auto";
   bool skip_bad_photos = false;     // leave out photos that do not decode (else an error)
@@ -64,6 +76,8 @@ struct ReconstructSummary {
   std::string colmap_version;
   std::string camera_model;               // chosen model and why (RMS of each tried)
   std::string matcher;                    // matching route and its size
+  std::string features;                   // features per photo and the working size
+  std::string masks;                      // which mask naming was found; empty without masks
   std::vector<StageTime> stages;
 };
 

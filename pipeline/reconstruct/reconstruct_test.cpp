@@ -46,7 +46,15 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
   options.photos = scene / "photos";
   options.output = tmp / "bundle";
   options.masks = scene / "photo_masks";  // the proxy is of the object, not the room
+  // The planned route (auto's choice for 66 photos) held to the bounds the exhaustive
+  // route met (docs/benchmarks.md: both side by side).
+  options.matcher = "plan";
   const ReconstructSummary summary = RunReconstruct(options);
+  std::cout << "features: " << summary.features << "\nmatching: " << summary.matcher << "\n";
+  EXPECT_EQ(summary.matcher.rfind("plan: ", 0), 0u) << summary.matcher;
+  const size_t planned = std::stoul(summary.matcher.substr(6));
+  EXPECT_LT(planned * 3, static_cast<size_t>(summary.photos * (summary.photos - 1) / 2)) << summary.matcher;
+  EXPECT_NE(summary.masks.find("66 named"), std::string::npos) << summary.masks;
   const Bundle rec = ReadBundle(tmp / "bundle");
   const Bundle truth = ReadBundle(scene / "bundle");
   std::cout << "registered " << summary.registered << " of " << summary.photos << "; proxy: "
@@ -90,6 +98,55 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
   // fails the voxel-centre proxy.
   EXPECT_GT(rec_psnr, truth_psnr - 2.5);
   for (const StageTime& s : summary.stages) std::cout << "  stage " << s.stage << ": " << s.seconds << " s\n";
+}
+
+// Eight photos of one ring of the CI scene, through each route that is not the
+// exhaustive one: the vocabulary tree (trained on all 8) and the plan, the plan with SIFT
+// on a copy downscaled to 200 px while the poses and the bundle stay at 320x240.
+TEST(Reconstruct, EachMatchingRouteAndAWorkingSizeOnEightPhotos) {
+  if (!HaveColmap()) GTEST_SKIP() << "colmap is not installed (Debian package colmap)";
+  Progress::SetQuiet(true);
+  SynthOptions synth;
+  synth.preset = "ci";
+  synth.distortion = "opencv";
+  synth.background = "cluttered";
+  const fs::path scene = testing::SharedScene("reconstruct-ci", synth);
+  testing::TempDir tmp;
+  fs::create_directories(tmp / "photos");
+  fs::create_directories(tmp / "masks");
+  for (int i = 6; i < 14; ++i) {  // the -22.5 degree ring, 20 degrees apart
+    const std::string name = StrCat("photo_", i < 10 ? "00" : "0", i, ".png");
+    fs::copy_file(scene / "photos" / name, tmp / "photos" / name);
+    fs::copy_file(scene / "photo_masks" / name, tmp / "masks" / name);
+  }
+  struct Route {
+    std::string matcher;
+    int working_size;
+    std::string says;
+  };
+  for (const Route& route : {Route{"vocab-tree", 0, "vocabulary tree trained on 8 photos"},
+                             Route{"plan", 200, "plan: "}}) {
+    ReconstructOptions options;
+    options.photos = tmp / "photos";
+    options.masks = tmp / "masks";
+    options.output = tmp / ("bundle-" + route.matcher);
+    options.matcher = route.matcher;
+    options.working_size = route.working_size;
+    const ReconstructSummary summary = RunReconstruct(options);
+    EXPECT_EQ(summary.registered, 8) << route.matcher;
+    EXPECT_NE(summary.matcher.find(route.says), std::string::npos) << summary.matcher;
+    if (route.working_size > 0) {
+      EXPECT_NE(summary.features.find("SIFT at 200 px"), std::string::npos) << summary.features;
+    }
+    // Poses and the bundle in full-size pixels: the cameras' focal length near the
+    // truth's (in working-size pixels it would be 200/320 of it; one ring of 8 photos
+    // pins the focal length to a few percent).
+    const Bundle bundle = ReadBundle(options.output);
+    const Bundle truth = ReadBundle(scene / "bundle");
+    ASSERT_FALSE(bundle.views.empty());
+    EXPECT_EQ(bundle.views.front().camera.width, 320) << "the bundle is made from the full-size photos";
+    EXPECT_NEAR(bundle.views.front().camera.fx / truth.views.front().camera.fx, 1.0, 0.15) << route.matcher;
+  }
 }
 
 TEST(Reconstruct, TooFewPhotosIsAClearError) {

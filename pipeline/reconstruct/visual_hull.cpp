@@ -11,7 +11,7 @@
 #include "io/core/error.h"
 #include "io/geometry/camera_model.h"
 #include "io/image/image.h"
-#include "pipeline/import/photo_bundle.h"
+#include "io/image/mask.h"
 #include "pipeline/progress.h"
 
 namespace ulr {
@@ -21,7 +21,7 @@ namespace {
 // The photo's mask, checked to be the photo's size.
 Image ReadMaskOf(const std::filesystem::path& masks, const ColmapImage& image, const CameraIntrinsics& camera) {
   const std::filesystem::path file = RequireMask(masks, image.name);
-  Image mask = ReadImage(file);
+  Image mask = ReadMask(file);
   if (mask.width != camera.width || mask.height != camera.height) {
     ThrowIn(file, StrCat("mask is ", mask.width, "x", mask.height, ", its photo ", camera.width, "x", camera.height));
   }

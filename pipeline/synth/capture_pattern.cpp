@@ -23,6 +23,8 @@ const std::vector<CapturePreset>& CapturePresets() {
        {{-60.0, 10.0}, {-40.0, 8.0}, {-20.0, 8.0}, {0.0, 8.0}, {20.0, 8.0}, {40.0, 8.0}, {60.0, 10.0}},
        320, 240, 2, 8, "7 rings, 297 photos: the upper end of what heritage captures hold"},
       {"tiny", {{0.0, 60.0}, {35.0, 120.0}}, 128, 96, 2, 2, "9 photos at 128x96, for unit tests"},
+      {"large", {{0.0, 20.0}, {35.0, 60.0}}, 4000, 3000, 1, 4,
+       "24 photos at 4000x3000 (12 MP, a camera's size): memory and time of big photos"},
   };
   return presets;
 }
