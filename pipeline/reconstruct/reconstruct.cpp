@@ -48,7 +48,7 @@ constexpr size_t kMaxPlannedPhotos = 150;
 constexpr int kVocabTreeNeighbours = 30;
 // The vocabulary tree is trained (k-means, the builder's cost) on this many photos'
 // descriptors; every photo is then indexed and queried.
-constexpr int kVocabTreeTrainingPhotos = 100;
+constexpr size_t kVocabTreeTrainingPhotos = 100;
 // The first pass: a few hundred of the coarsest features on a small copy of each photo
 // give which pairs overlap (the plan), not the poses.
 constexpr int kFirstPassFeatures = 256;
@@ -191,6 +191,17 @@ std::string DescribeFeatures(const fs::path& database, const std::vector<Feature
                 "); ", budgets);
 }
 
+// Visual words for a tree trained on the photos in `database`: about 100 per photo
+// keeps retrieval selective, and k-means needs at least ten descriptors a word (COLMAP's
+// builder crashes with fewer descriptors than words). Under 256 (the tree's branching),
+// a tree retrieves nothing.
+size_t VocabularyTreeWords(const fs::path& database, size_t photos) {
+  size_t features = 0;
+  for (const auto& [name, count] : ReadColmapViewGraph(database).features) features += static_cast<size_t>(count);
+  const size_t training = features * std::min(photos, kVocabTreeTrainingPhotos) / std::max<size_t>(photos, 1);
+  return std::min(std::clamp<size_t>(photos * 100, 1000, 65536), training / 10);
+}
+
 // The planned route: a first pass (few features on small copies, every pair) in its own
 // database, the plan from its view graph, then the full features matched on the planned
 // pairs only. With feature masks the first pass uses them too: on a turntable the room
@@ -321,19 +332,9 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
     std::fprintf(stderr, "reconstruct: photo names with spaces: matching every pair instead of a plan\n");
     route = "exhaustive";
   }
-  // About 100 visual words per photo keeps retrieval selective; k-means needs at least
-  // ten descriptors a word (COLMAP's builder crashes with fewer than its words), and a
-  // tree of fewer words than its branching (256) retrieves nothing.
-  size_t training_features = 0;
-  {
-    const ColmapViewGraph graph = ReadColmapViewGraph(database);
-    for (const auto& [name, count] : graph.features) training_features += static_cast<size_t>(count);
-    training_features = training_features * std::min<size_t>(photos.size(), kVocabTreeTrainingPhotos) / photos.size();
-  }
-  const size_t visual_words = std::min(std::clamp<size_t>(photos.size() * 100, 1000, 65536), training_features / 10);
+  const size_t visual_words = route == "vocab-tree" ? VocabularyTreeWords(database, photos.size()) : 0;
   if (route == "vocab-tree" && visual_words < 256) {
-    std::fprintf(stderr, "reconstruct: %zu features in all: too few for a vocabulary tree; matching every pair\n",
-                 training_features);
+    std::fprintf(stderr, "reconstruct: too few features for a vocabulary tree; matching every pair\n");
     route = "exhaustive";
   }
   const double pixel_scale = FullPixelsPerWorkingPixel(feature_runs);
