@@ -41,7 +41,7 @@ namespace {
 
 // Exhaustive matching costs n^2/2 pairs (their cost per pair: docs/benchmarks.md). Up
 // to 25 photos (300 pairs) a first pass would cost more than it saves; up to 150 the
-// first pass over every pair (about 13 ms each) stays cheap; beyond, a vocabulary tree
+// first pass over every pair (about 15 ms each) stays cheap; beyond, a vocabulary tree
 // picks candidates at a cost linear in the photos.
 constexpr size_t kMaxExhaustivePhotos = 25;
 constexpr size_t kMaxPlannedPhotos = 150;
@@ -75,9 +75,15 @@ ColmapModel LargestModel(const fs::path& sparse) {
 // One feature_extractor call per camera group (its own intrinsics, started from the
 // EXIF focal length where there is one), SIFT at each group's budget.
 struct FeatureRun {
-  std::vector<std::string> args;
+  std::vector<std::string> base_args;  // everything but the budget
   const CameraGroup* group = nullptr;
   FeatureBudget budget;
+  std::vector<std::string> Args() const {
+    std::vector<std::string> args = base_args;
+    const std::vector<std::string> sift = budget.ColmapArgs();
+    args.insert(args.end(), sift.begin(), sift.end());
+    return args;
+  }
 };
 
 std::vector<FeatureRun> PlanFeatureRuns(const PhotoSurvey& survey, const ReconstructOptions& options,
@@ -94,18 +100,18 @@ std::vector<FeatureRun> PlanFeatureRuns(const PhotoSurvey& survey, const Reconst
     run.group = &group;
     run.budget = FeatureBudgetFor(std::max(group.width, group.height), working_size);
     if (max_features > 0) run.budget.max_features = std::min(run.budget.max_features, max_features);
-    run.args = {"--database_path", database.string(), "--image_path", fs::absolute(options.photos).string(),
-                "--image_list_path", list.string(), "--ImageReader.camera_model", model_name,
-                "--ImageReader.single_camera", "1", "--SiftExtraction.use_gpu", "0", "--SiftExtraction.num_threads",
-                threads};
-    const std::vector<std::string> budget = run.budget.ColmapArgs();
-    run.args.insert(run.args.end(), budget.begin(), budget.end());
+    run.base_args = {"--database_path", database.string(), "--image_path", fs::absolute(options.photos).string(),
+                     "--image_list_path", list.string(), "--ImageReader.camera_model", model_name,
+                     "--ImageReader.single_camera", "1", "--SiftExtraction.use_gpu", "0",
+                     "--SiftExtraction.num_threads", threads};
     if (group.focal_length_px > 0 && model_name == "SIMPLE_RADIAL") {
-      run.args.insert(run.args.end(), {"--ImageReader.camera_params",
+      run.base_args.insert(run.base_args.end(), {"--ImageReader.camera_params",
                                        StrCat(group.focal_length_px, ",", 0.5 * group.width, ",",
                                               0.5 * group.height, ",0")});
     }
-    if (!mask_path.empty()) run.args.insert(run.args.end(), {"--ImageReader.mask_path", mask_path.string()});
+    if (!mask_path.empty()) {
+      run.base_args.insert(run.base_args.end(), {"--ImageReader.mask_path", mask_path.string()});
+    }
     runs.push_back(std::move(run));
   }
   return runs;
@@ -119,7 +125,7 @@ void ExtractFeatures(const ColmapInstallation& colmap, const std::vector<Feature
   for (const FeatureRun& run : runs) {
     LogProgress progress = FeatureExtractionProgress(run.group->photos.size());
     progress.stage = stage;
-    RunColmap(colmap, "feature_extractor", run.args, log, &progress);
+    RunColmap(colmap, "feature_extractor", run.Args(), log, &progress);
   }
 }
 
@@ -153,8 +159,6 @@ bool LowerStarvedThresholds(const fs::path& database, std::vector<FeatureRun>& r
     std::fprintf(stderr, "reconstruct: %s: %d features in the median photo, under a quarter of %d: SIFT again at "
                          "peak threshold %.4f\n", run.group->label.c_str(), median, run.budget.max_features,
                  lower->peak_threshold);
-    const std::vector<std::string> old_args = run.budget.ColmapArgs(), new_args = lower->ColmapArgs();
-    for (size_t i = 0; i < old_args.size(); ++i) std::replace(run.args.begin(), run.args.end(), old_args[i], new_args[i]);
     run.budget = *lower;
     changed = true;
   }
@@ -294,7 +298,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
   std::vector<FeatureRun> feature_runs = PlanFeatureRuns(
       survey, options, database, workspace, "", feature_masks, options.working_size, 0, threads);
   std::string feature_inputs = summary.masks + "\n";
-  for (const FeatureRun& run : feature_runs) feature_inputs += Join(run.args) + Join(run.group->photos);
+  for (const FeatureRun& run : feature_runs) feature_inputs += Join(run.Args()) + Join(run.group->photos);
   const std::string tool = StrCat("colmap ", colmap.version, colmap.cuda ? " CUDA" : "", "\n");
   WorkspaceStage features(workspace, "features", tool + feature_inputs, nullptr, summary.stages);
   const bool features_done = features.Done() && fs::exists(database);
