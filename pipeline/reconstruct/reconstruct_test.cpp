@@ -102,7 +102,9 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
 
 // Eight photos of one ring of the CI scene, through each route that is not the
 // exhaustive one: the vocabulary tree (trained on all 8) and the plan, the plan with SIFT
-// on a copy downscaled to 200 px while the poses and the bundle stay at 320x240.
+// on a copy downscaled to 256 px while the poses and the bundle stay at 320x240. The
+// proxy is not what this tests, and 8 photos of one ring leave it near the 100-point
+// minimum (99 in one CI run): --mesh brings one (the truth's, in another frame).
 TEST(Reconstruct, EachMatchingRouteAndAWorkingSizeOnEightPhotos) {
   if (!HaveColmap()) GTEST_SKIP() << "colmap is not installed (Debian package colmap)";
   Progress::SetQuiet(true);
@@ -125,21 +127,22 @@ TEST(Reconstruct, EachMatchingRouteAndAWorkingSizeOnEightPhotos) {
     std::string says;
   };
   for (const Route& route : {Route{"vocab-tree", 0, "vocabulary tree trained on 8 photos"},
-                             Route{"plan", 200, "plan: "}}) {
+                             Route{"plan", 256, "plan: "}}) {
     ReconstructOptions options;
     options.photos = tmp / "photos";
     options.masks = tmp / "masks";
     options.output = tmp / ("bundle-" + route.matcher);
     options.matcher = route.matcher;
     options.working_size = route.working_size;
+    options.mesh = scene / "mesh_gt.ply";
     const ReconstructSummary summary = RunReconstruct(options);
     EXPECT_EQ(summary.registered, 8) << route.matcher;
     EXPECT_NE(summary.matcher.find(route.says), std::string::npos) << summary.matcher;
     if (route.working_size > 0) {
-      EXPECT_NE(summary.features.find("SIFT at 200 px"), std::string::npos) << summary.features;
+      EXPECT_NE(summary.features.find("SIFT at 256 px"), std::string::npos) << summary.features;
     }
     // Poses and the bundle in full-size pixels: the cameras' focal length near the
-    // truth's (in working-size pixels it would be 200/320 of it; one ring of 8 photos
+    // truth's (in working-size pixels it would be 256/320 of it; one ring of 8 photos
     // pins the focal length to a few percent).
     const Bundle bundle = ReadBundle(options.output);
     const Bundle truth = ReadBundle(scene / "bundle");
