@@ -4,7 +4,9 @@ file(GLOB_RECURSE ULR_PIPELINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_
 list(FILTER ULR_PIPELINE_SOURCES EXCLUDE REGEX "(_test|/main)\\.cpp$")
 add_library(ulr_pipeline STATIC ${ULR_PIPELINE_SOURCES})
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
-target_link_libraries(ulr_pipeline PUBLIC ulr_io ulr_render PRIVATE nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+find_package(Ceres REQUIRED)
+target_link_libraries(ulr_pipeline PUBLIC ulr_io ulr_render PRIVATE nlohmann_json::nlohmann_json ${OpenCV_LIBS}
+                      Ceres::ceres)
 target_include_directories(ulr_pipeline PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 add_executable(ulr main.cpp)

@@ -32,7 +32,9 @@ void AddSynthCommand(CLI::App& app, ulr::SynthOptions& o) {
                   "Capture preset: paper (132 photos, 1024x768, Berrier et al.'s rings), ci (66, "
                   "320x240), sparse (12, 256x192), dense (297, 320x240), tiny (9, 128x96), large (24, 4000x3000)")
       ->capture_default_str();
-  cmd->add_option("--object", o.object, "Object: jug (glossy bronze, handle, concave) or stone (matte)")
+  cmd->add_option("--object", o.object,
+                  "Object: jug (glossy bronze, handle, concave), stone (matte) or bowl (a thin glossy shell with a "
+                  "wavy rim on a stand the masks leave out)")
       ->capture_default_str();
   cmd->add_option("--mode", o.mode,
                   "orbit: camera moves, lights fixed (a true light field); turntable: object "
@@ -62,6 +64,10 @@ void AddSynthCommand(CLI::App& app, ulr::SynthOptions& o) {
       ->capture_default_str();
   cmd->add_option("--background", o.background, "black, white or cluttered")->capture_default_str();
   cmd->add_option("--format", o.image_format, "Photo file format: png or jpg")->capture_default_str();
+  cmd->add_option("--photo-masks", o.photo_masks,
+                  "Masks in photo_masks/: exact, realistic (off by pixels, wobbling, one in ten cut into the "
+                  "object, as hand-drawn masks are) or none")
+      ->capture_default_str();
   cmd->add_flag("--force", o.force, "Replace an existing output of `ulr synth`");
 }
 
@@ -247,6 +253,10 @@ void AddReconstructCommand(CLI::App& app, ulr::ReconstructOptions& o) {
   cmd->add_flag("--mask-features", o.mask_features,
                 "Also hide the background from feature extraction (turntable captures)");
   cmd->add_option("--mesh", o.mesh, "Your own proxy mesh (PLY) in the reconstruction's frame");
+  cmd->add_option("--refine-seconds", o.refine_seconds,
+                  "Time budget for moving the proxy to where the photos agree (kept only where photos left out "
+                  "of the search agree better); 0: off")
+      ->capture_default_str();
   cmd->add_option("--holdout-every", o.holdout_every, "Hold out every Nth photo for `ulr eval` (0: none)")
       ->capture_default_str();
   cmd->add_option("--threads", o.threads, "COLMAP threads (0: all cores)")->capture_default_str();
@@ -342,6 +352,7 @@ int main(int argc, char** argv) {
       std::cout << "; proxy: " << s.proxy_route << "\n  camera model " << s.camera_model << "\n  features: "
                 << s.features << "\n  matching: " << s.matcher << "\n";
       if (!s.masks.empty()) std::cout << "  masks: " << s.masks << "\n";
+      std::cout << "  refinement: " << s.refinement << "\n";
       for (const ulr::StageTime& t : s.stages) {
         std::cout << "  " << t.stage << ": " << t.seconds << " s" << (t.reused ? " (reused)" : "") << "\n";
       }

@@ -1,10 +1,11 @@
 #include "pipeline/colmap/poisson_proxy.h"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 
 #include "io/core/error.h"
 #include "io/geometry/cell_lattice.h"
+#include "io/geometry/mesh_topology.h"
 #include "io/ply/ply.h"
 
 namespace ulr {
@@ -39,24 +40,7 @@ TriangleMesh KeepFacesInside(const TriangleMesh& mesh, const InsideTest& inside)
   for (const auto& face : mesh.faces) {
     centroids.push_back((mesh.vertices[face[0]] + mesh.vertices[face[1]] + mesh.vertices[face[2]]) / 3.0);
   }
-  const std::vector<bool> keep = inside(centroids);
-  TriangleMesh out;
-  std::vector<int> remap(mesh.vertices.size(), -1);
-  for (size_t f = 0; f < mesh.faces.size(); ++f) {
-    if (!keep[f]) continue;
-    auto kept = mesh.faces[f];
-    for (int k = 0; k < 3; ++k) {
-      int& index = remap[static_cast<size_t>(kept[k])];
-      if (index < 0) {
-        index = static_cast<int>(out.vertices.size());
-        out.vertices.push_back(mesh.vertices[kept[k]]);
-        if (!mesh.colors.empty()) out.colors.push_back(mesh.colors[kept[k]]);
-      }
-      kept[k] = static_cast<uint32_t>(index);
-    }
-    out.faces.push_back(kept);
-  }
-  return out;
+  return KeepFaces(mesh, inside(centroids));
 }
 
 PoissonProxy MeshWithPoisson(const ColmapInstallation& colmap, const TriangleMesh& cloud, const TriangleMesh& measured,
@@ -91,6 +75,11 @@ PoissonProxy MeshWithPoisson(const ColmapInstallation& colmap, const TriangleMes
     if (coverage >= 0.9 && !out.mesh.faces.empty()) break;
   }
   if (out.mesh.faces.empty()) throw Error("poisson_mesher produced no surface; pass --mesh");
+  // Islands (stray points that Poisson closed a surface around, above the object or in
+  // the room) would pull the scene frame off the object and ghost in the render; small
+  // holes (the clip's bites) render as nothing.
+  out.topology = CleanTopology(out.mesh);
+  out.route += "; " + out.topology.Describe();
   return out;
 }
 

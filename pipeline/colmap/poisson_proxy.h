@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "io/geometry/mesh.h"
+#include "io/geometry/mesh_topology.h"
 #include "pipeline/colmap/colmap_cli.h"
 
 namespace ulr {
@@ -40,12 +41,14 @@ struct PoissonProxy {
   TriangleMesh mesh;
   std::string route;  // "poisson_mesher (depth 8, trim 5; covers 96% of the points)"
   bool ran = false;   // false: meshes from an earlier run in `workspace` were reused
+  TopologyReport topology;  // islands removed and holes closed after meshing
 };
 
 // `cloud`: the points to mesh, with normals (and colours); `measured`: the points whose
 // coverage decides the trim (the cloud without any hull fill). Faces whose centroid
 // `inside` rejects are cut away, and then nothing is trimmed; an empty test keeps all
-// faces and trims 5, then 3, then 0 until the mesh covers 90% of `measured`. Work files
+// faces and trims 5, then 3, then 0 until the mesh covers 90% of `measured`. Then
+// islands are dropped and small holes closed (CleanTopology). Work files
 // in `workspace`; `reuse` lets earlier meshes stand.
 PoissonProxy MeshWithPoisson(const ColmapInstallation& colmap, const TriangleMesh& cloud, const TriangleMesh& measured,
                              const InsideTest& inside, const std::filesystem::path& workspace,

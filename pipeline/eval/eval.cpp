@@ -102,7 +102,8 @@ EvalReport RunEval(const EvalOptions& options) {
     const Image rgba = renderer.Render(r.camera.camera, r.camera.cam_from_local, options.blend);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     const Image rendered = EncodeSrgb(rgba);
-    report.views.push_back({r.camera.name, ScoreImage(reference, rendered, mask), ms});
+    report.views.push_back(
+        {r.camera.name, ScoreImage(reference, rendered, mask), ms, mask.empty() ? -1.0 : MaskCoverage(rgba, mask)});
     if (pictures) {
       const Image heat = ErrorHeatMap(reference, rendered);
       WriteImage(pictures->staging() / (r.camera.name + ".png"), SideBySide({&reference, &rendered, &heat}));
@@ -113,6 +114,7 @@ EvalReport RunEval(const EvalOptions& options) {
     report.mean_psnr_db += v.scores.psnr_db;
     report.mean_ssim += v.scores.ssim;
     report.ms_per_frame += v.ms;
+    if (v.coverage >= 0) report.min_coverage = report.min_coverage < 0 ? v.coverage : std::min(report.min_coverage, v.coverage);
   }
   const double n = static_cast<double>(report.views.size());
   report.mean_psnr_db /= n;
@@ -135,6 +137,7 @@ std::string EvalReportJson(const EvalReport& report) {
                      {"psnr_db", v.scores.psnr_db},
                      {"ssim", v.scores.ssim},
                      {"mask_fraction", v.scores.mask_fraction},
+                     {"mask_coverage", v.coverage >= 0 ? nlohmann::ordered_json(v.coverage) : nlohmann::ordered_json()},
                      {"ms", v.ms}});
   }
   nlohmann::ordered_json json{{"mode", report.mode},
@@ -144,6 +147,9 @@ std::string EvalReportJson(const EvalReport& report) {
                               {"mean_psnr_db", report.mean_psnr_db},
                               {"mean_ssim", report.mean_ssim},
                               {"ms_per_frame", report.ms_per_frame},
+                              {"min_mask_coverage", report.min_coverage >= 0
+                                                        ? nlohmann::ordered_json(report.min_coverage)
+                                                        : nlohmann::ordered_json()},
                               {"opengl", report.gl_description}};
   if (report.reference_from_bundle) {
     json["alignment"] = {{"cameras", report.aligned_cameras}, {"scale", report.reference_from_bundle->scale}};
@@ -167,13 +173,17 @@ std::string FormatEvalReport(const EvalReport& report) {
     out.precision(4);
     out << v.scores.ssim;
     out.precision(2);
-    out << "  " << v.ms << " ms\n";
+    out << "  " << v.ms << " ms";
+    if (v.coverage >= 0) out << "  mask covered " << 100 * v.coverage << "%";
+    out << "\n";
   }
   out << "mean  PSNR " << report.mean_psnr_db << " dB  SSIM ";
   out.precision(4);
   out << report.mean_ssim;
   out.precision(2);
   out << "  " << report.ms_per_frame << " ms/frame (" << report.views.size() << " views)\n";
+  // The proxy's reach: where it misses the object, no photo can be blended.
+  if (report.min_coverage >= 0) out << "proxy covers at least " << 100 * report.min_coverage << "% of each view's mask\n";
   return out.str();
 }
 

@@ -38,6 +38,7 @@ struct ViewScore {
   std::string name;
   ImageScores scores;
   double ms;
+  double coverage = -1;  // share of the reference mask the proxy covers; -1: no mask
 };
 
 struct EvalReport {
@@ -45,6 +46,7 @@ struct EvalReport {
   double mean_psnr_db = 0.0;
   double mean_ssim = 0.0;
   double ms_per_frame = 0.0;
+  double min_coverage = -1;  // the least ViewScore::coverage; -1: no view has a mask
   double alpha = 0.0;
   std::string mode;
   bool occlusion = true;

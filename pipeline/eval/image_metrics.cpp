@@ -126,4 +126,19 @@ Image SideBySide(const std::vector<const Image*>& images) {
   return out;
 }
 
+double MaskCoverage(const Image& rgba, const Image& mask) {
+  if (rgba.width != mask.width || rgba.height != mask.height || rgba.channels != 4 || mask.channels < 1) {
+    throw Error(StrCat("mask coverage: a ", rgba.width, "x", rgba.height, "x", rgba.channels, " render against a ",
+                       mask.width, "x", mask.height, " mask"));
+  }
+  size_t object = 0, covered = 0;
+  for (int y = 0; y < mask.height; ++y)
+    for (int x = 0; x < mask.width; ++x) {
+      if (!(mask.at(x, y, 0) > 0.5f)) continue;
+      ++object;
+      covered += rgba.at(x, y, 3) >= 0.5f;
+    }
+  return object ? static_cast<double>(covered) / static_cast<double>(object) : 1.0;
+}
+
 }  // namespace ulr

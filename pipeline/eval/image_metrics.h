@@ -16,6 +16,11 @@ struct ImageScores {
 // Throws ulr::Error for different sizes or an empty mask.
 ImageScores ScoreImage(const Image& reference, const Image& test, const Image& mask);
 
+// Share of the mask's object pixels (> 0.5) that the render covers (alpha >= 0.5): how
+// much of the object the proxy mesh reaches at this view. 1 for a mask with no object.
+// Throws ulr::Error for different sizes.
+double MaskCoverage(const Image& rgba, const Image& mask);
+
 // A false-colour map of |reference - test| (mean over RGB), full scale at `full_scale`.
 Image ErrorHeatMap(const Image& reference, const Image& test, double full_scale = 0.25);
 

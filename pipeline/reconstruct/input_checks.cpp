@@ -73,12 +73,17 @@ void CheckMesh(const fs::path& mesh, std::vector<std::string>& problems) {
   }
 }
 
+// A mask this full of object carves nothing: a white image, or a threshold gone wrong.
+constexpr double kFullMaskFraction = 0.99;
+
 // Every usable photo's mask: found, decodes, the photo's size; warnings for masks that
-// look inverted or empty. Returns the naming summary.
+// look inverted, empty or full, and for a set where most are empty or full. Returns the
+// naming summary.
 std::string CheckMasks(const ReconstructOptions& options, const PhotoSurvey& survey,
                        std::vector<std::string>& problems, std::vector<std::string>& warnings) {
   std::map<MaskNaming, int> namings;
-  std::vector<std::string> inverted, empty;
+  std::vector<std::string> inverted, empty, full;
+  size_t checked = 0;
   Progress progress("checking masks", survey.photos.size());
   for (const CameraGroup& group : survey.groups) {
     for (const std::string& name : group.photos) {
@@ -98,7 +103,10 @@ std::string CheckMasks(const ReconstructOptions& options, const PhotoSurvey& sur
           continue;
         }
         if (BorderObjectFraction(mask) > kInvertedBorderFraction) inverted.push_back(found->file.filename().string());
-        if (ObjectFraction(mask) == 0.0) empty.push_back(found->file.filename().string());
+        const double object = ObjectFraction(mask);
+        if (object == 0.0) empty.push_back(found->file.filename().string());
+        if (object >= kFullMaskFraction) full.push_back(found->file.filename().string());
+        ++checked;
       } catch (const Error& e) {
         problems.push_back(e.what());
       }
@@ -112,6 +120,15 @@ std::string CheckMasks(const ReconstructOptions& options, const PhotoSurvey& sur
   if (!empty.empty()) {
     warnings.push_back(StrCat(empty.size(), " masks mark no object pixel (", empty.front(),
                               empty.size() > 1 ? ", ..." : "", "): those photos add nothing to the proxy"));
+  }
+  if (!full.empty()) {
+    warnings.push_back(StrCat(full.size(), " masks mark (almost) every pixel as object (", full.front(),
+                              full.size() > 1 ? ", ..." : "", "): those photos carve nothing from the proxy"));
+  }
+  if (checked > 0 && 2 * (empty.size() + full.size()) > checked) {
+    warnings.push_back(StrCat(empty.size() + full.size(), " of ", checked,
+                              " masks cover nothing or everything: the proxy will rest on the few others and "
+                              "the sparse points; is --masks the right folder, in the right convention?"));
   }
   std::string summary;
   for (const auto& [naming, count] : namings) {

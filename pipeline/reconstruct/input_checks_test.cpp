@@ -94,6 +94,23 @@ TEST_F(InputChecks, AnInvertedMaskIsWarnedAbout) {
   EXPECT_NE(checked.warnings[0].find("probably inverted"), std::string::npos) << checked.warnings[0];
 }
 
+// Masks that carve nothing: full white ones, and a set where most are empty or full.
+TEST_F(InputChecks, MasksThatCoverNothingOrEverythingAreWarnedAbout) {
+  WritePhotosAndMasks(tmp / "photos", tmp / "masks", 4, [](int i) { return "IMG_" + std::to_string(i) + ".png"; });
+  WriteImage(tmp / "masks/IMG_1.png", Image(64, 48, 1, 1.0f));
+  ReconstructOptions options = Options("photos", "masks");
+  CheckedInputs checked = CheckReconstructInputs(options);
+  ASSERT_EQ(checked.warnings.size(), 2u);  // a full mask is mostly white at its border too
+  EXPECT_NE(checked.warnings[1].find("1 masks mark (almost) every pixel as object (IMG_1.png)"), std::string::npos)
+      << checked.warnings[1];
+  WriteImage(tmp / "masks/IMG_2.png", Image(64, 48, 1, 0.0f));
+  WriteImage(tmp / "masks/IMG_3.png", Image(64, 48, 1, 0.0f));
+  checked = CheckReconstructInputs(options);
+  ASSERT_FALSE(checked.warnings.empty());
+  EXPECT_NE(checked.warnings.back().find("3 of 4 masks cover nothing or everything"), std::string::npos)
+      << checked.warnings.back();
+}
+
 // Everything wrong at once: each problem named with its file, in one error.
 TEST_F(InputChecks, EveryProblemIsListedAtOnceWithItsFile) {
   WritePhotosAndMasks(tmp / "photos", tmp / "masks", 6, [](int i) { return "IMG_" + std::to_string(i) + ".jpg.png"; });

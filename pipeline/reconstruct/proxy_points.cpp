@@ -103,14 +103,26 @@ TriangleMesh OrientedPoints(const ColmapModel& model, const std::vector<uint64_t
 // outline farther than a voxel from any sparse point, and hiding none, join the cloud),
 // and sparse points outside the hull (mismatches) leave it. Returns the hull, whose
 // voxel size sets the clip's tolerance.
-VoxelGrid AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& point_ids, const fs::path& masks,
-                        int threads, TriangleMesh& cloud, std::string* note) {
+VisualHull AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& point_ids, const fs::path& masks,
+                         int threads, TriangleMesh& cloud, std::string* note, const HullVoting& voting,
+                         MaskOffsets& offsets) {
   Aabb box = BoundingBox(cloud);
   const Eigen::Vector3d margin = 0.25 * (box.max - box.min);
   box.min -= margin;
   box.max += margin;
   constexpr int kResolution = 128;
-  const VoxelGrid hull = CarveVisualHull(model, masks, box, kResolution, threads);
+  // The voted hull's outline gives each mask's offset against the others; the hull is
+  // carved again with the offsets taken out, twice (a second round moves the estimates
+  // closer to the drawn offsets: docs/benchmarks.md, "Issue 12").
+  constexpr int kOffsetRounds = 2;
+  offsets.clear();
+  for (int round = 0; round < kOffsetRounds; ++round) {
+    const VisualHull voted = CarveVisualHull(model, masks, box, kResolution, threads, voting, offsets);
+    offsets = EstimateMaskOffsets(SilhouetteSurfaceSamples(voted.grid, model, masks, threads, voting, offsets).vertices,
+                                  model, masks, threads, 4.0, offsets);
+  }
+  const VisualHull carved = CarveVisualHull(model, masks, box, kResolution, threads, voting, offsets);
+  const VoxelGrid& hull = carved.grid;
   VoxelGrid sparse = hull;  // same lattice, marking voxels with sparse points
   std::fill(sparse.occupied.begin(), sparse.occupied.end(), 0);
   TriangleMesh kept;
@@ -123,7 +135,7 @@ VoxelGrid AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& p
     if (hull.Contains(v.x(), v.y(), v.z())) sparse.occupied[sparse.Index(v.x(), v.y(), v.z())] = 1;
   }
   const size_t outside = cloud.vertices.size() - kept.vertices.size();
-  const TriangleMesh outline = SilhouetteSurfaceSamples(hull, model, masks, threads);
+  const TriangleMesh outline = SilhouetteSurfaceSamples(hull, model, masks, threads, voting, offsets);
   // 3 voxels: behind the sample by more than the hull's own slack.
   const TriangleMesh samples = SamplesNotHidingPoints(outline, model, point_ids, 3 * hull.cell_size);
   const size_t opened = outline.vertices.size() - samples.vertices.size();
@@ -140,9 +152,10 @@ VoxelGrid AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& p
   }
   *note += StrCat("; visual hull ", hull.size.x(), "x", hull.size.y(), "x", hull.size.z(), ": ", outside,
                   " points outside it dropped; of ", outline.vertices.size(), " samples of its outline, ", opened,
-                  " hid points the photos see past them and ", filled, " fill the gaps; mesh clipped to it");
+                  " hid points the photos see past them and ", filled, " fill the gaps; mesh clipped to it (",
+                  carved.Describe(), "; ", DescribeMaskOffsets(offsets), ")");
   cloud = std::move(kept);
-  return hull;
+  return carved;
 }
 
 }  // namespace ulr

@@ -10,6 +10,7 @@
 #include "io/colmap/colmap_model.h"
 #include "io/geometry/mesh.h"
 #include "io/geometry/voxel_grid.h"
+#include "pipeline/reconstruct/visual_hull.h"
 
 namespace ulr {
 
@@ -33,9 +34,13 @@ TriangleMesh OrientedPoints(const ColmapModel& model, const std::vector<uint64_t
 
 // With masks: the visual hull fills where the sparse points leave gaps (samples of its
 // outline farther than a voxel from any sparse point, and hiding none, join the cloud),
-// and sparse points outside the hull (mismatches) leave it. Returns the hull, whose
-// voxel size sets the clip's tolerance.
-VoxelGrid AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& point_ids,
-                        const std::filesystem::path& masks, int threads, TriangleMesh& cloud, std::string* note);
+// and sparse points outside the hull (mismatches) leave it. The hull is carved by vote
+// (`voting`): one mask that cuts into the object does not cut the proxy. Returns the
+// hull, whose voxel size sets the clip's tolerance and whose report names the masks the
+// others overruled; `offsets` gets each mask's offset against the others (the clip must
+// read the masks through them too).
+VisualHull AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& point_ids,
+                        const std::filesystem::path& masks, int threads, TriangleMesh& cloud, std::string* note,
+                         const HullVoting& voting, MaskOffsets& offsets);
 
 }  // namespace ulr

@@ -12,11 +12,13 @@
 #include <Eigen/Eigenvalues>
 #include <nlohmann/json.hpp>
 
+#include "io/bundle/bundle.h"
 #include "io/colmap/colmap_database.h"
 #include "io/colmap/colmap_model.h"
 #include "io/core/atomic_directory.h"
 #include "io/core/atomic_file.h"
 #include "io/core/error.h"
+#include "io/core/format.h"
 #include "io/image/image.h"
 #include "io/image/mask.h"
 #include "io/ply/ply.h"
@@ -30,6 +32,7 @@
 #include "pipeline/import/photo_bundle.h"
 #include "pipeline/progress.h"
 #include "pipeline/reconstruct/input_checks.h"
+#include "pipeline/reconstruct/photo_refinement.h"
 #include "pipeline/reconstruct/photo_survey.h"
 #include "pipeline/reconstruct/proxy_points.h"
 #include "pipeline/reconstruct/visual_hull.h"
@@ -250,6 +253,22 @@ std::string MatchByPlan(const ColmapInstallation& colmap, const PhotoSurvey& sur
   return StrCat("plan: ", plan.Describe(n), ", guided; capture order from ", survey.capture_order_source);
 }
 
+// Masks the others overruled are worth a look: a mask that cuts into the object still
+// gates that photo's weight in the bundle, so the render there shows the cut.
+void WarnOfOverruledMasks(const VisualHull& hull) {
+  if (hull.overruled.empty() || Progress::Quiet()) return;
+  std::string names;
+  for (size_t i = 0; i < hull.overruled.size() && i < 8; ++i) {
+    names += StrCat(i ? ", " : "", hull.overruled[i].image, " (", Fixed(100 * hull.overruled[i].share, 1), "%)");
+  }
+  if (hull.overruled.size() > 8) names += StrCat(" and ", hull.overruled.size() - 8, " more");
+  std::fprintf(stderr,
+               "reconstruct: warning: %zu masks cut away parts of the object the other photos see (share of the "
+               "visual hull only that mask would carve): %s; the proxy keeps those parts, but each of these "
+               "photos' own mask still limits where it blends\n",
+               hull.overruled.size(), names.c_str());
+}
+
 }  // namespace
 
 void ReconstructOptions::Check() const {
@@ -258,6 +277,7 @@ void ReconstructOptions::Check() const {
   if (!masks.empty() && !fs::is_directory(masks)) ThrowIn(masks, "not a mask folder");
   if (mask_features && masks.empty()) throw Error("--mask-features needs --masks");
   if (holdout_every < 0 || holdout_every == 1) throw Error("--holdout-every: 0 or at least 2");
+  if (!(refine_seconds >= 0 && refine_seconds <= 86400)) throw Error("--refine-seconds: 0 (off) to 86400");
   if (threads < 0) throw Error("--threads: must be >= 0");
   if (camera_model != "auto" && !CameraModelFromName(camera_model)) {
     throw Error(StrCat("--camera-model: '", camera_model, "' is not a COLMAP camera model (or auto)"));
@@ -297,7 +317,9 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
   const fs::path feature_masks = options.mask_features ? workspace / "feature_masks" : fs::path();
   std::vector<FeatureRun> feature_runs = PlanFeatureRuns(
       survey, options, database, workspace, "", feature_masks, options.working_size, 0, threads);
-  std::string feature_inputs = summary.masks + "\n";
+  // Masks enter the features only through --mask-features: otherwise a user who fixes
+  // a mask reruns the proxy, not the whole reconstruction.
+  std::string feature_inputs = options.mask_features ? summary.masks + "\n" : std::string("\n");
   for (const FeatureRun& run : feature_runs) feature_inputs += Join(run.Args()) + Join(run.group->photos);
   const std::string tool = StrCat("colmap ", colmap.version, colmap.cuda ? " CUDA" : "", "\n");
   WorkspaceStage features(workspace, "features", tool + feature_inputs, nullptr, summary.stages);
@@ -517,16 +539,22 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
                          " reliable points: too few for a proxy mesh; pass --mesh"));
     }
     TriangleMesh cloud = sparse_cloud;
-    std::optional<VoxelGrid> hull;
-    if (!options.masks.empty()) hull = AddVisualHull(model, ids, options.masks, std::stoi(threads), cloud, &selection);
+    std::optional<VisualHull> hull;
+    MaskOffsets offsets;
+    const HullVoting voting;  // its defaults: measured in docs/benchmarks.md ("Issue 12")
+    if (!options.masks.empty()) {
+      hull = AddVisualHull(model, ids, options.masks, std::stoi(threads), cloud, &selection, voting, offsets);
+      WarnOfOverruledMasks(*hull);
+    }
     // With masks, faces must lie inside every silhouette, to 1.5 voxels: the Poisson
     // surface wanders about half a percent of the radius around the true one, so a
     // tighter clip cuts those faces out and punches holes (held-out PSNR against the
     // clip's width: docs/benchmarks.md).
     InsideTest inside;
     if (hull) {
-      inside = [&, tolerance = 1.5 * hull->cell_size](const std::vector<Eigen::Vector3d>& points) {
-        const std::vector<double> distance = SilhouetteDistance(points, model, options.masks, std::stoi(threads));
+      inside = [&, tolerance = 1.5 * hull->grid.cell_size](const std::vector<Eigen::Vector3d>& points) {
+        const std::vector<double> distance =
+            SilhouetteDistance(points, model, options.masks, std::stoi(threads), voting, offsets);
         std::vector<bool> flags(points.size());
         for (size_t i = 0; i < points.size(); ++i) flags[i] = std::isfinite(distance[i]) && distance[i] >= -tolerance;
         return flags;
@@ -562,6 +590,18 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
   WriteBundleFromColmap({&model, options.photos, options.masks, mesh, options.holdout_every, options.max_size},
                         out.staging(),
                         provenance);
+  summary.refinement = "not run";
+  if (options.refine_seconds > 0 && options.mesh.empty()) {
+    // On the undistorted bundle: pinhole views, their masks, the re-centred frame.
+    Bundle staged = ReadBundle(out.staging());
+    RefinementOptions refinement;
+    refinement.seconds = options.refine_seconds;
+    summary.refinement = RefineProxy(staged, out.staging(), refinement).Describe();
+    nlohmann::json recorded = nlohmann::json::parse(staged.provenance.options_json);
+    recorded["refinement"] = summary.refinement;
+    staged.provenance.options_json = recorded.dump();
+    WriteBundle(staged, out.staging());
+  }
   out.Commit();
   bundle_stage.Finish(false);
   summary.output = out.destination();

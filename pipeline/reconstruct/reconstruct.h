@@ -60,6 +60,11 @@ struct ReconstructOptions {
   int max_size = 0;                 // longest side of the bundle's undistorted photos (0: keep)
   // Proxy points: auto = dense stereo where COLMAP has CUDA, else sparse; or by name
   std::string proxy = "auto";
+  // Photo-consistent refinement of the proxy (photo_refinement.h): its time budget in
+  // seconds; 0 = off. Not applied to --mesh. Off by default: on the CI scene it brings
+  // the proxy closer to the truth but costs held-out PSNR at the outlines
+  // (docs/benchmarks.md, "Issue 12").
+  double refine_seconds = 0.0;
   bool skip_bad_photos = false;     // leave out photos that do not decode (else an error)
   int holdout_every = 0;            // every Nth photo held out for `ulr eval` (0: none)
   int threads = 0;                  // COLMAP threads; 0: all cores
@@ -78,6 +83,7 @@ struct ReconstructSummary {
   std::string matcher;                    // matching route and its size
   std::string features;                   // features per photo and the working size
   std::string masks;                      // which mask naming was found; empty without masks
+  std::string refinement;                 // what the photo-consistent refinement did, or "not run"
   std::vector<StageTime> stages;
 };
 

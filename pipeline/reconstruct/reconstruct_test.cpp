@@ -13,10 +13,12 @@
 #include "io/bundle/bundle.h"
 #include "io/colmap/colmap_model.h"
 #include "io/core/error.h"
+#include "io/image/image.h"
 #include "io/ply/ply.h"
 #include "pipeline/eval/eval.h"
 #include "pipeline/eval/pose_comparison.h"
 #include "pipeline/progress.h"
+#include "pipeline/synth/mask_errors.h"
 #include "pipeline/synth/synth.h"
 #include "tests/shared_scene.h"
 #include "tests/temp_dir.h"
@@ -45,6 +47,7 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
   ReconstructOptions options;
   options.photos = scene / "photos";
   options.output = tmp / "bundle";
+  options.workspace = tmp / "workspace";  // shared with the run on drawn masks below
   options.masks = scene / "photo_masks";  // the proxy is of the object, not the room
   // The planned route (auto's choice for 66 photos) held to the bounds the exhaustive
   // route met (docs/benchmarks.md: both side by side).
@@ -75,11 +78,13 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
   EXPECT_NE(summary.camera_model.find("OPENCV 0"), std::string::npos) << "an OPENCV lens needs OPENCV";
 
   // Proxy mesh against the ground-truth mesh: the symmetric chamfer distance between the
-  // surfaces. The aim is 1%; the bound adds room for the mapper's spread and still
-  // fails the earlier proxies (voxel-centre fill, the lid on the jug's mouth).
+  // surfaces. The aim is 0.5%; the voted hull (masks as evidence) stands fuller in the
+  // jug's concavities than the strict one and measures 0.9-1.2% (the strict one 0.6-0.7%:
+  // docs/benchmarks.md, "Issue 12"); the bound adds room for the mapper's spread and
+  // still fails the proxy of the masked sparse points alone (2.6%).
   ASSERT_TRUE(geometry.proxy.has_value());
   std::cout << "proxy: " << rec.mesh.faces.size() << " triangles\n";
-  EXPECT_LE(geometry.proxy->Symmetric() / truth.scene.radius, 0.012);
+  EXPECT_LE(geometry.proxy->Symmetric() / truth.scene.radius, 0.016);
 
   // The test views scored on both bundles; on the reconstruction, carried into its frame
   // by the similarity that aligns its cameras with the truth's.
@@ -93,11 +98,47 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
   std::cout << "held-out test views: ground-truth geometry " << truth_psnr << " dB, reconstructed "
             << rec_psnr << " dB\n";
   // Scored after the imperfect alignment, so the pose error shows here too, though the
-  // gap is mostly the proxy's. The target is within 2 dB of the ground-truth geometry;
-  // the bound leaves room for the mapper's spread (some runs reach 2.3 dB) and still
-  // fails the voxel-centre proxy.
-  EXPECT_GT(rec_psnr, truth_psnr - 2.5);
+  // gap is mostly the proxy's. The target is within 1 dB of the ground-truth geometry
+  // (measured 0.7-0.9 dB: docs/benchmarks.md, "Issue 12"); the bound leaves room for the
+  // mapper's spread and still fails the proxies before the voted hull (1.4-2.3 dB).
+  EXPECT_GT(rec_psnr, truth_psnr - 1.5);
+  EXPECT_GE(RunEval(eval).min_coverage, 0.99) << "the proxy reaches the object's outline in every test view";
   for (const StageTime& s : summary.stages) std::cout << "  stage " << s.stage << ": " << s.seconds << " s\n";
+
+  // The same photos with masks as people draw them: off by up to 2 px either way,
+  // wobbling, one in ten cut into the object. The workspace is reused: masks enter only
+  // the proxy, so nothing else runs again.
+  fs::create_directories(tmp / "drawn_masks");
+  std::vector<std::string> cut;
+  for (const auto& entry : fs::directory_iterator(scene / "photo_masks")) {
+    const std::string name = entry.path().filename().string();  // photo_NNN.png
+    const size_t i = std::stoul(name.substr(6, 3));
+    MaskError error = DrawMaskError(synth.seed, i, 320);
+    WriteImage(tmp / "drawn_masks" / name, ApplyMaskError(ReadImage(scene / "photo_masks" / name), error));
+    if (error.Cuts()) cut.push_back(name);
+  }
+  ReconstructOptions drawn = options;
+  drawn.masks = tmp / "drawn_masks";
+  drawn.output = tmp / "bundle-drawn";
+  const ReconstructSummary drawn_summary = RunReconstruct(drawn);
+  for (const StageTime& s : drawn_summary.stages) {
+    if (s.stage != "inputs" && s.stage != "proxy" && s.stage != "bundle") {
+      EXPECT_TRUE(s.reused) << s.stage;
+    }
+  }
+  std::cout << "drawn masks: " << drawn_summary.proxy_route << "\n";
+  // The hull names the masks that cut into the object (the others overruled them).
+  size_t named = 0;
+  for (const std::string& name : cut) named += drawn_summary.proxy_route.find(name) != std::string::npos;
+  EXPECT_GE(named * 2, std::min<size_t>(cut.size(), 5)) << "most of the cut masks are named";
+  eval.bundle = tmp / "bundle-drawn";
+  const EvalReport drawn_report = RunEval(eval);
+  std::cout << "held-out test views with drawn masks: " << drawn_report.mean_psnr_db << " dB, mask covered >= "
+            << drawn_report.min_coverage << "\n";
+  // Target 1.5 dB of the ground truth (measured 1.5; masks as law: 6.0 dB, the lower
+  // left of the jug cut away); coverage 99.2% (as law: 87.6%).
+  EXPECT_GT(drawn_report.mean_psnr_db, truth_psnr - 2.2);
+  EXPECT_GE(drawn_report.min_coverage, 0.98);
 }
 
 // Eight photos of one ring of the CI scene, through each route that is not the

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "io/core/error.h"
+#include "io/core/format.h"
 #include "io/geometry/camera_model.h"
 #include "io/image/image.h"
 #include "io/image/mask.h"
@@ -73,6 +74,17 @@ double Bilinear(const cv::Mat& field, const Eigen::Vector2d& pixel) {
   return (1 - ay) * top + ay * bottom;
 }
 
+double OffsetOf(const MaskOffsets& offsets, uint32_t image_id) {
+  const auto it = offsets.find(image_id);
+  return it == offsets.end() ? 0.0 : it->second;
+}
+
+double Median(std::vector<double> values) {
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
 struct Sighting {
   Eigen::Vector2d pixel;
   double depth;
@@ -92,43 +104,141 @@ double SightingRadius(const std::vector<Sighting>& sightings) {
 
 }  // namespace
 
-VoxelGrid CarveVisualHull(const ColmapModel& model, const std::filesystem::path& masks, const Aabb& box,
-                          int resolution, int threads) {
+double HullVoting::MarginPx(int width, int height) const {
+  return std::max(min_margin_px, margin_share * std::max(width, height));
+}
+
+std::string VisualHull::Describe() const {
+  std::string text = StrCat(rule, "; ", carved_by_one, " voxels only one photo put outside its mask kept");
+  if (!overruled.empty()) {
+    text += "; masks the others overruled:";
+    for (size_t i = 0; i < overruled.size() && i < 5; ++i) {
+      text += StrCat(i ? ", " : " ", overruled[i].image, " (", Fixed(100 * overruled[i].share, 1), "% of the hull)");
+    }
+    if (overruled.size() > 5) text += StrCat(" and ", overruled.size() - 5, " more");
+  }
+  return text;
+}
+
+VisualHull CarveVisualHull(const ColmapModel& model, const std::filesystem::path& masks, const Aabb& box,
+                           int resolution, int threads, const HullVoting& voting, const MaskOffsets& offsets) {
   if (resolution < 2) throw Error("visual hull: resolution must be >= 2");
+  if (voting.min_vetoes < 1 || !(voting.min_veto_share >= 0 && voting.min_veto_share <= 1)) {
+    throw Error("visual hull: at least one veto, and a share in [0, 1]");
+  }
   const double voxel_size = (box.max - box.min).maxCoeff() / resolution;
   if (!(voxel_size > 0)) throw Error("visual hull: empty bounding box");
-  VoxelGrid grid;
+  VisualHull hull;
+  VoxelGrid& grid = hull.grid;
   static_cast<CellLattice&>(grid) = CellLattice::Covering(box, voxel_size);
   const size_t count = grid.CellCount();
-  grid.occupied.assign(count, 1);
-  std::vector<uint16_t> seen(count, 0);  // photos whose frame each voxel falls in
+  grid.occupied.assign(count, 0);
+  // Per voxel: photos whose frame it falls in, photos that put it outside their mask
+  // (beyond the margin), and the first of those (its index + 1), to name a lone veto.
+  std::vector<uint16_t> seen(count, 0), vetoes(count, 0), first_veto(count, 0);
+  // A voxel with this many vetoes is carved whatever else sees it: no need to look again.
+  const auto photos = model.images.size();
+  const auto certain = static_cast<uint16_t>(voting.VetoesNeeded(static_cast<int>(photos)));
+  std::vector<std::string> names;
 
-  Progress progress("visual hull (photos carved)", model.images.size());
+  Progress progress("visual hull (photos carved)", photos);
   for (const auto& [id, image] : model.images) {
     const CameraIntrinsics& camera = model.cameras.at(image.camera_id).intrinsics;
-    const Image mask = ReadMaskOf(masks, image, camera);
+    const cv::Mat outline = SignedOutlineDistance(ReadMaskOf(masks, image, camera));
+    // Outside by the margin, from where the mask's outline would be without its offset.
+    const float margin = static_cast<float>(voting.MarginPx(camera.width, camera.height) - OffsetOf(offsets, id));
     const Rigid3 cam_from_world = image.CamFromWorld();
+    names.push_back(image.name);
+    const auto photo = static_cast<uint16_t>(names.size());
     // Each thread carves its own z-slabs: no voxel is touched by two threads.
     ParallelFor(static_cast<size_t>(grid.size.z()), threads, [&](size_t slab) {
       const int z = static_cast<int>(slab);
       for (int y = 0; y < grid.size.y(); ++y)
         for (int x = 0; x < grid.size.x(); ++x) {
           const size_t i = grid.Index(x, y, z);
-          if (!grid.occupied[i]) continue;
+          if (vetoes[i] >= certain) continue;
           const Eigen::Vector3d p = cam_from_world * grid.Center(x, y, z);
           if (!(p.z() > 0)) continue;
           const Eigen::Vector2d pixel = ImageFromCamera(camera, p);
           if (!(pixel.x() >= 0 && pixel.y() >= 0 && pixel.x() < camera.width && pixel.y() < camera.height)) continue;
           ++seen[i];
-          if (mask.at(static_cast<int>(pixel.x()), static_cast<int>(pixel.y()), 0) <= 0.5f) grid.occupied[i] = 0;
+          if (outline.at<float>(static_cast<int>(pixel.y()), static_cast<int>(pixel.x())) < -margin) {
+            if (vetoes[i]++ == 0) first_veto[i] = photo;
+          }
         }
     });
     progress.Advance();
   }
+  std::vector<size_t> lone(names.size() + 1, 0);
+  size_t kept = 0;
   for (size_t i = 0; i < count; ++i) {
-    if (seen[i] < 3) grid.occupied[i] = 0;
+    const bool carved = vetoes[i] >= voting.VetoesNeeded(seen[i]);
+    if (carved || seen[i] < 3) continue;
+    grid.occupied[i] = 1;
+    ++kept;
+    if (vetoes[i] == 1) {
+      ++lone[first_veto[i]];
+      ++hull.carved_by_one;
+    }
   }
-  return grid;
+  for (size_t k = 1; k < lone.size(); ++k) {
+    const double share = kept ? static_cast<double>(lone[k]) / static_cast<double>(kept) : 0.0;
+    if (share >= 0.005) hull.overruled.push_back({names[k - 1], share});
+  }
+  std::sort(hull.overruled.begin(), hull.overruled.end(),
+            [](const OverruledMask& a, const OverruledMask& b) { return a.share > b.share; });
+  hull.rule = StrCat("a voxel carved where ", voting.min_vetoes, "+ photos and ", Fixed(100 * voting.min_veto_share, 0),
+                     "% of those that see it put it outside their masks by over max(", Fixed(voting.min_margin_px, 1),
+                     " px, ", Fixed(100 * voting.margin_share, 1), "% of the long side)");
+  return hull;
+}
+
+MaskOffsets EstimateMaskOffsets(const std::vector<Eigen::Vector3d>& surface, const ColmapModel& model,
+                                const std::filesystem::path& masks, int threads, double band_px,
+                                const MaskOffsets& start) {
+  constexpr size_t kMinRimPoints = 20;
+  MaskOffsets offsets;
+  std::vector<float> distance(surface.size());
+  Progress progress("visual hull (mask offsets)", model.images.size());
+  for (const auto& [id, image] : model.images) {
+    const CameraIntrinsics& camera = model.cameras.at(image.camera_id).intrinsics;
+    const cv::Mat outline = SignedOutlineDistance(ReadMaskOf(masks, image, camera));
+    const Rigid3 cam_from_world = image.CamFromWorld();
+    const double known = OffsetOf(start, id);
+    ParallelFor(surface.size(), threads, [&](size_t i) {
+      distance[i] = std::numeric_limits<float>::infinity();
+      const Eigen::Vector3d p = cam_from_world * surface[i];
+      if (!(p.z() > 0)) return;
+      const Eigen::Vector2d pixel = ImageFromCamera(camera, p);
+      if (!(pixel.x() >= 0 && pixel.y() >= 0 && pixel.x() < camera.width && pixel.y() < camera.height)) return;
+      distance[i] = static_cast<float>(Bilinear(outline, pixel) - known);
+    });
+    std::vector<double> rim;
+    for (const float d : distance) {
+      if (std::abs(d) < band_px) rim.push_back(d);
+    }
+    offsets[id] = known + (rim.size() >= kMinRimPoints ? Median(std::move(rim)) : 0.0);
+    progress.Advance();
+  }
+  if (offsets.empty()) return offsets;
+  std::vector<double> all;
+  for (const auto& [id, offset] : offsets) all.push_back(offset);
+  const double typical = Median(std::move(all));
+  for (auto& [id, offset] : offsets) offset -= typical;
+  return offsets;
+}
+
+std::string DescribeMaskOffsets(const MaskOffsets& offsets) {
+  if (offsets.empty()) return "no mask offsets measured";
+  double low = 0, high = 0;
+  std::vector<double> magnitude;
+  for (const auto& [id, offset] : offsets) {
+    low = std::min(low, offset);
+    high = std::max(high, offset);
+    magnitude.push_back(std::abs(offset));
+  }
+  return StrCat("mask outlines sit ", Fixed(low, 1), " to +", Fixed(high, 1), " px from the others' (median |offset| ",
+                Fixed(Median(std::move(magnitude)), 1), " px), corrected");
 }
 
 TriangleMesh HullSurfaceSamples(const VoxelGrid& grid) {
@@ -151,8 +261,13 @@ TriangleMesh HullSurfaceSamples(const VoxelGrid& grid) {
 }
 
 std::vector<double> SilhouetteDistance(const std::vector<Eigen::Vector3d>& points, const ColmapModel& model,
-                                       const std::filesystem::path& masks, int threads) {
-  std::vector<double> distance(points.size(), std::numeric_limits<double>::infinity());
+                                       const std::filesystem::path& masks, int threads, const HullVoting& voting,
+                                       const MaskOffsets& offsets) {
+  // Each point keeps its `slots` lowest distances, ascending, and how many photos saw it.
+  const size_t slots = static_cast<size_t>(voting.VetoesNeeded(static_cast<int>(model.images.size())));
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  std::vector<double> lowest(points.size() * slots, kNone);
+  std::vector<int> seen(points.size(), 0);
   Progress progress("visual hull (outlines)", model.images.size());
   for (const auto& [id, image] : model.images) {
     const CameraIntrinsics& camera = model.cameras.at(image.camera_id).intrinsics;
@@ -160,20 +275,33 @@ std::vector<double> SilhouetteDistance(const std::vector<Eigen::Vector3d>& point
     const Rigid3 cam_from_world = image.CamFromWorld();
     // A pixel at depth z spans z / f in the world (f: the focal length in pixels).
     const double focal = 0.5 * (FocalX(camera) + FocalY(camera));
+    const double offset = OffsetOf(offsets, id);
     ParallelFor(points.size(), threads, [&](size_t i) {
       const Eigen::Vector3d p = cam_from_world * points[i];
       if (!(p.z() > 0)) return;
       const Eigen::Vector2d pixel = ImageFromCamera(camera, p);
       if (!(pixel.x() >= 0 && pixel.y() >= 0 && pixel.x() < camera.width && pixel.y() < camera.height)) return;
-      distance[i] = std::min(distance[i], Bilinear(outline, pixel) * p.z() / focal);
+      ++seen[i];
+      double d = (Bilinear(outline, pixel) - offset) * p.z() / focal;
+      double* kept = &lowest[i * slots];
+      for (size_t k = 0; k < slots; ++k) {
+        if (d < kept[k]) std::swap(d, kept[k]);  // insertion into the sorted slots
+      }
     });
     progress.Advance();
+  }
+  std::vector<double> distance(points.size(), kNone);
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (seen[i] == 0) continue;
+    const int k = std::min({voting.VetoesNeeded(seen[i]), seen[i], static_cast<int>(slots)});
+    distance[i] = lowest[i * slots + static_cast<size_t>(k - 1)];
   }
   return distance;
 }
 
 TriangleMesh SilhouetteSurfaceSamples(const VoxelGrid& grid, const ColmapModel& model,
-                                      const std::filesystem::path& masks, int threads) {
+                                      const std::filesystem::path& masks, int threads, const HullVoting& voting,
+                                      const MaskOffsets& offsets) {
   const TriangleMesh boundary = HullSurfaceSamples(grid);
   const size_t count = boundary.vertices.size();
   // Seven probes per sample: its centre, and half a voxel either side along each axis
@@ -189,7 +317,7 @@ TriangleMesh SilhouetteSurfaceSamples(const VoxelGrid& grid, const ColmapModel& 
       probes.push_back(p - h * Eigen::Vector3d::Unit(a));
     }
   }
-  const std::vector<double> distance = SilhouetteDistance(probes, model, masks, threads);
+  const std::vector<double> distance = SilhouetteDistance(probes, model, masks, threads, voting, offsets);
   TriangleMesh samples;
   for (size_t s = 0; s < count; ++s) {
     const double* d = &distance[kProbes * s];

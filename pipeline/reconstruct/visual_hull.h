@@ -4,7 +4,11 @@
 // sparse points leave gaps and to cut away what lies outside it, never alone.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <map>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -15,24 +19,81 @@
 
 namespace ulr {
 
+// Masks are evidence, not law: drawn by hand or thresholded, they sit pixels off the
+// outline and now and then cut into the object. One bad mask must not carve away what
+// the other photos see, so a voxel is carved only when enough of the photos that see it
+// put it outside their masks, by more than a margin.
+struct HullVoting {
+  int min_vetoes = 2;              // at least this many photos must put a voxel outside
+  double min_veto_share = 0.10;    // ... and at least this share of those that see it
+  double margin_share = 0.003;     // outside by more than this share of the photo's long side
+  double min_margin_px = 1.0;      // ... and at least this many pixels
+
+  // Every mask is law: one photo carves, at the outline itself.
+  static HullVoting Law() { return {1, 0.0, 0.0, 0.0}; }
+  // The vetoes that carve a voxel (or clip a face) `seen` photos see.
+  int VetoesNeeded(int seen) const {
+    return std::max(min_vetoes, static_cast<int>(std::ceil(min_veto_share * seen - 1e-9)));
+  }
+  double MarginPx(int width, int height) const;
+};
+
+// Where each photo's mask outline sits against the others', pixels, > 0 outwards (drawn
+// wide), by image id: a hand-drawn or thresholded mask tends to run wide or narrow all
+// round, and the least of many silhouettes would follow the narrowest. Subtracted from
+// the mask's outline distance wherever the hull reads it. Missing: 0.
+using MaskOffsets = std::map<uint32_t, double>;
+
+// A photo whose mask the others overruled: the voxels of the hull that it alone put
+// outside its mask, as a share of the hull.
+struct OverruledMask {
+  std::string image;
+  double share = 0.0;
+};
+
+struct VisualHull {
+  VoxelGrid grid;
+  std::vector<OverruledMask> overruled;  // photos that alone vetoed >= 0.5% of the hull, most first
+  size_t carved_by_one = 0;              // voxels only one photo put outside (kept)
+  std::string Describe() const;          // "2+ of the photos (5%) that see a voxel, 1 px margin; ..."
+  std::string rule;                      // the voting rule, in words
+};
+
 // Carves `box` at `resolution` voxels along its longest side with the masks of the
 // model's images (MASKS/NAME.png, COLMAP's layout; pixels > 0.5 are object), projecting
-// through each image's full camera model. A voxel is kept when it falls inside the mask
-// of every photo whose frame it falls in, and at least 3 photos see it. One mask is in
-// memory at a time. Throws ulr::Error naming a missing mask.
-VoxelGrid CarveVisualHull(const ColmapModel& model, const std::filesystem::path& masks, const Aabb& box,
-                          int resolution, int threads);
+// through each image's full camera model, by `voting`'s rule. A voxel is kept when at
+// least 3 photos see it and too few vetoes carve it. One mask is in memory at a time.
+// Throws ulr::Error naming a missing mask.
+VisualHull CarveVisualHull(const ColmapModel& model, const std::filesystem::path& masks, const Aabb& box,
+                           int resolution, int threads, const HullVoting& voting = {},
+                           const MaskOffsets& offsets = {});
+
+// Each mask's offset against a consensus surface (`surface`: points on it, e.g. the
+// outline samples of a voted hull): per photo, the median signed outline distance of the
+// points within `band_px` of its outline (its rim), less the median of that over the
+// photos, since masks are taken to be right on average. A photo with fewer than 20 rim
+// points gets 0. `start`: offsets already known (the distances are read through them and
+// the result includes them), for a further round. One mask in memory at a time.
+MaskOffsets EstimateMaskOffsets(const std::vector<Eigen::Vector3d>& surface, const ColmapModel& model,
+                                const std::filesystem::path& masks, int threads, double band_px = 4.0,
+                                const MaskOffsets& start = {});
+std::string DescribeMaskOffsets(const MaskOffsets& offsets);  // "masks sit -2.1 to +1.9 px from ..."
 
 // Centres of the occupied voxels on the hull's boundary, with outward normals from
 // their empty neighbours: the hull surface to within a voxel, normals in 26 directions.
 TriangleMesh HullSurfaceSamples(const VoxelGrid& grid);
 
-// The hull's signed distance at each point, world units, positive inside: the least,
-// over the photos whose frame the point falls in, of its projection's distance to the
-// mask outline (pixels, interpolated between pixel centres) times depth over focal
-// length. +infinity where no photo sees the point. One mask in memory at a time.
+// The hull's signed distance at each point, world units, positive inside: over the
+// photos whose frame the point falls in, the projection's distance to each mask outline
+// (pixels, interpolated between pixel centres) times depth over focal length, and of
+// those the k-th lowest, k = voting.VetoesNeeded(photos that see it): the point is
+// outside by more than t exactly when k photos put it there, the rule the carving
+// follows (without its margin). Under HullVoting::Law(), the least. Fewer photos than
+// k: the greatest. +infinity where no photo sees the point. One mask in memory at a time.
 std::vector<double> SilhouetteDistance(const std::vector<Eigen::Vector3d>& points, const ColmapModel& model,
-                                       const std::filesystem::path& masks, int threads);
+                                       const std::filesystem::path& masks, int threads,
+                                       const HullVoting& voting = HullVoting::Law(),
+                                       const MaskOffsets& offsets = {});
 
 // The boundary samples moved onto the silhouette cones, for Poisson meshing: one Newton
 // step along the gradient of SilhouetteDistance puts each voxel centre on the surface to
@@ -40,7 +101,9 @@ std::vector<double> SilhouetteDistance(const std::vector<Eigen::Vector3d>& point
 // half a voxel off). Boundary voxels the masks do not explain (more than 1.5 voxels from
 // every outline) give no sample.
 TriangleMesh SilhouetteSurfaceSamples(const VoxelGrid& grid, const ColmapModel& model,
-                                      const std::filesystem::path& masks, int threads);
+                                      const std::filesystem::path& masks, int threads,
+                                      const HullVoting& voting = HullVoting::Law(),
+                                      const MaskOffsets& offsets = {});
 
 // The samples that hide no measured point. A sample is dropped when, in two or more
 // photos, a point of `point_ids` that the photo observes projects near the sample

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <iostream>
 
 #include "io/core/error.h"
@@ -51,8 +52,8 @@ TEST(VisualHull, CarvesASphereFromItsMasks) {
   Progress::SetQuiet(true);
   testing::TempDir tmp;
   const ColmapModel model = SphereCapture(tmp / "masks");
-  const VoxelGrid hull = CarveVisualHull(model, tmp / "masks", {Vector3d(-1.5, -1.5, -1.5), Vector3d(1.5, 1.5, 1.5)},
-                                         48, 2);
+  const VoxelGrid hull =
+      CarveVisualHull(model, tmp / "masks", {Vector3d(-1.5, -1.5, -1.5), Vector3d(1.5, 1.5, 1.5)}, 48, 2).grid;
   EXPECT_EQ(hull.size, Eigen::Vector3i(48, 48, 48));
   int inside_kept = 0, inside = 0, outside_kept = 0, outside = 0;
   for (int z = 0; z < 48; ++z)
@@ -80,8 +81,8 @@ TEST(VisualHull, OutlineSamplesLieOnTheSphereWithItsNormals) {
   Progress::SetQuiet(true);
   testing::TempDir tmp;
   const ColmapModel model = SphereCapture(tmp / "masks");
-  const VoxelGrid hull = CarveVisualHull(model, tmp / "masks", {Vector3d(-1.5, -1.5, -1.5), Vector3d(1.5, 1.5, 1.5)},
-                                         48, 2);
+  const VoxelGrid hull =
+      CarveVisualHull(model, tmp / "masks", {Vector3d(-1.5, -1.5, -1.5), Vector3d(1.5, 1.5, 1.5)}, 48, 2).grid;
   const TriangleMesh voxels = HullSurfaceSamples(hull);
   const TriangleMesh outline = SilhouetteSurfaceSamples(hull, model, tmp / "masks", 2);
   ASSERT_GT(outline.vertices.size(), voxels.vertices.size() / 2);
@@ -121,6 +122,123 @@ TEST(VisualHull, SilhouetteDistanceIsSignedInWorldUnits) {
   EXPECT_LT(d[1], d[0]);
   EXPECT_LT(d[2], -0.1);  // outside the outline in the views that see it side on
   EXPECT_TRUE(std::isinf(d[3]) && d[3] > 0) << "no view sees it: " << d[3];
+}
+
+// The ring's first view with its mask cut in half, as a hand-drawn mask can be: the
+// other views put that half inside the sphere.
+void CutMaskInHalf(const fs::path& masks) {
+  Image mask = ReadImage(masks / "view0.png.png");
+  for (int y = 0; y < mask.height; ++y)
+    for (int x = mask.width / 2; x < mask.width; ++x) mask.at(x, y, 0) = 0.0f;
+  WriteImage(masks / "view0.png.png", mask);
+}
+
+// Share of the voxels well inside the unit sphere (r < 0.9) that the hull keeps.
+double InsideKept(const VoxelGrid& hull) {
+  size_t inside = 0, kept = 0;
+  for (int z = 0; z < hull.size.z(); ++z)
+    for (int y = 0; y < hull.size.y(); ++y)
+      for (int x = 0; x < hull.size.x(); ++x) {
+        if (hull.Center(x, y, z).norm() >= 0.9) continue;
+        ++inside;
+        kept += hull.Occupied(x, y, z);
+      }
+  return static_cast<double>(kept) / static_cast<double>(inside);
+}
+
+TEST(VisualHull, OneMaskCuttingIntoTheObjectIsOverruled) {
+  Progress::SetQuiet(true);
+  testing::TempDir tmp;
+  const ColmapModel model = SphereCapture(tmp / "masks");
+  CutMaskInHalf(tmp / "masks");
+  const Aabb box{Vector3d(-1.5, -1.5, -1.5), Vector3d(1.5, 1.5, 1.5)};
+  // Masks as law (one veto carves, no margin): the cut takes a slab out of the sphere.
+  EXPECT_LT(InsideKept(CarveVisualHull(model, tmp / "masks", box, 48, 2, HullVoting::Law()).grid), 0.8);
+  // As evidence: the sphere stands whole, and the report names the mask.
+  const VisualHull hull = CarveVisualHull(model, tmp / "masks", box, 48, 2);
+  EXPECT_EQ(InsideKept(hull.grid), 1.0);
+  ASSERT_FALSE(hull.overruled.empty());
+  EXPECT_EQ(hull.overruled.front().image, "view0.png");
+  EXPECT_GT(hull.overruled.front().share, 0.1);
+  EXPECT_LT(hull.overruled.size(), 3u) << hull.Describe();  // the good masks are not blamed
+  EXPECT_NE(hull.Describe().find("view0.png"), std::string::npos) << hull.Describe();
+  // Still a hull: what two or more masks put outside is carved.
+  EXPECT_FALSE(hull.grid.Near(Vector3d(1.45, 1.45, 1.45), 1));
+}
+
+TEST(VisualHull, SilhouetteDistanceCanSetTheLowestAside) {
+  Progress::SetQuiet(true);
+  testing::TempDir tmp;
+  const ColmapModel model = SphereCapture(tmp / "masks");
+  CutMaskInHalf(tmp / "masks");
+  // A point on the sphere's cut side, where view0's mask is now empty: with the lowest
+  // distance counted it is outside, with it set aside inside, as the 13 good masks say.
+  const Rigid3 view0 = model.images.at(1).CamFromWorld();
+  const Vector3d right = view0.rotation.row(0).transpose();  // image +x in the world
+  const std::vector<Vector3d> points = {0.6 * right, Vector3d(1.3, 0, 0)};
+  const std::vector<double> as_law = SilhouetteDistance(points, model, tmp / "masks", 2);
+  const std::vector<double> robust = SilhouetteDistance(points, model, tmp / "masks", 2, HullVoting{});
+  EXPECT_LT(as_law[0], 0.0);
+  EXPECT_GT(robust[0], 0.2);
+  EXPECT_LT(robust[1], -0.1);  // outside stays outside
+  // More vetoes needed than photos see the point: the greatest distance, never infinity.
+  HullVoting all_must_agree;
+  all_must_agree.min_vetoes = 100;
+  const std::vector<double> all = SilhouetteDistance({Vector3d::Zero()}, model, tmp / "masks", 2, all_must_agree);
+  EXPECT_TRUE(std::isfinite(all[0]));
+  EXPECT_NEAR(all[0], 4 * std::tan(std::asin(0.25)), 0.1);
+}
+
+// The mask of `view` grown (radius > 0) or shrunk by `radius` pixels: drawn wide or narrow.
+void OffsetMask(const fs::path& masks, int view, int radius) {
+  const fs::path file = masks / StrCat("view", view, ".png.png");
+  const Image mask = ReadImage(file);
+  Image out = mask;
+  const int r = std::abs(radius);
+  for (int y = 0; y < mask.height; ++y)
+    for (int x = 0; x < mask.width; ++x) {
+      bool any = false, all = true;
+      for (int dy = -r; dy <= r; ++dy)
+        for (int dx = -r; dx <= r; ++dx) {
+          if (dx * dx + dy * dy > r * r) continue;
+          const int u = std::clamp(x + dx, 0, mask.width - 1), v = std::clamp(y + dy, 0, mask.height - 1);
+          const bool object = mask.at(u, v, 0) > 0.5f;
+          any = any || object;
+          all = all && object;
+        }
+      out.at(x, y, 0) = (radius > 0 ? any : all) ? 1.0f : 0.0f;
+    }
+  WriteImage(file, out);
+}
+
+TEST(VisualHull, EachMasksOffsetAgainstTheOthersIsMeasured) {
+  Progress::SetQuiet(true);
+  testing::TempDir tmp;
+  const ColmapModel model = SphereCapture(tmp / "masks");
+  OffsetMask(tmp / "masks", 0, 2);   // image 1: drawn 2 px wide
+  OffsetMask(tmp / "masks", 5, -2);  // image 6: 2 px narrow
+  const Aabb box{Vector3d(-1.5, -1.5, -1.5), Vector3d(1.5, 1.5, 1.5)};
+  const HullVoting voting;
+  MaskOffsets offsets;
+  for (int round = 0; round < 2; ++round) {
+    const VisualHull hull = CarveVisualHull(model, tmp / "masks", box, 48, 2, voting, offsets);
+    const TriangleMesh surface = SilhouetteSurfaceSamples(hull.grid, model, tmp / "masks", 2, voting, offsets);
+    offsets = EstimateMaskOffsets(surface.vertices, model, tmp / "masks", 2, 4.0, offsets);
+  }
+  ASSERT_EQ(offsets.size(), model.images.size());
+  std::cout << DescribeMaskOffsets(offsets) << "\n";
+  EXPECT_NEAR(offsets.at(1), 2.0, 0.75);
+  EXPECT_NEAR(offsets.at(6), -2.0, 0.75);
+  for (const auto& [id, offset] : offsets) {
+    if (id != 1 && id != 6) {
+      EXPECT_LT(std::abs(offset), 0.5) << "image " << id;
+    }
+  }
+  // Read through the offsets, the wide and the narrow mask agree with the others: the
+  // sphere's surface is where the exact masks put it.
+  const std::vector<double> d = SilhouetteDistance({Vector3d(1.0, 0, 0), Vector3d(0, 1.0, 0)}, model, tmp / "masks", 2,
+                                                   HullVoting::Law(), offsets);
+  for (const double v : d) EXPECT_NEAR(v, 0.0, 0.06);  // a pixel is 0.0625 at 4 radii
 }
 
 // Samples on the plane z = 0 over a deep point that two cameras see past them.

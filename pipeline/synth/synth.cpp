@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <random>
 
 #include <nlohmann/json.hpp>
@@ -22,6 +23,7 @@
 #include "io/ply/ply.h"
 #include "pipeline/progress.h"
 #include "pipeline/synth/capture_pattern.h"
+#include "pipeline/synth/mask_errors.h"
 #include "pipeline/synth/photo_formation.h"
 #include "pipeline/synth/synthetic_objects.h"
 #include "render/context/headless_context.h"
@@ -159,6 +161,7 @@ json OptionsJson(const SynthOptions& o) {
           {"distortion", o.distortion}, {"distortion_strength", o.distortion_strength},
           {"noise", o.noise},         {"exposure_jitter", o.exposure_jitter},
           {"background", o.background}, {"image_format", o.image_format},
+          {"photo_masks", o.photo_masks},
           {"fiducials", fiducials},   {"fiducial_radius", o.fiducial_radius}};
 }
 
@@ -239,7 +242,7 @@ void SynthOptions::Check() const {
   FindCapturePreset(preset);
   const std::vector<std::string> objects = SyntheticObjectNames();
   if (std::find(objects.begin(), objects.end(), object) == objects.end()) {
-    throw Error(StrCat("--object: unknown synthetic object '", object, "' (jug or stone)"));
+    throw Error(StrCat("--object: unknown synthetic object '", object, "' (jug, stone or bowl)"));
   }
   if (mode != "orbit" && mode != "turntable") {
     throw Error(StrCat("--mode: unknown capture mode '", mode, "' (orbit or turntable)"));
@@ -262,6 +265,9 @@ void SynthOptions::Check() const {
   if (image_format != "png" && image_format != "jpg") {
     throw Error(StrCat("--format: unknown '", image_format, "' (png or jpg)"));
   }
+  if (photo_masks != "exact" && photo_masks != "realistic" && photo_masks != "none") {
+    throw Error(StrCat("--photo-masks: unknown '", photo_masks, "' (exact, realistic, none)"));
+  }
   if (fiducials.size() > 16) throw Error("synth: at most 16 fiducials");
   PhotoIntrinsics(distortion, distortion_strength, 64, 48, 50.0);  // validates the lens name
 }
@@ -281,7 +287,8 @@ SynthSummary RunSynth(const SynthOptions& options) {
 
   AtomicDirectory out(options.output, {options.force, {"scene.json"}});
   const fs::path root = out.staging();
-  for (const char* dir : {"photos", "photo_masks", "colmap_gt", "bundle/images", "bundle/masks",
+  if (options.photo_masks != "none") fs::create_directories(root / "photo_masks");
+  for (const char* dir : {"photos", "colmap_gt", "bundle/images", "bundle/masks",
                           "test/images", "test/masks", "test/colmap"}) {
     fs::create_directories(root / dir);
   }
@@ -298,7 +305,8 @@ SynthSummary RunSynth(const SynthOptions& options) {
                                                : SyntheticMaterial::kPatinatedMetal;
   look.texture_scale = 3.0 / frame.radius;
   const double camera_distance = kCameraDistanceInRadii * frame.radius;
-  SyntheticSceneRenderer renderer(object, look, 4.0 * camera_distance);
+  const TriangleMesh support = MakeSyntheticSupport(options.object);
+  SyntheticSceneRenderer renderer(object, look, 4.0 * camera_distance, support);
 
   const double focal = FramingFocal(width, height, kCameraDistanceInRadii);
   const CameraIntrinsics photo_camera =
@@ -349,7 +357,14 @@ SynthSummary RunSynth(const SynthOptions& options) {
     const fs::path image = fs::path("images") / (name + ".png");
     const fs::path mask = fs::path("masks") / (name + ".png");
     WriteImage(root / "photos" / (name + ext), shot.photo);
-    WriteImage(root / "photo_masks" / (name + ".png"), shot.mask);
+    const bool exact_photo_mask = options.photo_masks == "exact";
+    std::optional<MaskError> mask_error;
+    if (options.photo_masks == "realistic") {
+      mask_error = DrawMaskError(options.seed, i, width);
+      WriteImage(root / "photo_masks" / (name + ".png"), ApplyMaskError(shot.mask, *mask_error));
+    } else if (exact_photo_mask) {
+      WriteImage(root / "photo_masks" / (name + ".png"), shot.mask);
+    }
     if (distorted) {
       // The bundle holds what a perfect undistortion would give: the same shot through
       // an ideal pinhole lens, same exposure and noise level (noise drawn anew).
@@ -363,13 +378,24 @@ SynthSummary RunSynth(const SynthOptions& options) {
       } else {
         WriteImage(root / "bundle" / image, shot.photo);  // the bundle stays lossless
       }
-      LinkOrCopy(root / "photo_masks" / (name + ".png"), root / "bundle" / mask);
+      if (exact_photo_mask) {
+        LinkOrCopy(root / "photo_masks" / (name + ".png"), root / "bundle" / mask);
+      } else {
+        WriteImage(root / "bundle" / mask, shot.mask);  // the bundle keeps the truth
+      }
     }
     const Rigid3 cam_from_object = developer.CamFromObject(s);
     bundle.views.push_back({name, image, mask, pinhole, cam_from_object});
     photos_model.images[static_cast<uint32_t>(i + 1)] = MakeColmapImage(i, name + ext, cam_from_object);
     json p = StationJson(name, "photos/" + name + ext, "photo_masks/" + name + ".png", s,
                          cam_from_object);
+    if (options.photo_masks == "none") p["mask"] = nullptr;
+    if (mask_error) {
+      p["mask_error"] = {{"offset_px", mask_error->offset_px},
+                         {"jitter_px", mask_error->jitter_px},
+                         {"cut_radius_px", mask_error->cut_radius_px},
+                         {"cut_center_px", {mask_error->cut_x, mask_error->cut_y}}};
+    }
     p["ring"] = s.ring;
     p["exposure"] = exposure;
     p["turntable_deg"] = options.mode == "turntable" ? s.azimuth_deg : 0.0;
@@ -436,6 +462,7 @@ SynthSummary RunSynth(const SynthOptions& options) {
                                                                          : "fiducials"},
         {"vertices", object.vertices.size()},
         {"triangles", object.faces.size()},
+        {"support", support.faces.empty() ? "none" : "a stand, outside the masks"},
         {"center", VectorJson(frame.center)},
         {"radius", frame.radius},
         {"up", VectorJson(up)}}},
@@ -445,6 +472,7 @@ SynthSummary RunSynth(const SynthOptions& options) {
         {"camera_distance", camera_distance},
         {"supersampling", supersampling},
         {"background", options.background},
+        {"photo_masks", options.photo_masks},
         {"noise_sigma", options.noise},
         {"exposure_jitter_ev", options.exposure_jitter}}},
       {"camera", camera_json},
@@ -453,7 +481,7 @@ SynthSummary RunSynth(const SynthOptions& options) {
       {"test_views", tests_json},
       {"files",
        {{"photos", "photos/"},
-        {"photo_masks", "photo_masks/"},
+        {"photo_masks", options.photo_masks == "none" ? json(nullptr) : json("photo_masks/")},
         {"cameras_gt", "colmap_gt/"},
         {"mesh_gt", "mesh_gt.ply"},
         {"bundle", "bundle/"},

@@ -3,7 +3,7 @@
 // Output directory layout (docs/user-guide.md, "ulr synth"):
 //   scene.json            what was made, how, and where every file is
 //   photos/               the photos as the camera took them (lens distortion, noise, exposure)
-//   photo_masks/          object masks of the photos
+//   photo_masks/          object masks of the photos (--photo-masks: exact, realistic, none)
 //   colmap_gt/            ground-truth cameras of the photos, COLMAP text (with distortion)
 //   mesh_gt.ply           the ground-truth mesh (object frame)
 //   bundle/               the ground-truth lumigraph bundle (undistorted; test views held out)
@@ -22,7 +22,9 @@ namespace ulr {
 struct SynthOptions {
   std::filesystem::path output;      // directory to create (refused if it exists, unless force)
   std::string preset = "ci";         // capture preset: paper, ci, sparse, tiny
-  std::string object = "jug";        // jug (glossy bronze, handle, concavities) or stone (matte)
+  std::string object = "jug";        // jug (glossy bronze, handle, concavities), stone (matte) or
+                                     // bowl (a thin glossy shell with a wavy rim, on a stand
+                                     // that the masks leave out)
   std::string mode = "orbit";        // orbit: camera moves, lights fixed (a true light field);
                                      // turntable: object turns, lights stay with the camera
   uint64_t seed = 1;                 // everything random (texture, test views, noise) follows it
@@ -36,6 +38,10 @@ struct SynthOptions {
   double exposure_jitter = 0.0;      // per-photo exposure change, standard deviation in EV
   std::string background = "black";  // black, white or cluttered
   std::string image_format = "png";  // png (lossless) or jpg (quality 95)
+  // The masks photo_masks/ ships, as a dataset would: exact (the renderer's coverage),
+  // realistic (off by a few pixels either way, wobbling, one in ten cut into the object:
+  // mask_errors.h) or none (no photo_masks/; the bundle and test views keep exact masks).
+  std::string photo_masks = "exact";
   bool force = false;                // replace an existing output of `ulr synth`
   // Tests only: draw unlit white dots of this radius at these object-frame points on a
   // black object instead of its material, to locate known 3-D points in the photos.

@@ -12,7 +12,9 @@
 
 #include "io/bundle/bundle.h"
 #include "io/colmap/colmap_model.h"
+#include "io/core/error.h"
 #include "io/geometry/camera_model.h"
+#include "io/geometry/mesh_topology.h"
 #include "io/image/image.h"
 #include "io/ply/ply.h"
 #include "pipeline/progress.h"
@@ -112,6 +114,111 @@ TEST_F(SynthTest, WritesEveryProductAndAValidBundle) {
   for (float v : mask.data) covered += v;
   EXPECT_GT(covered / static_cast<double>(mask.data.size()), 0.15);
   EXPECT_LT(covered / static_cast<double>(mask.data.size()), 0.8);
+}
+
+// --photo-masks realistic: the photos' masks err as hand-drawn ones do, by what
+// scene.json records; the photos and the bundle (the truth) stay as with exact masks.
+TEST_F(SynthTest, RealisticPhotoMasksErrByWhatTheSceneRecords) {
+  TempDir tmp;
+  SynthOptions exact = TinyOptions(tmp / "exact");
+  exact.seed = 3;
+  SynthOptions realistic = exact;
+  realistic.output = tmp / "realistic";
+  realistic.photo_masks = "realistic";
+  RunSynth(exact);
+  RunSynth(realistic);
+  std::ifstream scene_file(tmp / "realistic/scene.json");
+  const nlohmann::json scene = nlohmann::json::parse(scene_file);
+  size_t cuts = 0;
+  for (size_t i = 0; i < scene["photos"].size(); ++i) {
+    const nlohmann::json& p = scene["photos"][i];
+    const std::string name = p["name"].get<std::string>() + ".png";
+    EXPECT_EQ(FileBytes(tmp / "exact/photos" / name), FileBytes(tmp / "realistic/photos" / name));
+    EXPECT_EQ(FileBytes(tmp / "exact/bundle/masks" / name), FileBytes(tmp / "realistic/bundle/masks" / name));
+    const Image truth = ReadImage(tmp / "exact/photo_masks" / name);
+    const Image drawn = ReadImage(tmp / "realistic/photo_masks" / name);
+    const nlohmann::json& error = p["mask_error"];
+    const double offset = error["offset_px"], jitter = error["jitter_px"], cut = error["cut_radius_px"];
+    EXPECT_LE(std::abs(offset), 2.0 + 1e-9);  // 128 px wide: the 2 px floor
+    EXPECT_GE(jitter, 0.5);
+    // Pixels that changed: a band along the outline as wide as offset and wobble, and
+    // the cut's disc.
+    size_t outline = 0, changed = 0;
+    for (int y = 1; y + 1 < truth.height; ++y)
+      for (int x = 1; x + 1 < truth.width; ++x) {
+        const bool object = truth.at(x, y, 0) > 0.5f;
+        outline += object && (truth.at(x + 1, y, 0) < 0.5f || truth.at(x - 1, y, 0) < 0.5f ||
+                              truth.at(x, y + 1, 0) < 0.5f || truth.at(x, y - 1, 0) < 0.5f);
+        changed += object != (drawn.at(x, y, 0) > 0.5f);
+      }
+    const double band = static_cast<double>(outline) * (std::abs(offset) + jitter + 1.5) + std::numbers::pi * cut * cut;
+    EXPECT_LE(static_cast<double>(changed), band) << name;
+    if ((i + realistic.seed) % 10 == 0) {
+      ++cuts;
+      ASSERT_GT(cut, 0) << name;
+      const auto cx = static_cast<int>(error["cut_center_px"][0].get<double>());
+      const auto cy = static_cast<int>(error["cut_center_px"][1].get<double>());
+      EXPECT_GT(truth.at(cx, cy, 0), 0.5f) << "the cut is into the object";
+      EXPECT_LT(drawn.at(cx, cy, 0), 0.5f);
+    } else {
+      EXPECT_EQ(cut, 0.0) << name;
+      EXPECT_GT(changed, 0u) << name << ": every drawn mask is off somewhere";
+    }
+  }
+  EXPECT_EQ(cuts, 1u);  // 9 photos, seed 3: photo 7
+}
+
+TEST_F(SynthTest, NoPhotoMasksLeavesTheTruthInTheBundle) {
+  TempDir tmp;
+  SynthOptions o = TinyOptions(tmp / "scene");
+  o.photo_masks = "none";
+  RunSynth(o);
+  EXPECT_FALSE(fs::exists(tmp / "scene/photo_masks"));
+  const Bundle bundle = ReadBundle(tmp / "scene/bundle");
+  for (const BundleView& v : bundle.views) EXPECT_TRUE(fs::exists(tmp / "scene/bundle" / v.mask)) << v.name;
+  std::ifstream scene_file(tmp / "scene/scene.json");
+  const nlohmann::json scene = nlohmann::json::parse(scene_file);
+  EXPECT_TRUE(scene["files"]["photo_masks"].is_null());
+  EXPECT_TRUE(scene["photos"][0]["mask"].is_null());
+  o.photo_masks = "drawn";
+  EXPECT_THROW(o.Check(), Error);
+}
+
+// The bowl: one closed thin shell (the masks' object), on a stand the photos show but
+// the masks leave out, as a museum's mount is.
+TEST_F(SynthTest, TheBowlIsAThinShellOnAStandOutsideItsMasks) {
+  const TriangleMesh bowl = MakeBowl();
+  EXPECT_EQ(ConnectedComponents(bowl).area.size(), 1u);
+  EXPECT_TRUE(BoundaryLoops(bowl).empty()) << "a closed shell: the renderer and Poisson see one surface";
+  const Aabb box = BoundingBox(bowl);
+  EXPECT_NEAR(box.max.x() - box.min.x(), 2.0, 0.1);
+  // Thin: every point of the outer wall is within 6% of the radius of the inner one, so
+  // the volume is a small share of what the rim encloses.
+  double volume = 0;
+  for (const auto& f : bowl.faces) {
+    volume += bowl.vertices[f[0]].dot(bowl.vertices[f[1]].cross(bowl.vertices[f[2]])) / 6.0;
+  }
+  EXPECT_GT(volume, 0.0) << "faces turn outwards";
+  EXPECT_LT(volume, 0.25);  // the cavity inside the rim holds about 1.2
+  EXPECT_LT(BoundingBox(MakeBowlStand()).max.z(), box.min.z() + 0.01);  // the stand is below, touching it
+
+  TempDir tmp;
+  SynthOptions o = TinyOptions(tmp / "scene");
+  o.object = "bowl";
+  RunSynth(o);
+  size_t stand_pixels = 0;
+  for (int i = 0; i < 9; ++i) {
+    const std::string name = StrCat("photo_00", i, ".png");
+    const Image photo = ReadImage(tmp / "scene/photos" / name);
+    const Image mask = ReadImage(tmp / "scene/photo_masks" / name);
+    for (int y = 0; y < photo.height; ++y)
+      for (int x = 0; x < photo.width; ++x) {
+        // Background is black: a lit pixel outside the mask is the stand.
+        stand_pixels += mask.at(x, y, 0) < 0.5f && photo.at(x, y, 0) + photo.at(x, y, 1) + photo.at(x, y, 2) > 0.15f;
+      }
+  }
+  EXPECT_GT(stand_pixels, 9u * 20) << "the stand shows in the photos, outside the masks";
+  EXPECT_EQ(ReadPly(tmp / "scene/mesh_gt.ply").faces.size(), bowl.faces.size()) << "the truth is the bowl alone";
 }
 
 TEST_F(SynthTest, JpegPhotosKeepALosslessBundle) {

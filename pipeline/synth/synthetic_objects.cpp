@@ -35,25 +35,29 @@ std::vector<Vector2d> CatmullRom(const std::vector<Vector2d>& points, int per_sp
 // Revolves a profile (r, z) about the z axis. The first and last profile points must
 // lie on the axis (r = 0): the surface is then closed.
 void AddLathe(const std::vector<Vector2d>& profile, int segments, TriangleMesh& mesh) {
-  const uint32_t base = static_cast<uint32_t>(mesh.vertices.size());
+  // A profile point on the axis is one vertex (a pole), so the surface is closed there
+  // in its topology too, not only in its shape.
   const int rows = static_cast<int>(profile.size());
+  std::vector<uint32_t> row_start(static_cast<size_t>(rows));
+  std::vector<bool> on_axis(static_cast<size_t>(rows));
   for (int r = 0; r < rows; ++r) {
-    for (int s = 0; s < segments; ++s) {
+    row_start[r] = static_cast<uint32_t>(mesh.vertices.size());
+    on_axis[r] = profile[r].x() < 1e-12;
+    for (int s = 0; s < (on_axis[r] ? 1 : segments); ++s) {
       const double phi = 2.0 * kPi * s / segments;
       mesh.vertices.emplace_back(profile[r].x() * std::cos(phi), profile[r].x() * std::sin(phi),
                                  profile[r].y());
     }
   }
   const auto index = [&](int r, int s) {
-    return base + static_cast<uint32_t>(r * segments + (s % segments));
+    return row_start[r] + (on_axis[r] ? 0u : static_cast<uint32_t>(s % segments));
   };
   for (int r = 0; r + 1 < rows; ++r) {
     for (int s = 0; s < segments; ++s) {
       // Outward (counter-clockwise from outside) when the profile runs bottom to top
-      // on the outside; degenerate triangles at the axis are skipped.
-      const bool axis_low = profile[r].x() < 1e-12, axis_high = profile[r + 1].x() < 1e-12;
-      if (!axis_low) mesh.faces.push_back({index(r, s), index(r, s + 1), index(r + 1, s + 1)});
-      if (!axis_high) mesh.faces.push_back({index(r, s), index(r + 1, s + 1), index(r + 1, s)});
+      // on the outside; the triangles that would collapse onto a pole are skipped.
+      if (!on_axis[r]) mesh.faces.push_back({index(r, s), index(r, s + 1), index(r + 1, s + 1)});
+      if (!on_axis[r + 1]) mesh.faces.push_back({index(r, s), index(r + 1, s + 1), index(r + 1, s)});
     }
   }
 }
@@ -127,6 +131,38 @@ TriangleMesh MakeJug() {
   return mesh;
 }
 
+// The bowl stands this high on its stand.
+constexpr double kBowlStandHeight = 0.6;
+
+TriangleMesh MakeBowl() {
+  // One closed profile: out along the underside, up the outer wall, round the lip and
+  // down the inner wall, 3-5% of the radius from the outer one, to the floor: (r, z).
+  const std::vector<Vector2d> control = {
+      {0.00, 0.00}, {0.25, 0.00}, {0.45, 0.06}, {0.70, 0.22},  {0.88, 0.45},  {0.98, 0.70}, {1.01, 0.75},
+      {0.985, 0.77}, {0.955, 0.71}, {0.85, 0.48}, {0.675, 0.255}, {0.44, 0.10}, {0.24, 0.05}, {0.00, 0.05}};
+  TriangleMesh mesh;
+  AddLathe(CatmullRom(control, 10), 160, mesh);
+  for (Vector3d& v : mesh.vertices) {
+    // A rim that rises and falls three times, like a draped cloth's hem; inner and outer
+    // walls move together, so the shell keeps its thickness.
+    const double r = std::hypot(v.x(), v.y()), phi = std::atan2(v.y(), v.x());
+    v.z() += kBowlStandHeight + 0.12 * std::sin(3.0 * phi) * std::pow(r, 4.0);
+  }
+  mesh.normals = VertexNormals(mesh);
+  return mesh;
+}
+
+TriangleMesh MakeBowlStand() {
+  // A pedestal: a wide foot, a slim column up to the bowl's underside.
+  const double h = kBowlStandHeight;
+  const std::vector<Vector2d> profile = {{0.00, 0.00}, {0.55, 0.00}, {0.55, 0.06}, {0.20, 0.09},
+                                         {0.11, 0.20}, {0.11, h - 0.08}, {0.20, h}, {0.00, h}};
+  TriangleMesh mesh;
+  AddLathe(profile, 64, mesh);
+  mesh.normals = VertexNormals(mesh);
+  return mesh;
+}
+
 TriangleMesh MakeStone() {
   constexpr int kRings = 96, kSegments = 160;
   TriangleMesh mesh;
@@ -159,12 +195,17 @@ TriangleMesh MakeStone() {
   return mesh;
 }
 
-std::vector<std::string> SyntheticObjectNames() { return {"jug", "stone"}; }
+std::vector<std::string> SyntheticObjectNames() { return {"jug", "stone", "bowl"}; }
 
 TriangleMesh MakeSyntheticObject(const std::string& name) {
   if (name == "jug") return MakeJug();
   if (name == "stone") return MakeStone();
-  throw Error(StrCat("unknown synthetic object '", name, "' (choose jug or stone)"));
+  if (name == "bowl") return MakeBowl();
+  throw Error(StrCat("unknown synthetic object '", name, "' (choose jug, stone or bowl)"));
+}
+
+TriangleMesh MakeSyntheticSupport(const std::string& name) {
+  return name == "bowl" ? MakeBowlStand() : TriangleMesh{};
 }
 
 }  // namespace ulr

@@ -16,8 +16,17 @@ TriangleMesh MakeJug();
 // A weathered stone: a lumpy, grooved block with a hollow on top. Matte.
 TriangleMesh MakeStone();
 
-// "jug" or "stone"; throws ulr::Error naming the choices for anything else.
+// A thin open shell, in the spirit of a bowl or a cape: a glossy metal bowl about 2
+// units across with a wall 3-5% of its radius thick and a rim that rises and falls, so
+// its inside shows through the opening, raised on a stand (MakeBowlStand) that is not
+// part of the object.
+TriangleMesh MakeBowl();
+TriangleMesh MakeBowlStand();
+
+// "jug", "stone" or "bowl"; throws ulr::Error naming the choices for anything else.
 TriangleMesh MakeSyntheticObject(const std::string& name);
+// What the object stands on, outside its masks (empty: it stands on nothing drawn).
+TriangleMesh MakeSyntheticSupport(const std::string& name);
 std::vector<std::string> SyntheticObjectNames();
 
 }  // namespace ulr

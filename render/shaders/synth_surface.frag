@@ -9,7 +9,7 @@
 in vec3 v_position;
 in vec3 v_normal;
 
-uniform int u_surface;           // 0 object, 1 backdrop
+uniform int u_surface;           // 0 object, 1 backdrop, 2 support (matte, outside the mask)
 uniform int u_material;
 uniform uint u_seed;
 uniform float u_texture_scale;   // texture features per object radius
@@ -169,7 +169,7 @@ void main() {
     o_color = vec4(Backdrop(v_position), 0.0);
     return;
   }
-  if (u_material == 2) {
+  if (u_material == 2 && u_surface == 0) {
     float inside = 0.0;
     float edge = max(fwidth(v_position.x) + fwidth(v_position.y) + fwidth(v_position.z), 1e-6);
     for (int i = 0; i < u_fiducial_count; ++i) {
@@ -183,12 +183,14 @@ void main() {
   vec3 n = normalize(v_normal);
   vec3 v = normalize(u_eye - v_position);
   if (dot(n, v) < 0.0) n = -n;  // two-sided: insides of concavities seen from above
-  Surface s = u_material == 0 ? PatinatedMetal(v_position) : MatteStone(v_position);
+  bool support = u_surface == 2;
+  int material = support ? 1 : u_material;  // the stand is matte stone, whatever the object
+  Surface s = material == 0 ? PatinatedMetal(v_position) : MatteStone(v_position);
   float alpha = max(u_roughness * u_roughness, 1e-3);
   float n_dot_v = max(dot(n, v), 1e-4);
 
   vec3 radiance = u_ambient * s.albedo * (1.0 - s.metal);
-  if (u_material == 0) {
+  if (material == 0) {
     radiance += s.metal * F_Schlick(u_metal_f0, n_dot_v) * Environment(reflect(-v, n));
   }
   for (int i = 0; i < u_light_count; ++i) {
@@ -201,7 +203,7 @@ void main() {
     vec3 h = normalize(l + v);
     vec3 diffuse = s.albedo * (1.0 - s.metal) / kPi;
     vec3 specular = vec3(0.0);
-    if (u_material == 0) {
+    if (material == 0) {
       vec3 f0 = mix(vec3(0.04), u_metal_f0, s.metal);
       float a = mix(0.6, alpha, s.metal);  // patina: a rough dielectric sheen
       specular = D_Ggx(max(dot(n, h), 0.0), a) * V_SmithGgxCorrelated(n_dot_v, n_dot_l, a) *
@@ -209,5 +211,5 @@ void main() {
     }
     radiance += irradiance * (diffuse + specular);
   }
-  o_color = vec4(radiance, 1.0);
+  o_color = vec4(radiance, support ? 0.0 : 1.0);
 }

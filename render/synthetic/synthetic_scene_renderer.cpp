@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <optional>
 
 #include "io/core/error.h"
 #include "render/gl/gl_objects.h"
@@ -47,19 +48,21 @@ struct SyntheticSceneRenderer::Gpu {
   gl::Program program;
   GpuMesh object;
   GpuMesh backdrop;
+  std::optional<GpuMesh> support;
   // One target per size: a photo through a lens and its ideal pinhole twin alternate
   // between two sizes, and re-creating targets every shot grew the driver's heap.
   std::map<std::pair<int, int>, std::unique_ptr<OffscreenTarget>> targets;
 };
 
-SyntheticSceneRenderer::SyntheticSceneRenderer(const TriangleMesh& object,
-                                               const SyntheticLook& look, double backdrop_radius)
+SyntheticSceneRenderer::SyntheticSceneRenderer(const TriangleMesh& object, const SyntheticLook& look,
+                                               double backdrop_radius, const TriangleMesh& support)
     : look_(look) {
   gpu_ = std::unique_ptr<Gpu>(new Gpu{
       gl::LinkProgram({{GL_VERTEX_SHADER, "synth_surface.vert", ShaderSource("synth_surface.vert")},
                        {GL_FRAGMENT_SHADER, "synth_surface.frag",
                         ShaderSource("synth_surface.frag")}}),
-      GpuMesh(object), GpuMesh(MakeBackdropSphere(backdrop_radius)), {}});
+      GpuMesh(object), GpuMesh(MakeBackdropSphere(backdrop_radius)), std::nullopt, {}});
+  if (!support.faces.empty()) gpu_->support.emplace(support);
 }
 
 SyntheticSceneRenderer::~SyntheticSceneRenderer() = default;
@@ -123,6 +126,10 @@ Image SyntheticSceneRenderer::Render(const SyntheticShot& shot) {
 
   glUniform1i(Uniform(program, "u_surface"), 0);
   gpu_->object.Draw();
+  if (gpu_->support) {
+    glUniform1i(Uniform(program, "u_surface"), 2);
+    gpu_->support->Draw();
+  }
   if (shot.cluttered_backdrop) {
     glUniform1i(Uniform(program, "u_surface"), 1);
     gpu_->backdrop.Draw();

@@ -54,9 +54,11 @@ struct SyntheticShot {
 class SyntheticSceneRenderer {
  public:
   // Needs a current GL 4.5 context for its whole life. The backdrop sphere has
-  // radius `backdrop_radius` around the object-frame origin.
-  SyntheticSceneRenderer(const TriangleMesh& object, const SyntheticLook& look,
-                         double backdrop_radius);
+  // radius `backdrop_radius` around the object-frame origin. `support` (may be empty):
+  // what the object stands on (a museum's stand), lit and matte, seen and occluding
+  // like the object but outside its mask (alpha 0), as a dataset's masks leave it out.
+  SyntheticSceneRenderer(const TriangleMesh& object, const SyntheticLook& look, double backdrop_radius,
+                         const TriangleMesh& support = {});
   ~SyntheticSceneRenderer();
 
   // RGBA float image of the shot's size: rgb linear radiance, alpha object coverage.

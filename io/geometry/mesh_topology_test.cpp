@@ -1,0 +1,138 @@
+#include "io/geometry/mesh_topology.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <numbers>
+
+namespace ulr {
+namespace {
+
+using Eigen::Vector3d;
+
+// A UV sphere, faces counter-clockwise from outside; rows from the south pole. With
+// `rows_kept` < rows, only the lower rows (an open bowl).
+TriangleMesh UvSphere(const Vector3d& centre, double radius, int rows, int columns, int rows_kept = -1) {
+  TriangleMesh mesh;
+  if (rows_kept < 0) rows_kept = rows;
+  for (int r = 0; r <= rows; ++r)
+    for (int c = 0; c < columns; ++c) {
+      const double theta = std::numbers::pi * r / rows, phi = 2 * std::numbers::pi * c / columns;
+      mesh.vertices.push_back(centre + radius * Vector3d(std::sin(theta) * std::cos(phi),
+                                                         std::sin(theta) * std::sin(phi), -std::cos(theta)));
+    }
+  // Each pole is one vertex (the other copies stay unused).
+  const auto at = [&](int r, int c) {
+    return static_cast<uint32_t>(r == 0 ? 0 : r == rows ? rows * columns : r * columns + (c % columns));
+  };
+  for (int r = 0; r < rows_kept; ++r)
+    for (int c = 0; c < columns; ++c) {
+      // At the poles one triangle of each quad is degenerate and left out.
+      if (r < rows - 1) mesh.faces.push_back({at(r, c), at(r + 1, c + 1), at(r + 1, c)});
+      if (r > 0) mesh.faces.push_back({at(r, c), at(r, c + 1), at(r + 1, c + 1)});
+    }
+  return mesh;
+}
+
+// Directed edges without their twin: 0 for a closed, consistently oriented surface.
+size_t UnpairedEdges(const TriangleMesh& mesh) {
+  std::map<std::pair<uint32_t, uint32_t>, int> edges;
+  for (const auto& f : mesh.faces)
+    for (int k = 0; k < 3; ++k) ++edges[{f[k], f[(k + 1) % 3]}];
+  size_t unpaired = 0;
+  for (const auto& [e, n] : edges) unpaired += n != 1 || !edges.contains({e.second, e.first});
+  return unpaired;
+}
+
+TriangleMesh Merge(TriangleMesh a, const TriangleMesh& b) {
+  const auto offset = static_cast<uint32_t>(a.vertices.size());
+  a.vertices.insert(a.vertices.end(), b.vertices.begin(), b.vertices.end());
+  for (auto f : b.faces) a.faces.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
+  return a;
+}
+
+// The faces around vertex `v` removed: a small hole.
+TriangleMesh Punch(const TriangleMesh& mesh, uint32_t v) {
+  std::vector<bool> keep(mesh.faces.size());
+  for (size_t i = 0; i < mesh.faces.size(); ++i) {
+    const auto& f = mesh.faces[i];
+    keep[i] = f[0] != v && f[1] != v && f[2] != v;
+  }
+  return KeepFaces(mesh, keep);
+}
+
+TEST(MeshTopology, ASphereIsClosedAndOneComponent) {
+  const TriangleMesh sphere = UvSphere(Vector3d::Zero(), 1.0, 16, 24);
+  EXPECT_EQ(UnpairedEdges(sphere), 0u);
+  const FaceComponents components = ConnectedComponents(sphere);
+  ASSERT_EQ(components.area.size(), 1u);
+  EXPECT_NEAR(components.area[0], 4 * std::numbers::pi, 0.2);  // a 16x24 polyhedron: 12.43
+  EXPECT_TRUE(BoundaryLoops(sphere).empty());
+}
+
+TEST(MeshTopology, IslandsSmallAgainstTheLargestAreRemoved) {
+  // The object, an island of 1% of its area floating above it, and one of 9% beside it.
+  const TriangleMesh object = UvSphere(Vector3d::Zero(), 1.0, 16, 24);
+  TriangleMesh mesh = Merge(Merge(UvSphere(Vector3d(0, 0, 3), 0.1, 8, 12), object),
+                            UvSphere(Vector3d(3, 0, 0), 0.3, 8, 12));
+  const FaceComponents components = ConnectedComponents(mesh);
+  ASSERT_EQ(components.area.size(), 3u);
+  EXPECT_GT(components.area[0], components.area[1]);  // largest first
+  EXPECT_GT(components.area[1], components.area[2]);
+  EXPECT_EQ(components.faces[0], object.faces.size());
+  EXPECT_EQ(components.label.size(), mesh.faces.size());
+
+  const TopologyReport report = CleanTopology(mesh);
+  EXPECT_EQ(report.components_removed, 1u);
+  EXPECT_EQ(report.faces_removed, 2u * 8 * 12 - 2 * 12);
+  EXPECT_NEAR(report.area_removed_share, 0.01 / (1 + 0.01 + 0.09), 0.003);
+  EXPECT_EQ(ConnectedComponents(mesh).area.size(), 2u);
+  for (const Vector3d& v : mesh.vertices) EXPECT_LT(v.z(), 2.0) << "the floating island is gone";
+  EXPECT_NE(report.Describe().find("1 island removed"), std::string::npos) << report.Describe();
+}
+
+TEST(MeshTopology, SmallHolesCloseAndOpeningsStay) {
+  // A sphere as fine as a Poisson proxy, one vertex's faces removed.
+  TriangleMesh punched = Punch(UvSphere(Vector3d::Zero(), 1.0, 128, 192), 50 * 192 + 7);
+  ASSERT_EQ(BoundaryLoops(punched).size(), 1u);
+  EXPECT_EQ(BoundaryLoops(punched)[0].size(), 6u);  // the ring around the removed vertex
+  const double before = SurfaceArea(punched);
+  const TopologyReport report = CleanTopology(punched);
+  EXPECT_EQ(report.holes_closed, 1u);
+  EXPECT_EQ(report.holes_left, 0u);
+  EXPECT_EQ(UnpairedEdges(punched), 0u) << "closed, and the patch turns the way the mesh does";
+  EXPECT_GT(SurfaceArea(punched), before);
+  EXPECT_GT(punched.vertices.back().norm(), 0.999);  // the patch lies on the surface
+
+  // A bowl's rim is an opening of the object, not a hole.
+  TriangleMesh bowl = UvSphere(Vector3d::Zero(), 1.0, 16, 24, 8);
+  const size_t faces = bowl.faces.size();
+  const TopologyReport bowl_report = CleanTopology(bowl);
+  EXPECT_EQ(bowl_report.holes_closed, 0u);
+  EXPECT_EQ(bowl_report.holes_left, 1u);
+  EXPECT_EQ(bowl.faces.size(), faces);
+}
+
+TEST(MeshTopology, KeepFacesCarriesNormalsAndColours) {
+  TriangleMesh mesh = UvSphere(Vector3d::Zero(), 1.0, 4, 6);
+  mesh.normals = VertexNormals(mesh);
+  mesh.colors.assign(mesh.vertices.size(), {1, 2, 3});
+  std::vector<bool> keep(mesh.faces.size(), false);
+  keep[3] = true;
+  const TriangleMesh one = KeepFaces(mesh, keep);
+  ASSERT_EQ(one.faces.size(), 1u);
+  ASSERT_EQ(one.vertices.size(), 3u);
+  ASSERT_EQ(one.normals.size(), 3u);
+  ASSERT_EQ(one.colors.size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(one.vertices[one.faces[0][k]], mesh.vertices[mesh.faces[3][k]]);
+    EXPECT_EQ(one.normals[one.faces[0][k]], mesh.normals[mesh.faces[3][k]]);
+  }
+  TriangleMesh bad = mesh;
+  bad.faces.push_back({0, 1, 999});
+  EXPECT_THROW(ConnectedComponents(bad), Error);
+}
+
+}  // namespace
+}  // namespace ulr
