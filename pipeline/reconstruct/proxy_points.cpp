@@ -121,7 +121,13 @@ VisualHull AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& 
     offsets = EstimateMaskOffsets(SilhouetteSurfaceSamples(voted.grid, model, masks, threads, voting, offsets).vertices,
                                   model, masks, threads, 4.0, offsets);
   }
-  const VisualHull carved = CarveVisualHull(model, masks, box, kResolution, threads, voting, offsets);
+  VisualHull carved = CarveVisualHull(model, masks, box, kResolution, threads, voting, offsets);
+  if (MasksAgree(carved, offsets, voting) && voting.agreeing_share < voting.min_veto_share) {
+    HullVoting tighter = voting;
+    tighter.min_veto_share = voting.agreeing_share;
+    carved = CarveVisualHull(model, masks, box, kResolution, threads, tighter, offsets);
+    carved.rule += " (the masks agree: the tighter share)";
+  }
   const VoxelGrid& hull = carved.grid;
   VoxelGrid sparse = hull;  // same lattice, marking voxels with sparse points
   std::fill(sparse.occupied.begin(), sparse.occupied.end(), 0);
@@ -135,7 +141,7 @@ VisualHull AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& 
     if (hull.Contains(v.x(), v.y(), v.z())) sparse.occupied[sparse.Index(v.x(), v.y(), v.z())] = 1;
   }
   const size_t outside = cloud.vertices.size() - kept.vertices.size();
-  const TriangleMesh outline = SilhouetteSurfaceSamples(hull, model, masks, threads, voting, offsets);
+  const TriangleMesh outline = SilhouetteSurfaceSamples(hull, model, masks, threads, carved.voting, offsets);
   // 3 voxels: behind the sample by more than the hull's own slack.
   const TriangleMesh samples = SamplesNotHidingPoints(outline, model, point_ids, 3 * hull.cell_size);
   const size_t opened = outline.vertices.size() - samples.vertices.size();

@@ -554,7 +554,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
     if (hull) {
       inside = [&, tolerance = 1.5 * hull->grid.cell_size](const std::vector<Eigen::Vector3d>& points) {
         const std::vector<double> distance =
-            SilhouetteDistance(points, model, options.masks, std::stoi(threads), voting, offsets);
+            SilhouetteDistance(points, model, options.masks, std::stoi(threads), hull->voting, offsets);
         std::vector<bool> flags(points.size());
         for (size_t i = 0; i < points.size(); ++i) flags[i] = std::isfinite(distance[i]) && distance[i] >= -tolerance;
         return flags;

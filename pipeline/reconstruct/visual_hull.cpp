@@ -187,6 +187,7 @@ VisualHull CarveVisualHull(const ColmapModel& model, const std::filesystem::path
   }
   std::sort(hull.overruled.begin(), hull.overruled.end(),
             [](const OverruledMask& a, const OverruledMask& b) { return a.share > b.share; });
+  hull.voting = voting;
   hull.rule = StrCat("a voxel carved where ", voting.min_vetoes, "+ photos and ", Fixed(100 * voting.min_veto_share, 0),
                      "% of those that see it put it outside their masks by over max(", Fixed(voting.min_margin_px, 1),
                      " px, ", Fixed(100 * voting.margin_share, 1), "% of the long side)");
@@ -239,6 +240,15 @@ std::string DescribeMaskOffsets(const MaskOffsets& offsets) {
   }
   return StrCat("mask outlines sit ", Fixed(low, 1), " to +", Fixed(high, 1), " px from the others' (median |offset| ",
                 Fixed(Median(std::move(magnitude)), 1), " px), corrected");
+}
+
+bool MasksAgree(const VisualHull& hull, const MaskOffsets& offsets, const HullVoting& voting) {
+  for (const OverruledMask& m : hull.overruled) {
+    if (m.share >= voting.agreeing_overruled) return false;
+  }
+  std::vector<double> magnitude;
+  for (const auto& [id, offset] : offsets) magnitude.push_back(std::abs(offset));
+  return magnitude.empty() || Median(std::move(magnitude)) < voting.agreeing_offset_px;
 }
 
 TriangleMesh HullSurfaceSamples(const VoxelGrid& grid) {

@@ -28,9 +28,17 @@ struct HullVoting {
   double min_veto_share = 0.10;    // ... and at least this share of those that see it
   double margin_share = 0.003;     // outside by more than this share of the photo's long side
   double min_margin_px = 1.0;      // ... and at least this many pixels
+  // Where the masks agree (none overruled on agreeing_overruled of the hull or more,
+  // median |offset| under agreeing_offset_px), the hull is carved again at this share:
+  // fuller voting costs accuracy in concavities that exact masks need not pay
+  // (docs/benchmarks.md, "Issue 12"). Exact masks still leave a lone pixel's worth of
+  // vetoes (up to 0.5% of a 64 px sphere's hull); a cut mask leaves 1-6%.
+  double agreeing_share = 0.05;
+  double agreeing_offset_px = 0.5;
+  double agreeing_overruled = 0.01;
 
   // Every mask is law: one photo carves, at the outline itself.
-  static HullVoting Law() { return {1, 0.0, 0.0, 0.0}; }
+  static HullVoting Law() { return {1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}; }
   // The vetoes that carve a voxel (or clip a face) `seen` photos see.
   int VetoesNeeded(int seen) const {
     return std::max(min_vetoes, static_cast<int>(std::ceil(min_veto_share * seen - 1e-9)));
@@ -57,6 +65,7 @@ struct VisualHull {
   size_t carved_by_one = 0;              // voxels only one photo put outside (kept)
   std::string Describe() const;          // "2+ of the photos (5%) that see a voxel, 1 px margin; ..."
   std::string rule;                      // the voting rule, in words
+  HullVoting voting;                     // the rule it was carved by
 };
 
 // Carves `box` at `resolution` voxels along its longest side with the masks of the
@@ -78,6 +87,9 @@ MaskOffsets EstimateMaskOffsets(const std::vector<Eigen::Vector3d>& surface, con
                                 const std::filesystem::path& masks, int threads, double band_px = 4.0,
                                 const MaskOffsets& start = {});
 std::string DescribeMaskOffsets(const MaskOffsets& offsets);  // "masks sit -2.1 to +1.9 px from ..."
+// Whether the masks agree well enough for HullVoting::agreeing_share: none of them
+// overruled on much of `hull`, and their offsets small.
+bool MasksAgree(const VisualHull& hull, const MaskOffsets& offsets, const HullVoting& voting);
 
 // Centres of the occupied voxels on the hull's boundary, with outward normals from
 // their empty neighbours: the hull surface to within a voxel, normals in 26 directions.

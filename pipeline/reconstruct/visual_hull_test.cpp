@@ -164,6 +164,15 @@ TEST(VisualHull, OneMaskCuttingIntoTheObjectIsOverruled) {
   EXPECT_NE(hull.Describe().find("view0.png"), std::string::npos) << hull.Describe();
   // Still a hull: what two or more masks put outside is carved.
   EXPECT_FALSE(hull.grid.Near(Vector3d(1.45, 1.45, 1.45), 1));
+  // A set with an overruled mask keeps the fuller vote; exact masks may carve tighter,
+  // unless their outlines sit apart.
+  EXPECT_FALSE(MasksAgree(hull, {}, HullVoting{}));
+  const ColmapModel exact = SphereCapture(tmp / "exact");
+  const VisualHull clean = CarveVisualHull(exact, tmp / "exact", box, 48, 2);
+  for (const OverruledMask& m : clean.overruled) EXPECT_LT(m.share, 0.01) << clean.Describe();
+  EXPECT_TRUE(MasksAgree(clean, {}, HullVoting{}));
+  EXPECT_FALSE(MasksAgree(clean, {{1, 1.0}, {2, -1.0}, {3, 0.8}}, HullVoting{}));
+  EXPECT_EQ(clean.voting.min_veto_share, HullVoting{}.min_veto_share);
 }
 
 TEST(VisualHull, SilhouetteDistanceCanSetTheLowestAside) {
