@@ -10,7 +10,7 @@ set(ULR_TESTS_GL
   "LumigraphTest.*" "BlendWeights.*OnTheGpu" "HeadlessContext.*" "Projection.*" "SynthTest.*"
   "ImportColmapTest.*" "ImportPszTest.*" "ImportPszRealData.C4040z*" "EvalTest.*" "Cli.*")
 set(ULR_TESTS_COLMAP "ColmapCli.*" "CameraModelSelection.*" "DenseStereo.*"
-  "Reconstruct.*" "Cli.Reconstruct*" "ImportPszRealData.C4040z*")
+  "Reconstruct.*" "Cli.Reconstruct*" "ImportPszRealData.C4040z*" "PoissonMeshing.*")
 set(ULR_TESTS_SLOW "Reconstruct.SyntheticCaptureThroughALens" "Reconstruct.MiddleburyTempleRingAgainstItsMeasuredCameras")
 
 set(ULR_TIMEOUT_UNIT 60)

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "io/core/atomic_file.h"
 #include "io/core/error.h"
+#include "io/core/hash.h"
 #include "io/geometry/cell_lattice.h"
 #include "io/geometry/mesh_topology.h"
 #include "io/ply/ply.h"
@@ -48,6 +50,11 @@ PoissonProxy MeshWithPoisson(const ColmapInstallation& colmap, const TriangleMes
                              bool reuse) {
   const fs::path points = workspace / "proxy_points.ply";
   WritePly(points, cloud, PlyFormat::kBinaryFloatPoints);
+  // Earlier meshes stand only for the same points: a mask fixed in place (same folder,
+  // so the same stage stamp) changes the points, and the surface is meshed again.
+  const fs::path fingerprint_file = workspace / "proxy_points.fnv1a";
+  const std::string fingerprint = std::to_string(Fnv1a64(ReadWholeFile(points))) + "\n";
+  if (reuse && (!fs::exists(fingerprint_file) || ReadWholeFile(fingerprint_file) != fingerprint)) reuse = false;
   PoissonProxy out;
   // Trimming cuts away surface Poisson guessed far from the points; an inside test does
   // that better, and trimming also cuts where the points are thin, leaving holes that
@@ -75,6 +82,7 @@ PoissonProxy MeshWithPoisson(const ColmapInstallation& colmap, const TriangleMes
     if (coverage >= 0.9 && !out.mesh.faces.empty()) break;
   }
   if (out.mesh.faces.empty()) throw Error("poisson_mesher produced no surface; pass --mesh");
+  WriteFileAtomically(fingerprint_file, fingerprint);
   // Islands (stray points that Poisson closed a surface around, above the object or in
   // the room) would pull the scene frame off the object and ghost in the render; small
   // holes (the clip's bites) render as nothing.

@@ -2,6 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdlib>
+
+#include "pipeline/progress.h"
+#include "tests/temp_dir.h"
+
 namespace ulr {
 namespace {
 
@@ -42,6 +48,45 @@ TEST(PoissonProxy, PointCoverageCountsPointsNearAVertex) {
   points.vertices = {Vector3d(0.01, 0, 0), Vector3d(2, 1.02, 0), Vector3d(5, 5, 5), Vector3d(-3, 0, 0)};
   EXPECT_DOUBLE_EQ(PointCoverage(points, TwoTriangles(), 0.05), 0.5);
   EXPECT_DOUBLE_EQ(PointCoverage(points, TwoTriangles(), 0.005), 0.0);
+}
+
+}  // namespace
+}  // namespace ulr
+
+namespace ulr {
+namespace {
+
+// Oriented points on a sphere of `radius`: what Poisson meshes into a closed surface.
+TriangleMesh SpherePoints(double radius) {
+  TriangleMesh cloud;
+  for (int i = 0; i < 1500; ++i) {
+    // A Fibonacci sphere: evenly spread, deterministic.
+    const double z = 1.0 - 2.0 * (i + 0.5) / 1500, r = std::sqrt(1.0 - z * z), phi = 2.39996322972865332 * i;
+    const Vector3d n(r * std::cos(phi), r * std::sin(phi), z);
+    cloud.vertices.push_back(radius * n);
+    cloud.normals.push_back(n);
+    cloud.colors.push_back({128, 128, 128});
+  }
+  return cloud;
+}
+
+// Earlier meshes in the workspace stand only for the same points: a mask fixed in
+// place leaves the stage's stamp as it was but changes the points.
+TEST(PoissonMeshing, EarlierMeshesAreReusedOnlyForTheSamePoints) {
+  if (std::system("command -v colmap > /dev/null 2>&1") != 0) GTEST_SKIP() << "colmap is not installed";
+  Progress::SetQuiet(true);
+  testing::TempDir tmp;
+  const ColmapInstallation colmap = FindColmap();
+  const TriangleMesh sphere = SpherePoints(1.0);
+  const PoissonProxy first = MeshWithPoisson(colmap, sphere, sphere, {}, tmp.path(), "2", true);
+  EXPECT_TRUE(first.ran);
+  const PoissonProxy again = MeshWithPoisson(colmap, sphere, sphere, {}, tmp.path(), "2", true);
+  EXPECT_FALSE(again.ran) << "the same points: the meshes on disk stand";
+  EXPECT_EQ(again.mesh.vertices.size(), first.mesh.vertices.size());
+  const TriangleMesh larger = SpherePoints(1.2);
+  const PoissonProxy changed = MeshWithPoisson(colmap, larger, larger, {}, tmp.path(), "2", true);
+  EXPECT_TRUE(changed.ran) << "other points: meshed again";
+  EXPECT_GT(BoundingBox(changed.mesh).max.x(), 1.1);
 }
 
 }  // namespace

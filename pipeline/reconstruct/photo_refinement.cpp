@@ -17,6 +17,7 @@
 #include "io/image/image.h"
 #include "io/image/mask.h"
 #include "pipeline/progress.h"
+#include "pipeline/reconstruct/field_sampling.h"
 
 namespace ulr {
 namespace fs = std::filesystem;
@@ -121,16 +122,6 @@ cv::Mat RasterizeDepth(const TriangleMesh& mesh, const WorkingView& view) {
   return depth;
 }
 
-double Bilinear(const cv::Mat& image, const Vector2d& pixel) {
-  const double fx = pixel.x() - 0.5, fy = pixel.y() - 0.5;
-  const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
-  const double ax = fx - x0, ay = fy - y0;
-  const auto at = [&](int x, int y) {
-    return static_cast<double>(image.at<float>(std::clamp(y, 0, image.rows - 1), std::clamp(x, 0, image.cols - 1)));
-  };
-  return (1 - ay) * ((1 - ax) * at(x0, y0) + ax * at(x0 + 1, y0)) + ay * ((1 - ax) * at(x0, y0 + 1) + ax * at(x0 + 1, y0 + 1));
-}
-
 bool InFrame(const PinholeCamera& camera, const Vector2d& pixel) {
   return pixel.x() >= 0.5 && pixel.y() >= 0.5 && pixel.x() <= camera.width - 0.5 && pixel.y() <= camera.height - 0.5;
 }
@@ -201,7 +192,7 @@ bool Sample(const WorkingView& view, const std::vector<Vector3d>& patch, std::ve
     if (!(p.z() > 0)) return false;
     const Vector2d pixel = view.camera.Project(p);
     if (!InFrame(view.camera, pixel)) return false;
-    values[k] = Bilinear(view.grey, pixel);
+    values[k] = SampleBilinear(view.grey, pixel);
   }
   return true;
 }

@@ -14,6 +14,7 @@
 #include "io/image/image.h"
 #include "io/image/mask.h"
 #include "pipeline/progress.h"
+#include "pipeline/reconstruct/field_sampling.h"
 
 namespace ulr {
 
@@ -61,17 +62,6 @@ cv::Mat SignedOutlineDistance(const Image& mask) {
                                                                   : 0.5f - to_inside.at<float>(y, x);
     }
   return signed_distance;
-}
-
-// Bilinear between pixel centres, clamped at the border.
-double Bilinear(const cv::Mat& field, const Eigen::Vector2d& pixel) {
-  const double fx = std::clamp(pixel.x() - 0.5, 0.0, field.cols - 1.0), fy = std::clamp(pixel.y() - 0.5, 0.0, field.rows - 1.0);
-  const int x0 = std::min(static_cast<int>(fx), std::max(0, field.cols - 2)), y0 = std::min(static_cast<int>(fy), std::max(0, field.rows - 2));
-  const int x1 = std::min(x0 + 1, field.cols - 1), y1 = std::min(y0 + 1, field.rows - 1);
-  const double ax = fx - x0, ay = fy - y0;
-  const double top = (1 - ax) * field.at<float>(y0, x0) + ax * field.at<float>(y0, x1);
-  const double bottom = (1 - ax) * field.at<float>(y1, x0) + ax * field.at<float>(y1, x1);
-  return (1 - ay) * top + ay * bottom;
 }
 
 double OffsetOf(const MaskOffsets& offsets, uint32_t image_id) {
@@ -212,7 +202,7 @@ MaskOffsets EstimateMaskOffsets(const std::vector<Eigen::Vector3d>& surface, con
       if (!(p.z() > 0)) return;
       const Eigen::Vector2d pixel = ImageFromCamera(camera, p);
       if (!(pixel.x() >= 0 && pixel.y() >= 0 && pixel.x() < camera.width && pixel.y() < camera.height)) return;
-      distance[i] = static_cast<float>(Bilinear(outline, pixel) - known);
+      distance[i] = static_cast<float>(SampleBilinear(outline, pixel) - known);
     });
     std::vector<double> rim;
     for (const float d : distance) {
@@ -292,7 +282,7 @@ std::vector<double> SilhouetteDistance(const std::vector<Eigen::Vector3d>& point
       const Eigen::Vector2d pixel = ImageFromCamera(camera, p);
       if (!(pixel.x() >= 0 && pixel.y() >= 0 && pixel.x() < camera.width && pixel.y() < camera.height)) return;
       ++seen[i];
-      double d = (Bilinear(outline, pixel) - offset) * p.z() / focal;
+      double d = (SampleBilinear(outline, pixel) - offset) * p.z() / focal;
       double* kept = &lowest[i * slots];
       for (size_t k = 0; k < slots; ++k) {
         if (d < kept[k]) std::swap(d, kept[k]);  // insertion into the sorted slots

@@ -38,7 +38,12 @@ struct HullVoting {
   double agreeing_overruled = 0.01;
 
   // Every mask is law: one photo carves, at the outline itself.
-  static HullVoting Law() { return {1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}; }
+  static HullVoting Law() {
+    HullVoting law;
+    law.min_vetoes = 1;
+    law.min_veto_share = law.margin_share = law.min_margin_px = law.agreeing_share = 0.0;
+    return law;
+  }
   // The vetoes that carve a voxel (or clip a face) `seen` photos see.
   int VetoesNeeded(int seen) const {
     return std::max(min_vetoes, static_cast<int>(std::ceil(min_veto_share * seen - 1e-9)));
