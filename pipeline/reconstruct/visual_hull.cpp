@@ -204,9 +204,10 @@ MaskOffsets EstimateMaskOffsets(const std::vector<Eigen::Vector3d>& surface, con
       if (!(pixel.x() >= 0 && pixel.y() >= 0 && pixel.x() < camera.width && pixel.y() < camera.height)) return;
       distance[i] = static_cast<float>(SampleBilinear(outline, pixel) - known);
     });
+    const double band = std::max(band_px, 0.0125 * std::max(camera.width, camera.height));
     std::vector<double> rim;
     for (const float d : distance) {
-      if (std::abs(d) < band_px) rim.push_back(d);
+      if (std::abs(d) < band) rim.push_back(d);
     }
     offsets[id] = known + (rim.size() >= kMinRimPoints ? Median(std::move(rim)) : 0.0);
     progress.Advance();

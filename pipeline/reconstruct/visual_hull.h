@@ -84,7 +84,8 @@ VisualHull CarveVisualHull(const ColmapModel& model, const std::filesystem::path
 
 // Each mask's offset against a consensus surface (`surface`: points on it, e.g. the
 // outline samples of a voted hull): per photo, the median signed outline distance of the
-// points within `band_px` of its outline (its rim), less the median of that over the
+// points within max(`band_px`, 1.25% of its long side) of its outline (its rim: hand-drawn
+// masks of 45 MP photos err by tens of pixels), less the median of that over the
 // photos, since masks are taken to be right on average. A photo with fewer than 20 rim
 // points gets 0. `start`: offsets already known (the distances are read through them and
 // the result includes them), for a further round. One mask in memory at a time.

@@ -17,9 +17,10 @@ namespace fs = std::filesystem;
 using Eigen::Vector3d;
 
 // Photos of a unit sphere at the origin from a ring and the poles; its exact masks.
-ColmapModel SphereCapture(const fs::path& masks) {
+ColmapModel SphereCapture(const fs::path& masks, int size = 64) {
   ColmapModel model;
-  model.cameras[1] = {1, {CameraModelId::kSimpleRadial, 64, 64, {64.0, 32.0, 32.0, 0.05}}};
+  const double half = 0.5 * size;
+  model.cameras[1] = {1, {CameraModelId::kSimpleRadial, size, size, {1.0 * size, half, half, 0.05}}};
   fs::create_directories(masks);
   std::vector<Vector3d> eyes;
   for (int i = 0; i < 12; ++i) eyes.emplace_back(4 * std::cos(i * M_PI / 6), 4 * std::sin(i * M_PI / 6), 1.0);
@@ -33,10 +34,10 @@ ColmapModel SphereCapture(const fs::path& masks) {
     image.name = "view" + std::to_string(i) + ".png";
     image.cam_from_world_rotation = Eigen::Quaterniond(cam.rotation);
     image.cam_from_world_translation = cam.translation;
-    Image mask(64, 64, 1);
+    Image mask(size, size, 1);
     const Vector3d center = CameraCenter(cam);
-    for (int y = 0; y < 64; ++y)
-      for (int x = 0; x < 64; ++x) {
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x) {
         const Eigen::Vector2d ray = CameraFromImage(model.cameras[1].intrinsics, Eigen::Vector2d(x + 0.5, y + 0.5));
         const Vector3d d = (cam.rotation.transpose() * Vector3d(ray.x(), ray.y(), 1.0)).normalized();
         const double miss = (center - center.dot(d) * d).norm();  // ray's distance from the origin
@@ -248,6 +249,24 @@ TEST(VisualHull, EachMasksOffsetAgainstTheOthersIsMeasured) {
   const std::vector<double> d = SilhouetteDistance({Vector3d(1.0, 0, 0), Vector3d(0, 1.0, 0)}, model, tmp / "masks", 2,
                                                    HullVoting::Law(), offsets);
   for (const double v : d) EXPECT_NEAR(v, 0.0, 0.06);  // a pixel is 0.0625 at 4 radii
+}
+
+// Large photos: masks drawn by hand err by tens of pixels, and the rim the offset is
+// read from widens with the photo.
+TEST(VisualHull, OffsetsOfTensOfPixelsAreMeasuredOnLargePhotos) {
+  Progress::SetQuiet(true);
+  testing::TempDir tmp;
+  const ColmapModel model = SphereCapture(tmp / "masks", 640);
+  OffsetMask(tmp / "masks", 0, 12);  // image 1: 12 px wide on a 640 px photo
+  const Aabb box{Vector3d(-1.5, -1.5, -1.5), Vector3d(1.5, 1.5, 1.5)};
+  const HullVoting voting;
+  MaskOffsets offsets;
+  for (int round = 0; round < 2; ++round) {
+    const VisualHull hull = CarveVisualHull(model, tmp / "masks", box, 64, 2, voting, offsets);
+    const TriangleMesh surface = SilhouetteSurfaceSamples(hull.grid, model, tmp / "masks", 2, voting, offsets);
+    offsets = EstimateMaskOffsets(surface.vertices, model, tmp / "masks", 2, 4.0, offsets);
+  }
+  EXPECT_NEAR(offsets.at(1), 12.0, 3.0) << DescribeMaskOffsets(offsets);
 }
 
 // Samples on the plane z = 0 over a deep point that two cameras see past them.
