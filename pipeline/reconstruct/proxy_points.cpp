@@ -115,12 +115,7 @@ VisualHull AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& 
   // carved again with the offsets taken out, twice (a second round moves the estimates
   // closer to the drawn offsets: docs/benchmarks.md, "Issue 12").
   constexpr int kOffsetRounds = 2;
-  offsets.clear();
-  for (int round = 0; round < kOffsetRounds; ++round) {
-    const VisualHull voted = CarveVisualHull(model, masks, box, kResolution, threads, voting, offsets);
-    offsets = EstimateMaskOffsets(SilhouetteSurfaceSamples(voted.grid, model, masks, threads, voting, offsets).vertices,
-                                  model, masks, threads, 4.0, offsets);
-  }
+  offsets = MeasureMaskOffsets(model, masks, box, kResolution, threads, voting, kOffsetRounds);
   VisualHull carved = CarveVisualHull(model, masks, box, kResolution, threads, voting, offsets);
   if (MasksAgree(carved, offsets, voting) && voting.agreeing_share < voting.min_veto_share) {
     HullVoting tighter = voting;

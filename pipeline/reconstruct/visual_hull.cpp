@@ -220,6 +220,17 @@ MaskOffsets EstimateMaskOffsets(const std::vector<Eigen::Vector3d>& surface, con
   return offsets;
 }
 
+MaskOffsets MeasureMaskOffsets(const ColmapModel& model, const std::filesystem::path& masks, const Aabb& box,
+                               int resolution, int threads, const HullVoting& voting, int rounds) {
+  MaskOffsets offsets;
+  for (int round = 0; round < rounds; ++round) {
+    const VisualHull voted = CarveVisualHull(model, masks, box, resolution, threads, voting, offsets);
+    const TriangleMesh outline = SilhouetteSurfaceSamples(voted.grid, model, masks, threads, voting, offsets);
+    offsets = EstimateMaskOffsets(outline.vertices, model, masks, threads, 4.0, offsets);
+  }
+  return offsets;
+}
+
 std::string DescribeMaskOffsets(const MaskOffsets& offsets) {
   if (offsets.empty()) return "no mask offsets measured";
   double low = 0, high = 0;

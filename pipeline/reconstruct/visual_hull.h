@@ -92,6 +92,10 @@ VisualHull CarveVisualHull(const ColmapModel& model, const std::filesystem::path
 MaskOffsets EstimateMaskOffsets(const std::vector<Eigen::Vector3d>& surface, const ColmapModel& model,
                                 const std::filesystem::path& masks, int threads, double band_px = 4.0,
                                 const MaskOffsets& start = {});
+// The offsets in `rounds` rounds: carve by vote with the offsets so far, estimate more
+// from the hull's outline samples.
+MaskOffsets MeasureMaskOffsets(const ColmapModel& model, const std::filesystem::path& masks, const Aabb& box,
+                               int resolution, int threads, const HullVoting& voting, int rounds);
 std::string DescribeMaskOffsets(const MaskOffsets& offsets);  // "masks sit -2.1 to +1.9 px from ..."
 // Whether the masks agree well enough for HullVoting::agreeing_share: none of them
 // overruled on much of `hull`, and their offsets small.

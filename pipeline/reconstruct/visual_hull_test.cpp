@@ -228,13 +228,7 @@ TEST(VisualHull, EachMasksOffsetAgainstTheOthersIsMeasured) {
   OffsetMask(tmp / "masks", 0, 2);   // image 1: drawn 2 px wide
   OffsetMask(tmp / "masks", 5, -2);  // image 6: 2 px narrow
   const Aabb box{Vector3d(-1.5, -1.5, -1.5), Vector3d(1.5, 1.5, 1.5)};
-  const HullVoting voting;
-  MaskOffsets offsets;
-  for (int round = 0; round < 2; ++round) {
-    const VisualHull hull = CarveVisualHull(model, tmp / "masks", box, 48, 2, voting, offsets);
-    const TriangleMesh surface = SilhouetteSurfaceSamples(hull.grid, model, tmp / "masks", 2, voting, offsets);
-    offsets = EstimateMaskOffsets(surface.vertices, model, tmp / "masks", 2, 4.0, offsets);
-  }
+  const MaskOffsets offsets = MeasureMaskOffsets(model, tmp / "masks", box, 48, 2, HullVoting{}, 2);
   ASSERT_EQ(offsets.size(), model.images.size());
   std::cout << DescribeMaskOffsets(offsets) << "\n";
   EXPECT_NEAR(offsets.at(1), 2.0, 0.75);
@@ -259,13 +253,7 @@ TEST(VisualHull, OffsetsOfTensOfPixelsAreMeasuredOnLargePhotos) {
   const ColmapModel model = SphereCapture(tmp / "masks", 640);
   OffsetMask(tmp / "masks", 0, 12);  // image 1: 12 px wide on a 640 px photo
   const Aabb box{Vector3d(-1.5, -1.5, -1.5), Vector3d(1.5, 1.5, 1.5)};
-  const HullVoting voting;
-  MaskOffsets offsets;
-  for (int round = 0; round < 2; ++round) {
-    const VisualHull hull = CarveVisualHull(model, tmp / "masks", box, 64, 2, voting, offsets);
-    const TriangleMesh surface = SilhouetteSurfaceSamples(hull.grid, model, tmp / "masks", 2, voting, offsets);
-    offsets = EstimateMaskOffsets(surface.vertices, model, tmp / "masks", 2, 4.0, offsets);
-  }
+  const MaskOffsets offsets = MeasureMaskOffsets(model, tmp / "masks", box, 64, 2, HullVoting{}, 2);
   EXPECT_NEAR(offsets.at(1), 12.0, 3.0) << DescribeMaskOffsets(offsets);
 }
 
