@@ -6,34 +6,15 @@
 #include <map>
 #include <numbers>
 
+#include "tests/uv_sphere.h"
+
 namespace ulr {
 namespace {
 
 using Eigen::Vector3d;
 
-// A UV sphere, faces counter-clockwise from outside; rows from the south pole. With
-// `rows_kept` < rows, only the lower rows (an open bowl).
-TriangleMesh UvSphere(const Vector3d& centre, double radius, int rows, int columns, int rows_kept = -1) {
-  TriangleMesh mesh;
-  if (rows_kept < 0) rows_kept = rows;
-  for (int r = 0; r <= rows; ++r)
-    for (int c = 0; c < columns; ++c) {
-      const double theta = std::numbers::pi * r / rows, phi = 2 * std::numbers::pi * c / columns;
-      mesh.vertices.push_back(centre + radius * Vector3d(std::sin(theta) * std::cos(phi),
-                                                         std::sin(theta) * std::sin(phi), -std::cos(theta)));
-    }
-  // Each pole is one vertex (the other copies stay unused).
-  const auto at = [&](int r, int c) {
-    return static_cast<uint32_t>(r == 0 ? 0 : r == rows ? rows * columns : r * columns + (c % columns));
-  };
-  for (int r = 0; r < rows_kept; ++r)
-    for (int c = 0; c < columns; ++c) {
-      // At the poles one triangle of each quad is degenerate and left out.
-      if (r < rows - 1) mesh.faces.push_back({at(r, c), at(r + 1, c + 1), at(r + 1, c)});
-      if (r > 0) mesh.faces.push_back({at(r, c), at(r, c + 1), at(r + 1, c + 1)});
-    }
-  return mesh;
-}
+using testing::UvSphere;
+using testing::UvSphereVertex;
 
 // Directed edges without their twin: 0 for a closed, consistently oriented surface.
 size_t UnpairedEdges(const TriangleMesh& mesh) {
@@ -94,7 +75,7 @@ TEST(MeshTopology, IslandsSmallAgainstTheLargestAreRemoved) {
 
 TEST(MeshTopology, SmallHolesCloseAndOpeningsStay) {
   // A sphere as fine as a Poisson proxy, one vertex's faces removed.
-  TriangleMesh punched = Punch(UvSphere(Vector3d::Zero(), 1.0, 128, 192), 50 * 192 + 7);
+  TriangleMesh punched = Punch(UvSphere(Vector3d::Zero(), 1.0, 128, 192), UvSphereVertex(128, 192, 50, 7));
   ASSERT_EQ(BoundaryLoops(punched).size(), 1u);
   EXPECT_EQ(BoundaryLoops(punched)[0].size(), 6u);  // the ring around the removed vertex
   const double before = SurfaceArea(punched);

@@ -10,6 +10,7 @@
 #include "io/image/image.h"
 #include "pipeline/progress.h"
 #include "tests/temp_dir.h"
+#include "tests/uv_sphere.h"
 
 namespace ulr {
 namespace {
@@ -23,33 +24,11 @@ double Texture(const Vector3d& p) {
          0.15 * std::sin(31 * p.y() - 11 * p.z());
 }
 
-// A UV sphere of `radius` with faces counter-clockwise from outside.
-TriangleMesh Sphere(double radius, int rows, int columns) {
-  TriangleMesh mesh;
-  mesh.vertices.emplace_back(0, 0, -radius);
-  for (int r = 1; r < rows; ++r)
-    for (int c = 0; c < columns; ++c) {
-      const double theta = std::numbers::pi * r / rows, phi = 2 * std::numbers::pi * c / columns;
-      mesh.vertices.push_back(radius * Vector3d(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
-                                                -std::cos(theta)));
-    }
-  mesh.vertices.emplace_back(0, 0, radius);
-  const auto at = [&](int r, int c) {
-    return static_cast<uint32_t>(r == 0 ? 0 : r == rows ? 1 + (rows - 1) * columns : 1 + (r - 1) * columns + c % columns);
-  };
-  for (int r = 0; r < rows; ++r)
-    for (int c = 0; c < columns; ++c) {
-      if (r < rows - 1) mesh.faces.push_back({at(r, c), at(r + 1, c + 1), at(r + 1, c)});
-      if (r > 0) mesh.faces.push_back({at(r, c), at(r, c + 1), at(r + 1, c + 1)});
-    }
-  return mesh;
-}
-
 // Twelve views of the textured unit sphere, ray-cast exactly, on two rings at 4 radii.
 Bundle SphereBundle(const fs::path& dir, double proxy_radius) {
   Bundle bundle;
   bundle.scene = {Vector3d::Zero(), 1.0, Vector3d::UnitZ()};
-  bundle.mesh = Sphere(proxy_radius, 48, 64);
+  bundle.mesh = testing::UvSphere(Vector3d::Zero(), proxy_radius, 48, 64);
   fs::create_directories(dir / "images");
   const PinholeCamera camera{160, 160, 180.0, 180.0, 80.0, 80.0};
   for (int i = 0; i < 12; ++i) {
