@@ -100,7 +100,7 @@ TriangleMesh OrientedPoints(const ColmapModel& model, const std::vector<uint64_t
 }
 
 // With masks: the visual hull fills where the sparse points leave gaps (samples of its
-// outline farther than a voxel from any sparse point, and hiding none, join the cloud),
+// outline outside the voxels that hold sparse points, and hiding none, join the cloud),
 // and sparse points outside the hull (mismatches) leave it. Returns the hull, whose
 // voxel size sets the clip's tolerance.
 VisualHull AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& point_ids, const fs::path& masks,
@@ -142,10 +142,12 @@ VisualHull AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& 
   const size_t opened = outline.vertices.size() - samples.vertices.size();
   size_t filled = 0;
   for (size_t i = 0; i < samples.vertices.size(); ++i) {
-    // Not where a sparse point is within a voxel: the points are the better surface there.
-    // A wider exclusion leaves thin parts (the jug's handle) to too few points
-    // (docs/benchmarks.md, `ulr reconstruct`, the proxy table).
-    if (sparse.Near(samples.vertices[i], 1)) continue;
+    // Not in a voxel that holds a sparse point: the point is the surface there. Any wider
+    // exclusion leaves the outline to the sparse points, which lie up to a voxel inside
+    // it: on the dense preset, excluding the 26 neighbours too cost 1.6 dB and 1.6% of the
+    // held-out masks' coverage; a wider one still leaves thin parts (the jug's handle) to
+    // too few points (docs/benchmarks.md, "Issue 12" and the proxy table).
+    if (sparse.Near(samples.vertices[i], 0)) continue;
     kept.vertices.push_back(samples.vertices[i]);
     kept.normals.push_back(samples.normals[i]);
     kept.colors.push_back(samples.colors[i]);

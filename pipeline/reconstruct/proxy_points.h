@@ -33,7 +33,7 @@ bool CropToWhereCamerasLook(const ColmapModel& model, TriangleMesh& cloud, std::
 TriangleMesh OrientedPoints(const ColmapModel& model, const std::vector<uint64_t>& ids);
 
 // With masks: the visual hull fills where the sparse points leave gaps (samples of its
-// outline farther than a voxel from any sparse point, and hiding none, join the cloud),
+// outline outside the voxels that hold sparse points, and hiding none, join the cloud),
 // and sparse points outside the hull (mismatches) leave it. The hull is carved by vote
 // (`voting`): one mask that cuts into the object does not cut the proxy. Returns the
 // hull, whose voxel size sets the clip's tolerance and whose report names the masks the

@@ -92,6 +92,14 @@ double SightingRadius(const std::vector<Sighting>& sightings) {
   return std::clamp(0.5 * std::sqrt(area / static_cast<double>(sightings.size())), 2.0, 20.0);
 }
 
+// Whether a photo taken from `centre` sees the surface at `position` within 75 degrees of
+// its normal `normal` (unit).
+bool FacesPhoto(const Eigen::Vector3d& position, const Eigen::Vector3d& normal, const Eigen::Vector3d& centre) {
+  const Eigen::Vector3d to_photo = centre - position;
+  const double length = to_photo.norm();
+  return length > 0 && normal.dot(to_photo) > 0.26 * length;
+}
+
 }  // namespace
 
 double HullVoting::MarginPx(int width, int height) const {
@@ -365,7 +373,9 @@ TriangleMesh SamplesNotHidingPoints(const TriangleMesh& samples, const ColmapMod
       seen_by[t.image_id].push_back({ImageFromCamera(model.cameras.at(image->second.camera_id).intrinsics, p), p.z()});
     }
   }
-  std::vector<uint8_t> votes(samples.vertices.size(), 0);
+  // Per sample, the photos whose nearest sighting lies past it, and the photos facing it
+  // whose nearest sighting lies on it (docs/benchmarks.md, "Issue 12", the hiding vote).
+  std::vector<int> seen_past(samples.vertices.size(), 0), seen_on(samples.vertices.size(), 0);
   for (const auto& [image_id, sightings] : seen_by) {
     const ColmapImage& image = model.images.at(image_id);
     const CameraIntrinsics& camera = model.cameras.at(image.camera_id).intrinsics;
@@ -382,27 +392,37 @@ TriangleMesh SamplesNotHidingPoints(const TriangleMesh& samples, const ColmapMod
       cells[static_cast<size_t>(c.y() * columns + c.x())].push_back(&s);
     }
     const Rigid3 cam_from_world = image.CamFromWorld();
+    const Eigen::Vector3d centre = CameraCenter(cam_from_world);
     for (size_t i = 0; i < samples.vertices.size(); ++i) {
       const Eigen::Vector3d p = cam_from_world * samples.vertices[i];
       if (!(p.z() > 0)) continue;
       const Eigen::Vector2d pixel = ImageFromCamera(camera, p);
       if (!(pixel.x() >= 0 && pixel.y() >= 0 && pixel.x() < camera.width && pixel.y() < camera.height)) continue;
       const Eigen::Vector2i c = cell_of(pixel);
-      bool hides = false;
-      for (int y = std::max(0, c.y() - 1); y <= std::min(rows - 1, c.y() + 1) && !hides; ++y)
-        for (int x = std::max(0, c.x() - 1); x <= std::min(columns - 1, c.x() + 1) && !hides; ++x)
+      const Sighting* nearest = nullptr;
+      double nearest_px = radius_px;
+      for (int y = std::max(0, c.y() - 1); y <= std::min(rows - 1, c.y() + 1); ++y)
+        for (int x = std::max(0, c.x() - 1); x <= std::min(columns - 1, c.x() + 1); ++x)
           for (const Sighting* s : cells[static_cast<size_t>(y * columns + x)]) {
-            if ((s->pixel - pixel).norm() <= radius_px && s->depth > p.z() + margin) {
-              hides = true;
-              break;
+            const double d = (s->pixel - pixel).norm();
+            if (d <= nearest_px) {
+              nearest_px = d;
+              nearest = s;
             }
           }
-      if (hides && votes[i] < 2) ++votes[i];
+      if (nearest == nullptr) continue;
+      if (nearest->depth > p.z() + margin) {
+        ++seen_past[i];
+      } else if (nearest->depth > p.z() - margin && FacesPhoto(samples.vertices[i], samples.normals[i], centre)) {
+        // Seen edge-on, a sample's neighbours in the image lie at any depth along the
+        // outline: only a photo facing it says it is there.
+        ++seen_on[i];
+      }  // nearer than the sample: hidden in this photo, which says nothing
     }
   }
   TriangleMesh kept;
   for (size_t i = 0; i < samples.vertices.size(); ++i) {
-    if (votes[i] >= 2) continue;
+    if (seen_past[i] >= 2 && seen_past[i] >= seen_on[i]) continue;
     kept.vertices.push_back(samples.vertices[i]);
     kept.normals.push_back(samples.normals[i]);
     kept.colors.push_back(samples.colors[i]);

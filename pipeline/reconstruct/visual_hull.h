@@ -127,12 +127,15 @@ TriangleMesh SilhouetteSurfaceSamples(const VoxelGrid& grid, const ColmapModel& 
                                       const HullVoting& voting = HullVoting::Law(),
                                       const MaskOffsets& offsets = {});
 
-// The samples that hide no measured point. A sample is dropped when, in two or more
-// photos, a point of `point_ids` that the photo observes projects near the sample
-// (within half the spacing of the points that photo sees, 2-20 px) and lies more than
-// `margin` (world units) behind it: the camera saw past it, so the hull there is free
-// space silhouettes cannot carve, such as the lid a hull puts over a jug's mouth when
-// points inside the mouth are seen. Two photos, so that one stray match drops nothing.
+// The samples that hide no measured point. In each photo, the nearest of the points of
+// `point_ids` it observes, projected within half their spacing there (2-20 px) of a
+// sample: lying more than `margin` (world units) behind the sample, the photo saw past
+// it; within `margin`, and the sample facing the photo (within 75 degrees of its normal),
+// the photo saw it. A sample is dropped when two or more photos saw past it and no more
+// saw it: the hull there is free space silhouettes cannot carve, such as the lid a hull
+// puts over a jug's mouth when points inside the mouth are seen. Two photos, so that one
+// stray match drops nothing; no fewer than saw it, so that hundreds of photos of a true
+// surface do not drop it for the handful whose nearest point is one behind it.
 TriangleMesh SamplesNotHidingPoints(const TriangleMesh& samples, const ColmapModel& model,
                                     const std::vector<uint64_t>& point_ids, double margin);
 

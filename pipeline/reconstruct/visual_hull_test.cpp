@@ -257,13 +257,12 @@ TEST(VisualHull, OffsetsOfTensOfPixelsAreMeasuredOnLargePhotos) {
   EXPECT_NEAR(offsets.at(1), 12.0, 3.0) << DescribeMaskOffsets(offsets);
 }
 
-// Samples on the plane z = 0 over a deep point that two cameras see past them.
-TEST(VisualHull, SamplesHidingASeenPointAreDropped) {
+// `count` photos 3 units above the plane z = 0, side by side, looking down at `target`.
+ColmapModel PhotosAbovePlane(uint32_t count, const Vector3d& target) {
   ColmapModel model;
   model.cameras[1] = {1, {CameraModelId::kSimpleRadial, 100, 100, {100.0, 50.0, 50.0, 0.0}}};
-  const Vector3d deep(0, 0, -1);
-  for (uint32_t i = 0; i < 3; ++i) {
-    const Rigid3 cam = LookAt(Vector3d(0.05 * i - 0.05, 0.1, 3), deep, Vector3d::UnitY());
+  for (uint32_t i = 0; i < count; ++i) {
+    const Rigid3 cam = LookAt(Vector3d(0.05 * i - 0.05, 0.1, 3), target, Vector3d::UnitY());
     ColmapImage image;
     image.image_id = i + 1;
     image.camera_id = 1;
@@ -272,6 +271,20 @@ TEST(VisualHull, SamplesHidingASeenPointAreDropped) {
     image.cam_from_world_translation = cam.translation;
     model.images[image.image_id] = image;
   }
+  return model;
+}
+
+ColmapPoint3D PointSeenBy(const Vector3d& xyz, const std::vector<uint32_t>& image_ids) {
+  ColmapPoint3D point;
+  point.xyz = xyz;
+  for (const uint32_t id : image_ids) point.track.push_back({id, 0});
+  return point;
+}
+
+// Samples on the plane z = 0 over a deep point that two cameras see past them.
+TEST(VisualHull, SamplesHidingASeenPointAreDropped) {
+  const Vector3d deep(0, 0, -1);
+  const ColmapModel model = PhotosAbovePlane(3, deep);
   TriangleMesh plane;
   for (int y = -10; y <= 10; ++y)
     for (int x = -10; x <= 10; ++x) {
@@ -297,6 +310,30 @@ TEST(VisualHull, SamplesHidingASeenPointAreDropped) {
   EXPECT_EQ(with_point(Vector3d(0, 0, 1), {1, 2, 3}).vertices.size(), plane.vertices.size());
   // Nor does a point behind the samples by less than the margin.
   EXPECT_EQ(with_point(Vector3d(0, 0, -0.1), {1, 2, 3}).vertices.size(), plane.vertices.size());
+}
+
+// Two photos seeing past a sample do not drop it where more photos see a point on it.
+TEST(VisualHull, SamplesSeenOnByMorePhotosThanSeePastThemStay) {
+  const Vector3d deep(0, 0, -1), on_plane(0, 0, 0);
+  const ColmapModel model = PhotosAbovePlane(6, deep);
+  TriangleMesh sample;
+  sample.vertices = {on_plane};
+  sample.normals = {Vector3d::UnitZ()};
+  sample.colors = {{128, 128, 128}};
+  ColmapModel past_only = model;
+  past_only.points3D[7] = PointSeenBy(deep, {1, 2});
+  EXPECT_TRUE(SamplesNotHidingPoints(sample, past_only, {7}, 0.2).vertices.empty()) << "two photos see past it";
+  ColmapModel past_and_on = past_only;
+  past_and_on.points3D[8] = PointSeenBy(on_plane, {3, 4, 5, 6});
+  EXPECT_EQ(SamplesNotHidingPoints(sample, past_and_on, {7, 8}, 0.2).vertices.size(), 1u)
+      << "four photos see a point on it";
+  ColmapModel fewer_on = past_only;
+  fewer_on.points3D[8] = PointSeenBy(on_plane, {3});
+  EXPECT_TRUE(SamplesNotHidingPoints(sample, fewer_on, {7, 8}, 0.2).vertices.empty()) << "one photo sees it, two past it";
+  // Photos that see the sample edge-on do not say it is there.
+  TriangleMesh edge_on = sample;
+  edge_on.normals = {Vector3d::UnitX()};
+  EXPECT_TRUE(SamplesNotHidingPoints(edge_on, past_and_on, {7, 8}, 0.2).vertices.empty());
 }
 
 TEST(VisualHull, MissingOrMisSizedMasksAreNamed) {
