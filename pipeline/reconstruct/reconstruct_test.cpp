@@ -238,18 +238,30 @@ std::map<std::string, Rigid3> ReadMiddleburyPoses(const fs::path& file) {
 }
 
 // A real capture with measured cameras: 47 photos (640x480) on a ring around a plaster
-// temple, on a black background.
+// temple, on a black background, of which the test takes every other one.
 TEST(Reconstruct, MiddleburyTempleRingAgainstItsMeasuredCameras) {
   const fs::path data = fs::path(ULR_SOURCE_DIR) / "../shared/data/middlebury-templeRing";
   if (!fs::exists(data / "templeR_par.txt")) GTEST_SKIP() << "no " << data << " (optional test data)";
   if (!HaveColmap()) GTEST_SKIP() << "colmap is not installed (Debian package colmap)";
   Progress::SetQuiet(true);
   testing::TempDir tmp;
+  // Every other photo of the ring (24 of 47, 15 degrees apart): the ring's real photos
+  // and measured cameras still, at a quarter of the matching (276 pairs, not 1081), which
+  // keeps the suite inside CI's time.
+  const fs::path photos = tmp / "photos";
+  fs::create_directories(photos);
+  int turned_expected = 0;
+  for (int i = 1; i <= 47; i += 2) {
+    const std::string name = StrCat("templeR", std::string(i < 10 ? "000" : "00"), i, ".png");
+    fs::copy_file(data / name, photos / name);
+    turned_expected += name >= "templeR0032";
+  }
   ReconstructOptions options;
-  options.photos = data;  // its .txt files are ignored
+  options.photos = photos;
   options.output = tmp / "bundle";
   const ReconstructSummary summary = RunReconstruct(options);
-  const std::map<std::string, Rigid3> reference = ReadMiddleburyPoses(data / "templeR_par.txt");
+  std::map<std::string, Rigid3> reference = ReadMiddleburyPoses(data / "templeR_par.txt");
+  std::erase_if(reference, [&](const auto& entry) { return !fs::exists(photos / (entry.first + ".png")); });
   const std::map<std::string, Rigid3> model = ReadCameraPoses(tmp / "bundle").cam_from_world;
   const PoseComparison c = ComparePoses(model, reference);
   // Errors relative to the ring's radius (mean camera distance from the ring's centre).
@@ -290,7 +302,7 @@ TEST(Reconstruct, MiddleburyTempleRingAgainstItsMeasuredCameras) {
   std::sort(errors.begin(), errors.end());
   std::cout << "after undoing the half turn of " << turned << " views: median rotation error "
             << errors[errors.size() / 2] << " deg, worst " << errors.back() << " deg\n";
-  EXPECT_EQ(turned, 16);
+  EXPECT_EQ(turned, turned_expected);
   EXPECT_LE(errors[errors.size() / 2], 1.5);
   EXPECT_LE(errors.back(), 2.5);
 }
