@@ -94,15 +94,16 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
   const double truth_psnr = RunEval(eval).mean_psnr_db;
   eval.bundle = tmp / "bundle";
   eval.align_to = scene / "bundle";
-  const double rec_psnr = RunEval(eval).mean_psnr_db;
+  const EvalReport report = RunEval(eval);
+  const double rec_psnr = report.mean_psnr_db;
   std::cout << "held-out test views: ground-truth geometry " << truth_psnr << " dB, reconstructed "
-            << rec_psnr << " dB\n";
+            << rec_psnr << " dB, mask covered >= " << report.min_coverage << "\n";
   // Scored after the imperfect alignment, so the pose error shows here too, though the
   // gap is mostly the proxy's. The target is within 1 dB of the ground-truth geometry
-  // (measured 0.7-0.9 dB: docs/benchmarks.md, "Issue 12"); the bound leaves room for the
+  // (measured 0.7-1.0 dB: docs/benchmarks.md, "Issue 12"); the bound leaves room for the
   // mapper's spread and still fails the proxies before the voted hull (1.4-2.3 dB).
   EXPECT_GT(rec_psnr, truth_psnr - 1.5);
-  EXPECT_GE(RunEval(eval).min_coverage, 0.99) << "the proxy reaches the object's outline in every test view";
+  EXPECT_GE(report.min_coverage, 0.99) << "the proxy reaches the object's outline in every test view";
   for (const StageTime& s : summary.stages) std::cout << "  stage " << s.stage << ": " << s.seconds << " s\n";
 
   // The same photos with masks as people draw them: off by up to 2 px either way,
@@ -135,8 +136,8 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
   const EvalReport drawn_report = RunEval(eval);
   std::cout << "held-out test views with drawn masks: " << drawn_report.mean_psnr_db << " dB, mask covered >= "
             << drawn_report.min_coverage << "\n";
-  // Target 1.5 dB of the ground truth (measured 1.5; masks as law: 6.0 dB, the lower
-  // left of the jug cut away); coverage 99.2% (as law: 87.6%).
+  // Target 1.5 dB of the ground truth (measured 1.4-1.7; masks as law: 6.0 dB, the lower
+  // left of the jug cut away); coverage 98.7-99.4% (as law: 87.6%).
   EXPECT_GT(drawn_report.mean_psnr_db, truth_psnr - 2.2);
   EXPECT_GE(drawn_report.min_coverage, 0.98);
 }
