@@ -247,8 +247,8 @@ TEST(Reconstruct, MiddleburyTempleRingAgainstItsMeasuredCameras) {
   Progress::SetQuiet(true);
   testing::TempDir tmp;
   // Every other photo of the ring (24 of 47, 15 degrees apart): the ring's real photos
-  // and measured cameras still, at a quarter of the matching (276 pairs, not 1081), which
-  // keeps the suite inside CI's time.
+  // and measured cameras still, at a quarter of the matching (276 pairs, not 1081), to
+  // shorten CI (docs/benchmarks.md, Middlebury templeRing).
   const fs::path photos = tmp / "photos";
   fs::create_directories(photos);
   int turned_expected = 0;

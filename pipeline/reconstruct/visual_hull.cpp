@@ -374,7 +374,7 @@ TriangleMesh SamplesNotHidingPoints(const TriangleMesh& samples, const ColmapMod
     }
   }
   // Per sample, the photos whose nearest sighting lies past it, and the photos facing it
-  // whose nearest sighting lies on it (docs/benchmarks.md, "Issue 12", the hiding vote).
+  // whose nearest sighting lies on it (docs/benchmarks.md, "Issue 12, continued").
   std::vector<int> seen_past(samples.vertices.size(), 0), seen_on(samples.vertices.size(), 0);
   for (const auto& [image_id, sightings] : seen_by) {
     const ColmapImage& image = model.images.at(image_id);
