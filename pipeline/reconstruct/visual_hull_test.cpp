@@ -292,12 +292,9 @@ TEST(VisualHull, SamplesHidingASeenPointAreDropped) {
       plane.normals.emplace_back(0, 0, 1);
       plane.colors.push_back({128, 128, 128});
     }
-  const auto with_point = [&](const Vector3d& xyz, std::vector<uint32_t> seen_by) {
+  const auto with_point = [&](const Vector3d& xyz, const std::vector<uint32_t>& seen_by) {
     ColmapModel m = model;
-    ColmapPoint3D point;
-    point.xyz = xyz;
-    for (const uint32_t id : seen_by) point.track.push_back({id, 0});
-    m.points3D[7] = point;
+    m.points3D[7] = PointSeenBy(xyz, seen_by);
     return SamplesNotHidingPoints(plane, m, {7}, 0.2);
   };
   const TriangleMesh opened = with_point(deep, {1, 2, 3});
