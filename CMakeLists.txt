@@ -16,6 +16,18 @@ option(ULR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
+# Most translation units parse the same standard, Eigen and GoogleTest headers; parsing
+# them once per target takes a clean build from 308 to 269 s on 2 cores
+# (docs/benchmarks.md, "Build"). Off: every file compiles from its own includes alone,
+# which is how to check that each names what it uses.
+option(ULR_PRECOMPILED_HEADERS "Precompile the headers most files include" ON)
+function(ulr_precompile_headers target)
+  if(ULR_PRECOMPILED_HEADERS)
+    target_precompile_headers(${target} PRIVATE <algorithm> <cmath> <filesystem> <fstream> <map>
+                              <string> <vector> <Eigen/Core> <Eigen/Geometry> ${ARGN})
+  endif()
+endfunction()
+
 # Every dependency is a Debian 12 package (config/packages.txt); nothing is downloaded.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)

@@ -10,6 +10,7 @@ target_link_libraries(ulr_io
   PRIVATE nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO pugixml::pugixml PkgConfig::LIBZIP
           PkgConfig::SQLITE3)
 target_compile_definitions(ulr_io PUBLIC ULR_VERSION="${PROJECT_VERSION}")
+ulr_precompile_headers(ulr_io <nlohmann/json.hpp>)
 
 if(ULR_BUILD_TESTS)
   file(GLOB_RECURSE ULR_IO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
@@ -17,5 +18,6 @@ if(ULR_BUILD_TESTS)
   target_link_libraries(ulr_io_test PRIVATE ulr_io nlohmann_json::nlohmann_json
                         OpenImageIO::OpenImageIO PkgConfig::LIBZIP PkgConfig::SQLITE3 GTest::gtest_main)
   target_compile_definitions(ulr_io_test PRIVATE ULR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  ulr_precompile_headers(ulr_io_test <nlohmann/json.hpp> <gtest/gtest.h>)
   ulr_add_gtests(ulr_io_test)
 endif()

@@ -8,6 +8,7 @@ find_package(Ceres REQUIRED)
 target_link_libraries(ulr_pipeline PUBLIC ulr_io ulr_render PRIVATE nlohmann_json::nlohmann_json ${OpenCV_LIBS}
                       Ceres::ceres)
 target_include_directories(ulr_pipeline PRIVATE ${OpenCV_INCLUDE_DIRS})
+ulr_precompile_headers(ulr_pipeline <nlohmann/json.hpp>)
 
 add_executable(ulr main.cpp)
 target_link_libraries(ulr PRIVATE ulr_pipeline CLI11::CLI11)
@@ -22,5 +23,6 @@ if(ULR_BUILD_TESTS)
                              ULR_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              ULR_TEST_SCENE_DIR="${PROJECT_BINARY_DIR}/test-scenes")
   add_dependencies(ulr_pipeline_test ulr)
+  ulr_precompile_headers(ulr_pipeline_test <nlohmann/json.hpp> <gtest/gtest.h>)
   ulr_add_gtests(ulr_pipeline_test)
 endif()

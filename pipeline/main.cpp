@@ -252,6 +252,10 @@ void AddReconstructCommand(CLI::App& app, ulr::ReconstructOptions& o) {
                                       "inside them and they go into the bundle");
   cmd->add_flag("--mask-features", o.mask_features,
                 "Also hide the background from feature extraction (turntable captures)");
+  cmd->add_flag("!--no-mask-estimate", o.estimate_masks,
+                "Without --masks: do not estimate object masks from the photos (GrabCut seeded by the sparse "
+                "points where the cameras look); the proxy is then the sparse points alone and the bundle has "
+                "no masks");
   cmd->add_option("--mesh", o.mesh, "Your own proxy mesh (PLY) in the reconstruction's frame");
   cmd->add_option("--refine-seconds", o.refine_seconds,
                   "Time budget for moving the proxy to where the photos agree (kept only where photos left out "

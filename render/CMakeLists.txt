@@ -17,12 +17,14 @@ list(FILTER ULR_RENDER_SOURCES EXCLUDE REGEX "_test\\.cpp$")
 add_library(ulr_render STATIC ${ULR_RENDER_SOURCES} ${ULR_SHADER_CPP})
 find_package(Freetype REQUIRED)
 target_link_libraries(ulr_render PUBLIC ulr_io PRIVATE PkgConfig::EPOXY glfw glm::glm Freetype::Freetype)
+ulr_precompile_headers(ulr_render)
 
 if(ULR_BUILD_TESTS)
   file(GLOB_RECURSE ULR_RENDER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
   list(FILTER ULR_RENDER_TESTS EXCLUDE REGEX "_xvfb_test\\.cpp$")
   add_executable(ulr_render_test ${ULR_RENDER_TESTS})
   target_link_libraries(ulr_render_test PRIVATE ulr_render PkgConfig::EPOXY GTest::gtest_main)
+  ulr_precompile_headers(ulr_render_test <gtest/gtest.h>)
   ulr_add_gtests(ulr_render_test)
 
   # Window tests need a display: ctest starts a virtual one with xvfb-run.

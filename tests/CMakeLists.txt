@@ -4,6 +4,7 @@ target_include_directories(ulr_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(ulr_cli_test PRIVATE ulr_io GTest::gtest_main)
 target_compile_definitions(ulr_cli_test PRIVATE ULR_EXECUTABLE="$<TARGET_FILE:ulr>")
 add_dependencies(ulr_cli_test ulr)
+ulr_precompile_headers(ulr_cli_test <gtest/gtest.h>)
 ulr_add_gtests(ulr_cli_test)
 
 # The one-way arrows between rooms (docs/architecture.md), read from the includes.

@@ -16,6 +16,11 @@ Rigid3 ColmapImage::CamFromWorld() const {
   return cam_from_world;
 }
 
+void ColmapImage::SetCamFromWorld(const Rigid3& cam_from_world) {
+  cam_from_world_rotation = Eigen::Quaterniond(cam_from_world.rotation);
+  cam_from_world_translation = cam_from_world.translation;
+}
+
 ColmapModel ReadColmapModel(const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) {

@@ -47,6 +47,8 @@ struct ColmapImage {
 
   // Normalizes the quaternion (COLMAP does too when it reads a model).
   Rigid3 CamFromWorld() const;
+  // Sets the pose from a rotation matrix and translation.
+  void SetCamFromWorld(const Rigid3& cam_from_world);
 };
 
 struct ColmapTrackElement {

@@ -202,6 +202,17 @@ const char* const kCamerasHeader =
     "# Camera list with one line of data per camera:\n"
     "#   CAMERA_ID, MODEL, WIDTH, HEIGHT, PARAMS[]\n";
 
+TEST(ColmapImagePose, SetThenReadBackIsTheSamePose) {
+  const Rigid3 pose{Eigen::AngleAxisd(2.5, Eigen::Vector3d(1, -2, 0.5).normalized()).toRotationMatrix(),
+                    Eigen::Vector3d(0.3, -7.0, 12.5)};
+  ColmapImage image;
+  image.SetCamFromWorld(pose);
+  const Rigid3 back = image.CamFromWorld();
+  EXPECT_LT((back.rotation - pose.rotation).norm(), 1e-14);
+  EXPECT_EQ(back.translation, pose.translation);
+  EXPECT_NEAR(image.cam_from_world_rotation.norm(), 1.0, 1e-15);
+}
+
 TEST_F(ColmapModelTest, BinaryRoundTripIsExact) {
   const ColmapModel model = MakeModel();
   WriteColmapBinary(model, dir_ / "sparse" / "0");  // creates missing directories

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include <Eigen/Geometry>
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 
 #include "io/bundle/bundle.h"
@@ -49,10 +50,18 @@ PoseComparison ComparePoses(const std::map<std::string, Rigid3>& model,
     from.col(i) = CameraCenter(model.at(names[static_cast<size_t>(i)]));
     to.col(i) = CameraCenter(reference.at(names[static_cast<size_t>(i)]));
   }
-  // Collinear centres leave the rotation about their line free.
+  // Collinear centres leave the rotation about their line free. The spread is read from
+  // the 3x3 scatter's eigenvalues (squared singular values of the centred centres), not
+  // from an SVD of the 3xN matrix: that one costs half a minute to compile. Squaring
+  // halves the digits, so the test asks for 1e-6 of the largest spread, not 1e-9.
   const Eigen::Matrix3Xd centred = from.colwise() - from.rowwise().mean();
-  const Eigen::Vector3d spread = Eigen::JacobiSVD<Eigen::Matrix3Xd>(centred).singularValues();
-  if (!(spread(1) > 1e-9 * std::max(spread(0), 1e-300))) {
+  const Eigen::Vector3d variance =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(centred * centred.transpose(), Eigen::EigenvaluesOnly)
+          .eigenvalues()
+          .reverse()
+          .cwiseMax(0.0);
+  const Eigen::Vector3d spread = variance.cwiseSqrt();
+  if (!(spread(1) > 1e-6 * std::max(spread(0), 1e-300))) {
     throw Error("pose comparison: the camera centres are collinear; no unique alignment");
   }
   const Eigen::Matrix4d sim = Eigen::umeyama(from, to, true);

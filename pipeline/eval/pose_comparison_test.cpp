@@ -109,6 +109,16 @@ TEST(PoseComparison, ReportsMissingCamerasAndRefusesDegenerateSets) {
   std::map<std::string, Rigid3> line;
   for (int i = 0; i < 4; ++i) line[StrCat("c", i)] = {Eigen::Matrix3d::Identity(), Vector3d(i, 0, 0)};
   EXPECT_THROW(ComparePoses(line, line), Error);
+  // Far from the origin (a georeferenced capture): a line stays a line, a ring a ring.
+  std::map<std::string, Rigid3> far_line, far_ring;
+  for (int i = 0; i < 4; ++i) {
+    far_line[StrCat("c", i)] = {Eigen::Matrix3d::Identity(), Vector3d(1e6 + i, 2e6 + 0.5 * i, 3e6)};
+  }
+  EXPECT_THROW(ComparePoses(far_line, far_line), Error);
+  for (const auto& [name, pose] : reference) {
+    far_ring[name] = {pose.rotation, pose.translation - pose.rotation * Vector3d(1e6, 2e6, 3e6)};
+  }
+  EXPECT_LT(ComparePoses(far_ring, far_ring).worst_center_error, 1e-6);
   std::map<std::string, Rigid3> two(reference.begin(), std::next(reference.begin(), 2));
   EXPECT_THROW(ComparePoses(two, reference), Error);
 }

@@ -42,9 +42,13 @@ std::string Gib(double bytes) {
 // Problems with where things are: an output or workspace inside an input would be seen
 // as input (or replaced with it); an input inside them could be deleted.
 void CheckPlaces(const ReconstructOptions& options, const fs::path& workspace, std::vector<std::string>& problems) {
-  std::vector<std::pair<const char*, fs::path>> inputs = {{"the photo folder", options.photos}};
-  if (!options.masks.empty()) inputs.emplace_back("the mask folder", options.masks);
-  if (!options.mesh.empty()) inputs.emplace_back("--mesh", options.mesh);
+  // Built whole, not grown: GCC 12 warns falsely (-Wstringop-overflow) on growing a
+  // vector of paths once the headers are precompiled.
+  const std::pair<const char*, fs::path> candidates[] = {
+      {"the photo folder", options.photos}, {"the mask folder", options.masks}, {"--mesh", options.mesh}};
+  std::vector<std::pair<const char*, fs::path>> inputs;
+  std::copy_if(std::begin(candidates), std::end(candidates), std::back_inserter(inputs),
+               [](const auto& candidate) { return !candidate.second.empty(); });
   const std::pair<const char*, fs::path> outputs[] = {{"the output", options.output}, {"the workspace", workspace}};
   for (const auto& [output_role, output] : outputs) {
     for (const auto& [input_role, input] : inputs) {

@@ -48,11 +48,9 @@ std::vector<uint64_t> PointsInsideMasks(const ColmapModel& model, const std::vec
   return kept;
 }
 
-// Without masks, an object capture still says where the object is: the point nearest to
-// all optical axes. Points farther from it than the median camera distance (the room,
-// the far wall) are dropped. Returns false, keeping everything, when the axes are close
-// to parallel (a facade, a painting) and the point is not defined.
-bool CropToWhereCamerasLook(const ColmapModel& model, TriangleMesh& cloud, std::string* note) {
+// The point nearest to all optical axes in the least-squares sense: sum over cameras of
+// (I - a a^T) (x - c) = 0.
+std::optional<LookedAtBall> WhereCamerasLook(const ColmapModel& model) {
   Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
   Eigen::Vector3d b = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> centers;
@@ -65,17 +63,34 @@ bool CropToWhereCamerasLook(const ColmapModel& model, TriangleMesh& cloud, std::
     b += off_axis * c;
     centers.push_back(c);
   }
+  if (centers.empty()) return std::nullopt;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(a);
-  if (!(eigen.eigenvalues()(0) > 0.05 * static_cast<double>(centers.size()))) return false;
-  const Eigen::Vector3d target = a.ldlt().solve(b);
+  if (!(eigen.eigenvalues()(0) > 0.05 * static_cast<double>(centers.size()))) return std::nullopt;
+  LookedAtBall ball;
+  ball.center = a.ldlt().solve(b);
   std::vector<double> distances;
-  for (const Eigen::Vector3d& c : centers) distances.push_back((c - target).norm());
+  for (const Eigen::Vector3d& c : centers) distances.push_back((c - ball.center).norm());
   std::nth_element(distances.begin(), distances.begin() + static_cast<std::ptrdiff_t>(distances.size() / 2),
                    distances.end());
-  const double radius = distances[distances.size() / 2];
+  ball.radius = distances[distances.size() / 2];
+  return ball;
+}
+
+std::vector<uint64_t> PointsInBall(const ColmapModel& model, const std::vector<uint64_t>& ids,
+                                   const LookedAtBall& ball) {
+  std::vector<uint64_t> kept;
+  for (const uint64_t id : ids) {
+    if ((model.points3D.at(id).xyz - ball.center).norm() <= ball.radius) kept.push_back(id);
+  }
+  return kept;
+}
+
+bool CropToWhereCamerasLook(const ColmapModel& model, TriangleMesh& cloud, std::string* note) {
+  const std::optional<LookedAtBall> ball = WhereCamerasLook(model);
+  if (!ball) return false;
   TriangleMesh kept;
   for (size_t i = 0; i < cloud.vertices.size(); ++i) {
-    if ((cloud.vertices[i] - target).norm() > radius) continue;
+    if ((cloud.vertices[i] - ball->center).norm() > ball->radius) continue;
     kept.vertices.push_back(cloud.vertices[i]);
     kept.normals.push_back(cloud.normals[i]);
     if (!cloud.colors.empty()) kept.colors.push_back(cloud.colors[i]);

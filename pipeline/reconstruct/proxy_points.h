@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,9 +25,21 @@ std::vector<uint64_t> PointsInsideMasks(const ColmapModel& model, const std::vec
                                         const std::filesystem::path& masks);
 
 // Without masks, an object capture still says where the object is: the point nearest to
-// all optical axes. Points farther from it than the median camera distance (the room,
-// the far wall) are dropped. Returns false, keeping everything, when the axes are close
-// to parallel (a facade, a painting) and the point is not defined.
+// all optical axes, and within the median camera distance of it (the room, the far wall
+// lie beyond). Empty when the axes are close to parallel (a facade, a painting) and the
+// point is not defined.
+struct LookedAtBall {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double radius = 0.0;
+};
+std::optional<LookedAtBall> WhereCamerasLook(const ColmapModel& model);
+
+// The points of `ids` inside the ball.
+std::vector<uint64_t> PointsInBall(const ColmapModel& model, const std::vector<uint64_t>& ids,
+                                   const LookedAtBall& ball);
+
+// Drops the cloud's points outside the ball where the cameras look, saying how many
+// stayed. Returns false, keeping everything, when there is no such ball.
 bool CropToWhereCamerasLook(const ColmapModel& model, TriangleMesh& cloud, std::string* note);
 
 // The chosen points with normals pointing at the cameras that see them.

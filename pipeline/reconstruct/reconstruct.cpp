@@ -32,6 +32,7 @@
 #include "pipeline/import/photo_bundle.h"
 #include "pipeline/progress.h"
 #include "pipeline/reconstruct/input_checks.h"
+#include "pipeline/reconstruct/mask_estimate.h"
 #include "pipeline/reconstruct/photo_refinement.h"
 #include "pipeline/reconstruct/photo_survey.h"
 #include "pipeline/reconstruct/proxy_points.h"
@@ -269,6 +270,51 @@ void WarnOfOverruledMasks(const VisualHull& hull) {
                hull.overruled.size(), names.c_str());
 }
 
+// The masks the proxy and the bundle use, and what made them (for the proxy stage's key:
+// new estimates rerun the proxy even where their summary reads the same).
+struct ProxyMasks {
+  fs::path folder;  // empty: none
+  std::string key;
+};
+
+// Without --masks (and without --mesh), the object's masks estimated from the photos
+// (mask_estimate.h) into the workspace, for the proxy and the bundle. None when asked
+// not to, or when the cameras do not look at one place: then nothing says where the
+// object is.
+ProxyMasks EstimateMasksUnlessGiven(const ColmapModel& model, const ReconstructOptions& options,
+                                  const fs::path& workspace, double pixel_scale, int threads,
+                                  const WorkspaceStage* upstream, ReconstructSummary& summary) {
+  if (!options.masks.empty()) return {options.masks, "given " + options.masks.string()};
+  if (!options.mesh.empty() || !options.estimate_masks) return {};
+  const std::optional<LookedAtBall> ball = WhereCamerasLook(model);
+  if (!ball) {
+    summary.masks = "none (the cameras do not converge on one place: no object to estimate masks of)";
+    return {};
+  }
+  MaskEstimateOptions estimate;
+  estimate.threads = threads;
+  WorkspaceStage stage(workspace, "masks", estimate.Key(), upstream, summary.stages);
+  const fs::path folder = workspace / "estimated_masks";
+  const fs::path note = workspace / "estimated_masks.txt";
+  if (stage.Done() && fs::is_directory(folder) && fs::exists(note)) {
+    std::ifstream in(note);
+    std::getline(in, summary.masks);
+    stage.Finish(true);
+    return {folder, stage.key()};
+  }
+  // The same points the proxy is made from: reliable ones, inside the ball for the object.
+  const std::vector<uint64_t> reliable = ReliablePoints(model, 2.0 * pixel_scale);
+  const std::vector<uint64_t> object = PointsInBall(model, reliable, *ball);
+  std::vector<uint64_t> room;
+  std::set_difference(reliable.begin(), reliable.end(), object.begin(), object.end(), std::back_inserter(room));
+  fs::remove_all(folder);
+  summary.masks = EstimateObjectMasks(model, options.photos, object, room, folder, estimate).Describe();
+  WriteFileAtomically(note, summary.masks + "\n");
+  if (!Progress::Quiet()) std::fprintf(stderr, "reconstruct: masks %s\n", summary.masks.c_str());
+  stage.Finish(false);
+  return {folder, stage.key()};
+}
+
 }  // namespace
 
 void ReconstructOptions::Check() const {
@@ -504,9 +550,14 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
   if (!Progress::Quiet()) std::fprintf(stderr, "reconstruct: camera model %s\n", summary.camera_model.c_str());
   intrinsics.Finish(intrinsics_done);
 
+  // Masks: the given ones, else estimated from the photos where the cameras look.
+  const ProxyMasks proxy_masks =
+      EstimateMasksUnlessGiven(model, options, workspace, pixel_scale, std::stoi(threads), &intrinsics, summary);
+  const fs::path& masks = proxy_masks.folder;
+
   // Proxy mesh.
   const std::string proxy_inputs = options.mesh.empty()
-                                       ? StrCat("poisson\n", options.masks.string(), "\n", options.proxy)
+                                       ? StrCat("poisson\n", proxy_masks.key, "\n", options.proxy)
                                        : "mesh " + options.mesh.string();
   WorkspaceStage proxy(workspace, "proxy", proxy_inputs, &intrinsics, summary.stages);
   TriangleMesh mesh;
@@ -525,13 +576,13 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
     } else {
       ids = ReliablePoints(model, 2.0 * pixel_scale);
       selection = StrCat("sparse: ", ids.size(), " reliable points");
-      if (!options.masks.empty()) {
-        ids = PointsInsideMasks(model, ids, options.masks);
+      if (!masks.empty()) {
+        ids = PointsInsideMasks(model, ids, masks);
         selection += StrCat(", ", ids.size(), " inside the masks");
       }
       sparse_cloud = OrientedPoints(model, ids);
     }
-    if ((options.masks.empty() || dense) && !CropToWhereCamerasLook(model, sparse_cloud, &selection)) {
+    if ((masks.empty() || dense) && !CropToWhereCamerasLook(model, sparse_cloud, &selection)) {
       selection += "; all kept (the cameras do not converge on one place)";
     }
     if (sparse_cloud.vertices.size() < 100) {
@@ -541,9 +592,13 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
     TriangleMesh cloud = sparse_cloud;
     std::optional<VisualHull> hull;
     MaskOffsets offsets;
-    const HullVoting voting;  // its defaults: measured in docs/benchmarks.md ("Issue 12")
-    if (!options.masks.empty()) {
-      hull = AddVisualHull(model, ids, options.masks, std::stoi(threads), cloud, &selection, voting, offsets);
+    HullVoting voting;  // its defaults: measured in docs/benchmarks.md ("Issue 12")
+    // Estimated masks err where their offsets do not show it (a dot of the wall taken in,
+    // a handle cut by a highlight), so they never earn the tighter share that agreeing
+    // masks get: 2.2-2.6 dB below the truth with it, 1.6-1.9 without (docs/benchmarks.md).
+    if (masks != options.masks) voting.agreeing_share = voting.min_veto_share;
+    if (!masks.empty()) {
+      hull = AddVisualHull(model, ids, masks, std::stoi(threads), cloud, &selection, voting, offsets);
       WarnOfOverruledMasks(*hull);
     }
     // With masks, faces must lie inside every silhouette, to 1.5 voxels: the Poisson
@@ -554,7 +609,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
     if (hull) {
       inside = [&, tolerance = 1.5 * hull->grid.cell_size](const std::vector<Eigen::Vector3d>& points) {
         const std::vector<double> distance =
-            SilhouetteDistance(points, model, options.masks, std::stoi(threads), hull->voting, offsets);
+            SilhouetteDistance(points, model, masks, std::stoi(threads), hull->voting, offsets);
         std::vector<bool> flags(points.size());
         for (size_t i = 0; i < points.size(); ++i) flags[i] = std::isfinite(distance[i]) && distance[i] >= -tolerance;
         return flags;
@@ -587,7 +642,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
                                            {"holdout_every", options.holdout_every}}
                                 .dump();
   AtomicDirectory out(options.output, {options.force, {kBundleFileName}});
-  WriteBundleFromColmap({&model, options.photos, options.masks, mesh, options.holdout_every, options.max_size},
+  WriteBundleFromColmap({&model, options.photos, masks, mesh, options.holdout_every, options.max_size},
                         out.staging(),
                         provenance);
   summary.refinement = "not run";

@@ -44,6 +44,11 @@ struct ReconstructOptions {
   // does not turn with the object); wrong for a walk-around, where the room's features
   // are what calibrates the lens.
   bool mask_features = false;
+  // Without `masks` (and without `mesh`): estimate the object's masks from the photos
+  // (mask_estimate.h: GrabCut seeded by the sparse points where the cameras look) and
+  // build the proxy and the bundle's masks from them; false: the sparse points where
+  // the cameras look alone, and no masks in the bundle.
+  bool estimate_masks = true;
   std::filesystem::path mesh;       // optional: your own proxy mesh in the reconstruction's frame
   // COLMAP camera model; "auto": SIMPLE_RADIAL, then OPENCV and FULL_OPENCV while they
   // lower the reprojection error by 1% with physical parameters (camera_model_selection.h)

@@ -122,24 +122,49 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
   drawn.masks = tmp / "drawn_masks";
   drawn.output = tmp / "bundle-drawn";
   const ReconstructSummary drawn_summary = RunReconstruct(drawn);
-  for (const StageTime& s : drawn_summary.stages) {
-    if (s.stage != "inputs" && s.stage != "proxy" && s.stage != "bundle") {
-      EXPECT_TRUE(s.reused) << s.stage;
+  // Masks enter only the stages from the masks on: the SfM before them is reused.
+  const auto expect_sfm_reused = [](const ReconstructSummary& rerun) {
+    for (const StageTime& s : rerun.stages) {
+      if (s.stage != "inputs" && s.stage != "masks" && s.stage != "proxy" && s.stage != "bundle") {
+        EXPECT_TRUE(s.reused) << s.stage;
+      }
     }
-  }
+  };
+  expect_sfm_reused(drawn_summary);
   std::cout << "drawn masks: " << drawn_summary.proxy_route << "\n";
   // The hull names the masks that cut into the object (the others overruled them).
   size_t named = 0;
   for (const std::string& name : cut) named += drawn_summary.proxy_route.find(name) != std::string::npos;
   EXPECT_GE(named * 2, std::min<size_t>(cut.size(), 5)) << "most of the cut masks are named";
-  eval.bundle = tmp / "bundle-drawn";
-  const EvalReport drawn_report = RunEval(eval);
-  std::cout << "held-out test views with drawn masks: " << drawn_report.mean_psnr_db << " dB, mask covered >= "
-            << drawn_report.min_coverage << "\n";
+  // The held-out views of another bundle from the same workspace, scored as above.
+  const auto score = [&](const fs::path& bundle, const std::string& label) {
+    eval.bundle = bundle;
+    const EvalReport scored = RunEval(eval);
+    std::cout << "held-out test views " << label << ": " << scored.mean_psnr_db << " dB, mask covered >= "
+              << scored.min_coverage << "\n";
+    return scored;
+  };
+  const EvalReport drawn_report = score(tmp / "bundle-drawn", "with drawn masks");
   // Target 1.5 dB of the ground truth (measured 1.4-1.7; masks as law: 6.0 dB, the lower
   // left of the jug cut away); coverage 98.7-99.4% (as law: 87.6%).
   EXPECT_GT(drawn_report.mean_psnr_db, truth_psnr - 2.2);
   EXPECT_GE(drawn_report.min_coverage, 0.98);
+
+  // No masks at all: the object's masks are estimated from the photos (GrabCut seeded
+  // by the sparse points where the cameras look), again on the same workspace.
+  ReconstructOptions bare = options;
+  bare.masks.clear();
+  bare.output = tmp / "bundle-bare";
+  const ReconstructSummary bare_summary = RunReconstruct(bare);
+  expect_sfm_reused(bare_summary);
+  EXPECT_EQ(bare_summary.masks.rfind("estimated by GrabCut", 0), 0u) << bare_summary.masks;
+  EXPECT_FALSE(ReadBundle(tmp / "bundle-bare").views.front().mask.empty()) << "the estimates gate the views";
+  const EvalReport bare_report = score(tmp / "bundle-bare", "without masks");
+  // Target 2.5 dB of the ground truth (measured 1.6-1.9 on two SfMs, covered 99.0-99.2%;
+  // the sparse points where the cameras look alone: 5.9 dB, the handle missing, covered
+  // 89%: docs/benchmarks.md, "Issue 12, no masks").
+  EXPECT_GT(bare_report.mean_psnr_db, truth_psnr - 2.5);
+  EXPECT_GE(bare_report.min_coverage, 0.98);
 }
 
 // Eight photos of one ring of the CI scene, through each route that is not the
@@ -260,6 +285,9 @@ TEST(Reconstruct, MiddleburyTempleRingAgainstItsMeasuredCameras) {
   ReconstructOptions options;
   options.photos = photos;
   options.output = tmp / "bundle";
+  // The poses are what this tests: no masks estimated (30 s of GrabCut on these 24
+  // photos; what it makes of them is in docs/benchmarks.md, "Issue 12, no masks").
+  options.estimate_masks = false;
   const ReconstructSummary summary = RunReconstruct(options);
   std::map<std::string, Rigid3> reference = ReadMiddleburyPoses(data / "templeR_par.txt");
   std::erase_if(reference, [&](const auto& entry) { return !fs::exists(photos / (entry.first + ".png")); });

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <thread>
 
 #include <opencv2/imgproc.hpp>
 
@@ -15,6 +14,7 @@
 #include "io/image/mask.h"
 #include "pipeline/progress.h"
 #include "pipeline/reconstruct/field_sampling.h"
+#include "pipeline/reconstruct/parallel_for.h"
 
 namespace ulr {
 
@@ -28,20 +28,6 @@ Image ReadMaskOf(const std::filesystem::path& masks, const ColmapImage& image, c
     ThrowIn(file, StrCat("mask is ", mask.width, "x", mask.height, ", its photo ", camera.width, "x", camera.height));
   }
   return mask;
-}
-
-// Runs body(i) for i in [0, count) on `threads` threads, each taking every n-th index:
-// no index is touched by two threads.
-template <typename Body>
-void ParallelFor(size_t count, int threads, const Body& body) {
-  const size_t n = static_cast<size_t>(std::max(1, threads));
-  const auto stride = [&](size_t first) {
-    for (size_t i = first; i < count; i += n) body(i);
-  };
-  std::vector<std::thread> workers;
-  for (size_t t = 1; t < n; ++t) workers.emplace_back(stride, t);
-  stride(0);
-  for (std::thread& w : workers) w.join();
 }
 
 // Signed distance to the mask's outline in pixels, positive inside, per pixel centre:

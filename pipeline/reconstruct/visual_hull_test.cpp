@@ -32,8 +32,7 @@ ColmapModel SphereCapture(const fs::path& masks, int size = 64) {
     image.image_id = static_cast<uint32_t>(i + 1);
     image.camera_id = 1;
     image.name = "view" + std::to_string(i) + ".png";
-    image.cam_from_world_rotation = Eigen::Quaterniond(cam.rotation);
-    image.cam_from_world_translation = cam.translation;
+    image.SetCamFromWorld(cam);
     Image mask(size, size, 1);
     const Vector3d center = CameraCenter(cam);
     for (int y = 0; y < size; ++y)
@@ -267,8 +266,7 @@ ColmapModel PhotosAbovePlane(uint32_t count, const Vector3d& target) {
     image.image_id = i + 1;
     image.camera_id = 1;
     image.name = "view" + std::to_string(i) + ".png";
-    image.cam_from_world_rotation = Eigen::Quaterniond(cam.rotation);
-    image.cam_from_world_translation = cam.translation;
+    image.SetCamFromWorld(cam);
     model.images[image.image_id] = image;
   }
   return model;

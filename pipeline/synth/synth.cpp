@@ -218,8 +218,7 @@ ColmapImage MakeColmapImage(size_t index, const std::string& file_name, const Ri
   image.image_id = static_cast<uint32_t>(index + 1);
   image.camera_id = 1;
   image.name = file_name;
-  image.cam_from_world_rotation = Eigen::Quaterniond(cam_from_object.rotation);
-  image.cam_from_world_translation = cam_from_object.translation;
+  image.SetCamFromWorld(cam_from_object);
   return image;
 }
 
