@@ -118,6 +118,7 @@ struct LumigraphRenderer::Gpu {
   GLsizei frusta_vertex_count = 0;
   gl::Program present;
   gl::VertexArray empty_vertex_array;
+  gl::Program prepass;  // depth only, before the blend
 };
 
 namespace {
@@ -277,6 +278,9 @@ LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem
   glUseProgram(0);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 
+  gpu_->prepass =
+      gl::LinkProgram({{GL_VERTEX_SHADER, "lumigraph.vert", ShaderSource("lumigraph.vert")},
+                       {GL_FRAGMENT_SHADER, "lumigraph_prepass.frag", ShaderSource("lumigraph_prepass.frag")}});
   gpu_->lines = gl::LinkProgram({{GL_VERTEX_SHADER, "lines.vert", ShaderSource("lines.vert")},
                                  {GL_FRAGMENT_SHADER, "lines.frag", ShaderSource("lines.frag")}});
   const std::vector<float> lines = FrustumLines(views, gpu_origin_, 0.25 * bundle.scene.radius);
@@ -355,9 +359,19 @@ void LumigraphRenderer::Draw(const PinholeCamera& camera, const Rigid3& cam_from
   glDisable(GL_CULL_FACE);
 
   const Rigid3 cam_from_gpu = CamFromLocal(cam_from_local, gpu_origin_);
+  const Eigen::Matrix4f clip = ClipFromGpu(camera, cam_from_gpu, scene_.radius, 4.0);
+  // Depth first: the blend's loop over every view then runs once per visible pixel, not
+  // once per layer of the proxy that happens to be drawn before the nearest one.
+  glUseProgram(gpu_->prepass.id());
+  glUniformMatrix4fv(Uniform(gpu_->prepass.id(), "u_clip_from_local"), 1, GL_FALSE, clip.data());
+  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  gpu_->mesh.Draw();
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_FALSE);
+
   const GLuint program = gpu_->blend.id();
   glUseProgram(program);
-  const Eigen::Matrix4f clip = ClipFromGpu(camera, cam_from_gpu, scene_.radius, 4.0);
   glUniformMatrix4fv(Uniform(program, "u_clip_from_local"), 1, GL_FALSE, clip.data());
   const Eigen::Vector3f eye = CameraCenter(cam_from_gpu).cast<float>();
   glUniform3fv(Uniform(program, "u_eye"), 1, eye.data());
@@ -376,6 +390,8 @@ void LumigraphRenderer::Draw(const PinholeCamera& camera, const Rigid3& cam_from
   glUniform1i(Uniform(program, "u_depths"), 1);
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, gpu_->views.id());
   gpu_->mesh.Draw();
+  glDepthMask(GL_TRUE);
+  glDepthFunc(GL_LESS);
   glUseProgram(0);
   gl::CheckErrors("rendering the lumigraph");
 }

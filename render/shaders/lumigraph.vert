@@ -6,6 +6,8 @@ uniform mat4 u_clip_from_local;
 
 out vec3 v_position;
 out vec3 v_normal;
+// The depth pre-pass links this shader too: both passes must compute the same depths.
+invariant gl_Position;
 
 void main() {
   v_position = a_position;
