@@ -104,7 +104,7 @@ std::vector<FeatureRun> PlanFeatureRuns(const PhotoSurvey& survey, const Reconst
     run.group = &group;
     run.budget = FeatureBudgetFor(std::max(group.width, group.height), working_size);
     if (max_features > 0) run.budget.max_features = std::min(run.budget.max_features, max_features);
-    run.base_args = {"--database_path", database.string(), "--image_path", fs::absolute(options.photos).string(),
+    run.base_args = {"--database_path", database.string(), "--image_path", fs::absolute(options.photos).lexically_normal().string(),
                      "--image_list_path", list.string(), "--ImageReader.camera_model", model_name,
                      "--ImageReader.single_camera", "1", "--SiftExtraction.use_gpu", "0",
                      "--SiftExtraction.num_threads", threads};
@@ -284,7 +284,9 @@ struct ProxyMasks {
 ProxyMasks EstimateMasksUnlessGiven(const ColmapModel& model, const ReconstructOptions& options,
                                   const fs::path& workspace, double pixel_scale, int threads,
                                   const WorkspaceStage* upstream, ReconstructSummary& summary) {
-  if (!options.masks.empty()) return {options.masks, "given " + options.masks.string()};
+  if (!options.masks.empty()) {
+    return {options.masks, "given " + fs::absolute(options.masks).lexically_normal().string()};
+  }
   if (!options.mesh.empty() || !options.estimate_masks) return {};
   const std::optional<LookedAtBall> ball = WhereCamerasLook(model);
   if (!ball) {
@@ -350,7 +352,9 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
   const std::vector<std::string>& photos = survey.photos;
   const ColmapInstallation colmap = FindColmap();
   CheckColmapVersion(colmap);
-  const fs::path workspace = PrepareWorkspace(options.output, options.workspace);
+  // Absolute, so that every path COLMAP is given inside it is spelled one way, whichever
+  // way it was typed (the stages' keys then hold them relative to it).
+  const fs::path workspace = fs::absolute(PrepareWorkspace(options.output, options.workspace)).lexically_normal();
   const std::string threads = std::to_string(WorkerThreads(options.threads));
   const fs::path database = workspace / "database.db";
   ReconstructSummary summary;
@@ -479,7 +483,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
       fs::remove_all(out);
       fs::create_directories(out);
       std::vector<std::string> args = {"--database_path", database.string(), "--image_path",
-                                       fs::absolute(options.photos).string(), "--output_path", out.string(),
+                                       fs::absolute(options.photos).lexically_normal().string(), "--output_path", out.string(),
                                        "--Mapper.num_threads", threads};
       // Reflections give matches that fit no single 3-D point; COLMAP's 4 px filter lets
       // them bend the poses (hence --max-reprojection-error, 1.5 px).
@@ -558,7 +562,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
   // Proxy mesh.
   const std::string proxy_inputs = options.mesh.empty()
                                        ? StrCat("poisson\n", proxy_masks.key, "\n", options.proxy)
-                                       : "mesh " + options.mesh.string();
+                                       : "mesh " + fs::absolute(options.mesh).lexically_normal().string();
   WorkspaceStage proxy(workspace, "proxy", proxy_inputs, &intrinsics, summary.stages);
   TriangleMesh mesh;
   bool proxy_reused = options.mesh.empty();  // until poisson_mesher has to run
@@ -571,7 +575,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
     TriangleMesh sparse_cloud;  // the measured points (sparse or dense), for meshing and coverage
     std::vector<uint64_t> ids;  // the sparse points among them (dense points have no tracks)
     if (dense) {
-      sparse_cloud = DenseStereoPoints(colmap, final_model, fs::absolute(options.photos), workspace, 2000);
+      sparse_cloud = DenseStereoPoints(colmap, final_model, fs::absolute(options.photos).lexically_normal(), workspace, 2000);
       selection = StrCat("dense stereo: ", sparse_cloud.vertices.size(), " fused points");
     } else {
       ids = ReliablePoints(model, 2.0 * pixel_scale);

@@ -219,6 +219,24 @@ TEST(Reconstruct, EachMatchingRouteAndAWorkingSizeOnEightPhotos) {
     EXPECT_EQ(bundle.views.front().camera.width, 320) << "the bundle is made from the full-size photos";
     EXPECT_NEAR(bundle.views.front().camera.fx / truth.views.front().camera.fx, 1.0, 0.15) << route.matcher;
   }
+
+  // A workspace moved elsewhere, with the photos named another way (relative, through
+  // ".."), is the same work: nothing of COLMAP's runs again.
+  const fs::path moved = tmp / "moved" / "workspace";
+  fs::create_directories(moved.parent_path());
+  fs::rename(tmp / "bundle-plan.workspace", moved);
+  ReconstructOptions again;
+  again.photos = fs::relative(tmp / "moved" / ".." / "photos");
+  again.masks = tmp / "masks";
+  again.output = tmp / "bundle-again";
+  again.workspace = moved;
+  again.matcher = "plan";
+  again.working_size = 256;
+  again.mesh = scene / "mesh_gt.ply";
+  const ReconstructSummary summary = RunReconstruct(again);
+  for (const StageTime& s : summary.stages) {
+    if (s.stage != "inputs" && s.stage != "proxy" && s.stage != "bundle") EXPECT_TRUE(s.reused) << s.stage;
+  }
 }
 
 TEST(Reconstruct, TooFewPhotosIsAClearError) {

@@ -19,6 +19,21 @@ std::string Hex(uint64_t value) {
   return hex;
 }
 
+// The inputs with the workspace's own absolute path replaced by a placeholder: a stage's
+// arguments name files inside the workspace (COLMAP's database, its logs), and a
+// workspace moved or copied elsewhere holds the same work. Only the absolute spelling,
+// followed by a separator, is replaced: it cannot occur by accident in other text.
+std::string WithoutWorkspacePath(std::string inputs, const std::filesystem::path& workspace) {
+  std::filesystem::path absolute = std::filesystem::absolute(workspace).lexically_normal();
+  if (absolute.filename().empty()) absolute = absolute.parent_path();  // a trailing separator
+  const std::string prefix = (absolute / "").string();
+  const std::string placeholder = "<workspace>/";
+  for (size_t at = inputs.find(prefix); at != std::string::npos; at = inputs.find(prefix, at + placeholder.size())) {
+    inputs.replace(at, prefix.size(), placeholder);
+  }
+  return inputs;
+}
+
 }  // namespace
 
 WorkspaceStage::WorkspaceStage(const std::filesystem::path& workspace, std::string name, const std::string& inputs,
@@ -27,7 +42,8 @@ WorkspaceStage::WorkspaceStage(const std::filesystem::path& workspace, std::stri
       name_(std::move(name)),
       // Each part ends in a newline, so no two different input lists run together into
       // the same text.
-      key_(Hex(Fnv1a64(StrCat(name_, "\n", ULR_VERSION, "\n", upstream ? upstream->key_ : "-", "\n", inputs)))),
+      key_(Hex(Fnv1a64(StrCat(name_, "\n", ULR_VERSION, "\n", upstream ? upstream->key_ : "-", "\n",
+                              WithoutWorkspacePath(inputs, workspace))))),
       times_(times),
       start_(std::chrono::steady_clock::now()) {}
 

@@ -3,7 +3,9 @@
 // A stage's key hashes what it was given (its own inputs: arguments, tool versions) and
 // the key of the stage it builds on, so a change anywhere upstream reruns everything
 // after it without naming what to delete. WORKSPACE/NAME.done holds the key of the last
-// finished run; Done() says whether it matches.
+// finished run; Done() says whether it matches. Paths inside the workspace, spelled
+// absolute in the inputs, enter the key relative to it: a moved or copied workspace
+// is reused.
 #pragma once
 
 #include <chrono>

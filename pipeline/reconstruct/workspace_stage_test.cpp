@@ -59,5 +59,25 @@ TEST(WorkspaceStage, KeysSeparateWhereInputsSplitAndADamagedStampReruns) {
   EXPECT_FALSE(times[0].reused);
 }
 
+TEST(WorkspaceStage, AMovedWorkspaceIsReused) {
+  Progress::SetQuiet(true);
+  TempDir tmp;
+  const std::filesystem::path first = tmp / "first.workspace", second = tmp / "moved" / "second.workspace";
+  std::filesystem::create_directories(first);
+  const auto database_args = [](const std::filesystem::path& workspace, const std::string& photos) {
+    return "--database_path " + (workspace / "database.db").string() + " --image_path " + photos;
+  };
+  std::vector<StageTime> times;
+  WorkspaceStage(first, "features", database_args(first, "/photos"), nullptr, times).Finish(false);
+  std::filesystem::create_directories(second.parent_path());
+  std::filesystem::rename(first, second);
+  EXPECT_TRUE(WorkspaceStage(second, "features", database_args(second, "/photos"), nullptr, times).Done());
+  // Other paths still count: the photos are another input.
+  EXPECT_FALSE(WorkspaceStage(second, "features", database_args(second, "/other"), nullptr, times).Done());
+  // A workspace named inside the inputs without a separator after it is text, not a path.
+  WorkspaceStage(second, "notes", second.string(), nullptr, times).Finish(false);
+  EXPECT_FALSE(WorkspaceStage(second, "notes", (tmp / "elsewhere").string(), nullptr, times).Done());
+}
+
 }  // namespace
 }  // namespace ulr
