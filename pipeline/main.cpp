@@ -249,7 +249,7 @@ void AddReconstructCommand(CLI::App& app, ulr::ReconstructOptions& o) {
   cmd->add_option("--workspace", o.workspace, "COLMAP's files and logs (default: OUTPUT.workspace)");
   cmd->add_option("--masks", o.masks, "Object masks (white = object), one per photo, named NAME.png (COLMAP's "
                                       "layout), like the photo, STEM.png/.jpg/... or STEM_mask.*; the proxy is built "
-                                      "inside them and they go into the bundle");
+                                      "inside them and they go into the bundle (without: estimated from the photos)");
   cmd->add_flag("--mask-features", o.mask_features,
                 "Also hide the background from feature extraction (turntable captures)");
   cmd->add_flag("!--no-mask-estimate", o.estimate_masks,
