@@ -275,6 +275,7 @@ void WarnOfOverruledMasks(const VisualHull& hull) {
 struct ProxyMasks {
   fs::path folder;  // empty: none
   std::string key;
+  bool estimated = false;  // made by EstimateObjectMasks, not given
 };
 
 // Without --masks (and without --mesh), the object's masks estimated from the photos
@@ -302,7 +303,7 @@ ProxyMasks EstimateMasksUnlessGiven(const ColmapModel& model, const ReconstructO
     std::ifstream in(note);
     std::getline(in, summary.masks);
     stage.Finish(true);
-    return {folder, stage.key()};
+    return {folder, stage.key(), true};
   }
   // The same points the proxy is made from: reliable ones, inside the ball for the object.
   const std::vector<uint64_t> reliable = ReliablePoints(model, 2.0 * pixel_scale);
@@ -314,7 +315,7 @@ ProxyMasks EstimateMasksUnlessGiven(const ColmapModel& model, const ReconstructO
   WriteFileAtomically(note, summary.masks + "\n");
   if (!Progress::Quiet()) std::fprintf(stderr, "reconstruct: masks %s\n", summary.masks.c_str());
   stage.Finish(false);
-  return {folder, stage.key()};
+  return {folder, stage.key(), true};
 }
 
 }  // namespace
@@ -600,7 +601,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
     // Estimated masks err where their offsets do not show it (a dot of the wall taken in,
     // a handle cut by a highlight), so they never earn the tighter share that agreeing
     // masks get: 2.2-2.6 dB below the truth with it, 1.6-1.9 without (docs/benchmarks.md).
-    if (masks != options.masks) voting.agreeing_share = voting.min_veto_share;
+    if (proxy_masks.estimated) voting.agreeing_share = voting.min_veto_share;
     if (!masks.empty()) {
       hull = AddVisualHull(model, ids, masks, std::stoi(threads), cloud, &selection, voting, offsets);
       WarnOfOverruledMasks(*hull);
