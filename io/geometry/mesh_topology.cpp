@@ -110,28 +110,41 @@ std::vector<std::vector<uint32_t>> BoundaryLoops(const TriangleMesh& mesh) {
   std::map<std::pair<uint32_t, uint32_t>, int> edges;
   for (const auto& f : mesh.faces)
     for (int k = 0; k < 3; ++k) ++edges[{f[k], f[(k + 1) % 3]}];
-  std::map<uint32_t, std::vector<uint32_t>> next;  // boundary successors of each vertex
+  std::map<uint32_t, std::vector<uint32_t>> next;  // unused boundary successors of each vertex
   for (const auto& [edge, count] : edges) {
     if (count == 1 && !edges.contains({edge.second, edge.first})) next[edge.first].push_back(edge.second);
   }
+  // Walk the boundary edges, each once. Where a walk comes back to a vertex it already
+  // holds (a pinch, where two holes touch at one vertex), the part since then is a
+  // simple loop of its own: cut it out and walk on.
   std::vector<std::vector<uint32_t>> loops;
-  std::map<uint32_t, bool> visited;
-  for (const auto& [start, successors] : next) {
-    if (visited[start]) continue;
-    std::vector<uint32_t> loop;
-    uint32_t v = start;
-    bool simple = true;
-    while (!visited[v]) {
-      visited[v] = true;
-      loop.push_back(v);
-      const auto it = next.find(v);
-      if (it == next.end() || it->second.size() != 1) {
-        simple = false;
-        break;
+  for (auto& [start, successors] : next) {
+    while (!successors.empty()) {
+      std::vector<uint32_t> path{start};
+      std::map<uint32_t, size_t> position{{start, 0}};
+      uint32_t v = start;
+      while (true) {
+        auto it = next.find(v);
+        if (it == next.end() || it->second.empty()) break;  // an open chain: not a loop
+        const uint32_t w = it->second.back();
+        it->second.pop_back();
+        const auto seen = position.find(w);
+        if (seen == position.end()) {
+          position[w] = path.size();
+          path.push_back(w);
+          v = w;
+          continue;
+        }
+        std::vector<uint32_t> loop(path.begin() + static_cast<std::ptrdiff_t>(seen->second), path.end());
+        for (const uint32_t u : loop) position.erase(u);
+        path.resize(seen->second);
+        if (loop.size() >= 3) loops.push_back(std::move(loop));
+        if (path.empty()) break;
+        position[w] = path.size();
+        path.push_back(w);
+        v = w;
       }
-      v = it->second.front();
     }
-    if (simple && v == start && loop.size() >= 3) loops.push_back(std::move(loop));
   }
   return loops;
 }

@@ -26,8 +26,8 @@ struct FaceComponents {
 FaceComponents ConnectedComponents(const TriangleMesh& mesh);
 
 // The closed loops of boundary edges (edges of one face only), each as vertices in
-// order, oriented like the faces that own them. A loop through a vertex where several
-// boundaries meet (a pinch) is not a simple hole and is left out.
+// order, oriented like the faces that own them, each vertex once: where boundaries meet
+// at a vertex (a pinch) they are split into simple loops there.
 std::vector<std::vector<uint32_t>> BoundaryLoops(const TriangleMesh& mesh);
 
 struct TopologyCleanup {

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
+#include <iterator>
 #include <map>
+#include <set>
 #include <numbers>
 
 #include "tests/uv_sphere.h"
@@ -93,6 +96,36 @@ TEST(MeshTopology, SmallHolesCloseAndOpeningsStay) {
   EXPECT_EQ(bowl_report.holes_closed, 0u);
   EXPECT_EQ(bowl_report.holes_left, 1u);
   EXPECT_EQ(bowl.faces.size(), faces);
+}
+
+TEST(MeshTopology, HolesThatTouchAtAVertexAreTwoHoles) {
+  // Two punched fans whose rings share one vertex (a pinch, as a clip through a thin
+  // neck leaves): the walk round the boundary passes that vertex twice.
+  const TriangleMesh sphere = UvSphere(Vector3d::Zero(), 1.0, 128, 192);
+  const uint32_t a = UvSphereVertex(128, 192, 50, 7);
+  std::map<uint32_t, std::set<uint32_t>> ring;
+  for (const auto& f : sphere.faces)
+    for (int k = 0; k < 3; ++k) ring[f[k]].insert(f[(k + 1) % 3]);
+  uint32_t b = a;
+  for (const uint32_t n : ring[a]) {
+    for (const uint32_t c : ring[n]) {
+      if (c == a || ring[a].contains(c)) continue;
+      std::vector<uint32_t> shared;
+      std::set_intersection(ring[a].begin(), ring[a].end(), ring[c].begin(), ring[c].end(), std::back_inserter(shared));
+      if (shared.size() == 1) b = c;
+    }
+  }
+  ASSERT_NE(b, a) << "no vertex two steps away whose ring touches a's at one vertex";
+  TriangleMesh punched = Punch(Punch(sphere, a), b);
+  const auto loops = BoundaryLoops(punched);
+  ASSERT_EQ(loops.size(), 2u);
+  for (const auto& loop : loops) {
+    EXPECT_EQ(loop.size(), 6u);
+    EXPECT_EQ(std::set<uint32_t>(loop.begin(), loop.end()).size(), loop.size()) << "each vertex once";
+  }
+  const TopologyReport report = CleanTopology(punched);
+  EXPECT_EQ(report.holes_closed, 2u);
+  EXPECT_EQ(UnpairedEdges(punched), 0u);
 }
 
 TEST(MeshTopology, KeepFacesCarriesNormalsAndColours) {

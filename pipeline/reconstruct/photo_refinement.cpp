@@ -330,6 +330,46 @@ std::vector<double> SolveOffsets(const TriangleMesh& mesh, const std::vector<Tar
   return offsets;
 }
 
+// Drops from `kept` every region whose move would uncover a pixel of a view's mask that
+// the proxy covered: agreement in the views that face a region cannot see the silhouettes
+// it draws in the views that see it edge-on (moved that way, outline vertices shrink the
+// proxy inside its masks). `views[v].depth` holds the proxy before the move. Returns the
+// regions dropped.
+size_t RevertRegionsThatUncover(const TriangleMesh& mesh, const std::vector<Vector3d>& normals,
+                                const std::vector<WorkingView>& views, const std::vector<double>& offsets,
+                                const std::vector<std::tuple<int, int, int>>& region_of,
+                                std::set<std::tuple<int, int, int>>& kept) {
+  TriangleMesh moved = mesh;
+  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+    if (kept.contains(region_of[i])) moved.vertices[i] += offsets[i] * normals[i];
+  }
+  std::set<std::tuple<int, int, int>> uncovering;
+  for (const WorkingView& view : views) {
+    if (view.mask.empty()) continue;
+    const cv::Mat after = RasterizeDepth(moved, view);
+    cv::Mat lost(view.depth.size(), CV_8U, cv::Scalar(0));
+    for (int y = 0; y < lost.rows; ++y)
+      for (int x = 0; x < lost.cols; ++x) {
+        lost.at<uint8_t>(y, x) = view.mask.at<uint8_t>(y, x) && std::isfinite(view.depth.at<float>(y, x)) &&
+                                 !std::isfinite(after.at<float>(y, x));
+      }
+    if (cv::countNonZero(lost) == 0) continue;
+    cv::dilate(lost, lost, cv::Mat(), cv::Point(-1, -1), 2);  // the vertices within 2 px answer for a pixel
+    for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+      if (!kept.contains(region_of[i]) || offsets[i] == 0) continue;
+      const Vector3d p = view.cam_from_local * mesh.vertices[i];
+      if (!(p.z() > 0)) continue;
+      const Vector2d pixel = view.camera.Project(p);
+      if (!InFrame(view.camera, pixel)) continue;
+      const int x = std::min(static_cast<int>(pixel.x()), view.camera.width - 1);
+      const int y = std::min(static_cast<int>(pixel.y()), view.camera.height - 1);
+      if (lost.at<uint8_t>(y, x)) uncovering.insert(region_of[i]);
+    }
+  }
+  for (const auto& region : uncovering) kept.erase(region);
+  return uncovering.size();
+}
+
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -351,7 +391,9 @@ std::string RefinementReport::Describe() const {
   return StrCat(levels, levels == 1 ? " level, " : " levels, ", vertices, " vertices (", with_data,
                 " with a clear best position), median move ", Fixed(100 * median_move_share, 2),
                 "% of the radius; validation views' NCC ", Fixed(validation_before, 3), " -> ",
-                Fixed(validation_after, 3), "; ", regions_kept, " regions kept, ", regions_reverted, " reverted; ",
+                Fixed(validation_after, 3), "; ", regions_kept, " regions kept, ", regions_reverted,
+                " reverted (worse in the validation views), ", regions_uncovering,
+                " reverted (they would uncover a mask); ",
                 Fixed(seconds, 1), " s");
 }
 
@@ -437,9 +479,11 @@ RefinementReport RefineProxy(Bundle& bundle, const fs::path& directory, const Re
       validation_before_sum += r[0];
       validation_count += static_cast<size_t>(r[2]);
     }
+    const size_t uncovering = RevertRegionsThatUncover(mesh, normals, views, offsets, region_of, kept);
     if (level == 0) {
       report.regions_kept = kept.size();
       report.regions_reverted = reverted;
+      report.regions_uncovering = uncovering;
     }
     for (size_t i = 0; i < mesh.vertices.size(); ++i) {
       if (!kept.contains(region_of[i])) continue;

@@ -3,8 +3,8 @@
 // between a reference view and its neighbours), and Ceres balances that against
 // smoothness over the mesh's edges. Photos judge themselves: every few views are kept
 // out of the search, and in each region of the mesh the move is kept only where those
-// validation views agree better than before, so refinement never makes a proxy worse
-// as they see it.
+// validation views agree better than before and no mask's pixel loses the proxy, so
+// refinement never makes a proxy worse as they see it.
 #pragma once
 
 #include <filesystem>
@@ -37,7 +37,8 @@ struct RefinementReport {
   double validation_before = 0.0;    // mean NCC in the validation views, before and after
   double validation_after = 0.0;
   size_t regions_kept = 0;
-  size_t regions_reverted = 0;
+  size_t regions_reverted = 0;        // the validation views agreed less after the move
+  size_t regions_uncovering = 0;      // the move would have left mask pixels uncovered
   double seconds = 0.0;
   std::string Describe() const;      // one line for the summary
 };
