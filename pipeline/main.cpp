@@ -256,6 +256,9 @@ void AddReconstructCommand(CLI::App& app, ulr::ReconstructOptions& o) {
                 "Without --masks: do not estimate object masks from the photos (GrabCut seeded by the sparse "
                 "points where the cameras look); the proxy is then the sparse points alone and the bundle has "
                 "no masks");
+  cmd->add_flag("!--no-track-filter", o.filter_tracks,
+                "Keep the mapper's tracks as they are (by default tracks on fewer than 3 photos, rays meeting "
+                "at under 2 degrees and observations beyond 2x the RMS are dropped and the model adjusted again)");
   cmd->add_option("--mesh", o.mesh, "Your own proxy mesh (PLY) in the reconstruction's frame");
   cmd->add_option("--refine-seconds", o.refine_seconds,
                   "Time budget for moving the proxy to where the photos agree (kept only where photos left out "
@@ -353,7 +356,8 @@ int main(int argc, char** argv) {
       std::cout << "wrote " << s.output.string() << ": COLMAP " << s.colmap_version << " registered "
                 << s.registered << " of " << s.photos << " photos";
       if (!s.unregistered.empty()) std::cout << " (left out: " << s.unregistered.front() << ", ...)";
-      std::cout << "; proxy: " << s.proxy_route << "\n  camera model " << s.camera_model << "\n  features: "
+      std::cout << "; proxy: " << s.proxy_route << "\n  camera model " << s.camera_model << "\n  tracks: "
+                << s.tracks << "\n  features: "
                 << s.features << "\n  matching: " << s.matcher << "\n";
       if (!s.masks.empty()) std::cout << "  masks: " << s.masks << "\n";
       std::cout << "  refinement: " << s.refinement << "\n";

@@ -23,6 +23,7 @@
 #include "io/image/mask.h"
 #include "io/ply/ply.h"
 #include "pipeline/colmap/camera_model_selection.h"
+#include "pipeline/colmap/track_filtering.h"
 #include "pipeline/colmap/colmap_cli.h"
 #include "pipeline/colmap/dense_stereo.h"
 #include "pipeline/colmap/feature_budget.h"
@@ -535,22 +536,35 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
 
   // Intrinsics: the simplest camera model the residuals ask for.
   const fs::path final_model = workspace / "sparse_final";
-  WorkspaceStage intrinsics(workspace, "intrinsics", options.camera_model, &mapping, summary.stages);
+  const std::string intrinsics_key = options.camera_model + (options.filter_tracks ? " tracks filtered" : "");
+  WorkspaceStage intrinsics(workspace, "intrinsics", intrinsics_key, &mapping, summary.stages);
   const bool intrinsics_done = intrinsics.Done() && fs::exists(final_model / "cameras.bin") &&
-                               fs::exists(workspace / "camera_model.txt");
+                               fs::exists(workspace / "camera_model.txt") && fs::exists(workspace / "tracks.txt");
   if (intrinsics_done) {
     model = ReadColmapModel(final_model);
     std::ifstream in(workspace / "camera_model.txt");
     std::getline(in, summary.camera_model);
+    std::ifstream tracks(workspace / "tracks.txt");
+    std::getline(tracks, summary.tracks);
   } else {
     if (options.camera_model == "auto") {
       summary.camera_model = SelectCameraModel(model, colmap, workspace).Reason();
     } else {
       summary.camera_model = options.camera_model + ": as asked (--camera-model)";
     }
+    if (options.filter_tracks) {
+      // Triangulated with the mapper's tolerances, so the points are the mapper's kind.
+      std::vector<std::string> args = {"--Mapper.num_threads", threads};
+      args.insert(args.end(), tolerances.begin(), tolerances.end());
+      const Retriangulation again{database, fs::absolute(options.photos).lexically_normal(), args};
+      summary.tracks = TightenTracks(model, colmap, workspace, again).Describe();
+    } else {
+      summary.tracks = "as mapped";
+    }
     fs::remove_all(final_model);
     WriteColmapBinary(model, final_model);
     WriteFileAtomically(workspace / "camera_model.txt", summary.camera_model + "\n");
+    WriteFileAtomically(workspace / "tracks.txt", summary.tracks + "\n");
   }
   if (!Progress::Quiet()) std::fprintf(stderr, "reconstruct: camera model %s\n", summary.camera_model.c_str());
   intrinsics.Finish(intrinsics_done);
@@ -635,6 +649,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
   provenance.inputs = {options.photos.string()};
   provenance.versions = {{"colmap", colmap.version + (colmap.cuda ? " (CUDA)" : " (no CUDA)")}};
   provenance.options_json = nlohmann::json{{"camera_model", summary.camera_model},
+                                           {"tracks", summary.tracks},
                                            {"matcher", summary.matcher},
                                            {"features", summary.features},
                                            {"masks", summary.masks},

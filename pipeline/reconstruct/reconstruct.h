@@ -14,7 +14,9 @@
 //   mapping    mapper (observations beyond 1.5 px dropped); when it registers under
 //              95% of the photos, again with relaxed initial-pair settings, keeping
 //              the larger model
-//   intrinsics the simplest camera model the residuals need (camera_model_selection.h)
+//   intrinsics the simplest camera model the residuals need (camera_model_selection.h),
+//              then the tracks the last adjustment can trust (track_filtering.h): short
+//              tracks, narrow rays and observations beyond 2x the RMS dropped, adjusted again
 //   proxy      dense stereo with CUDA (dense_stereo.h), else the reliable sparse points
 //              (track >= 3, error < 2 px) with normals towards their cameras; with
 //              masks: points inside them, gaps filled and the mesh clipped by the
@@ -53,6 +55,9 @@ struct ReconstructOptions {
   // COLMAP camera model; "auto": SIMPLE_RADIAL, then OPENCV and FULL_OPENCV while they
   // lower the reprojection error by 1% with physical parameters (camera_model_selection.h)
   std::string camera_model = "auto";
+  // Drop short tracks, narrow rays and outlying observations and adjust again before the
+  // proxy (track_filtering.h); false keeps the mapper's tracks as they are.
+  bool filter_tracks = true;
   // Pixels of the working size (what SIFT saw): the mapper drops observations beyond it.
   double max_reprojection_error = 1.5;
   // auto: exhaustive up to 25 photos, plan up to 150, else vocab-tree; or one by name:
@@ -85,6 +90,7 @@ struct ReconstructSummary {
   std::string proxy_route;                // "sparse points + poisson_mesher (trim 5)" or "--mesh"
   std::string colmap_version;
   std::string camera_model;               // chosen model and why (RMS of each tried)
+  std::string tracks;                     // what the track filter dropped before the last adjustment
   std::string matcher;                    // matching route and its size
   std::string features;                   // features per photo and the working size
   std::string masks;                      // which mask naming was found; empty without masks

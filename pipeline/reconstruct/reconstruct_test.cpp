@@ -70,12 +70,15 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
   std::cout << "camera model " << summary.camera_model << "\n" << FormatGeometryComparison(geometry);
   // The targets are 0.2 degrees and 0.5% of the radius. COLMAP's mapper is not
   // deterministic on 2 threads: the bounds leave room for its run-to-run spread and
-  // still catch a lens model gone wrong (SIMPLE_RADIAL alone) or COLMAP's 4 px filter
-  // (measured spread and both failures: docs/benchmarks.md, `ulr reconstruct`).
-  EXPECT_LE(poses.worst_rotation_deg, 0.3);
-  EXPECT_LE(poses.median_center_error, 0.008 * truth.scene.radius);
-  EXPECT_LE(poses.worst_center_error, 0.025 * truth.scene.radius);
+  // still catch a lens model gone wrong (SIMPLE_RADIAL alone), COLMAP's 4 px filter, or
+  // the mapper's tracks kept as they are (centres 0.37-0.43% of the radius, worst up to
+  // 1.5%; filtered: 0.15-0.19%, worst 0.57-0.77%: docs/benchmarks.md, "Issue 12, the
+  // tracks the last adjustment trusts").
+  EXPECT_LE(poses.worst_rotation_deg, 0.15);
+  EXPECT_LE(poses.median_center_error, 0.003 * truth.scene.radius);
+  EXPECT_LE(poses.worst_center_error, 0.012 * truth.scene.radius);
   EXPECT_NE(summary.camera_model.find("OPENCV 0"), std::string::npos) << "an OPENCV lens needs OPENCV";
+  EXPECT_NE(summary.tracks.find("adjusted again"), std::string::npos) << summary.tracks;
 
   // Proxy mesh against the ground-truth mesh: the symmetric chamfer distance between the
   // surfaces. The aim is 0.5%; the voted hull (masks as evidence) stands fuller in the
@@ -99,13 +102,12 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
   std::cout << "held-out test views: ground-truth geometry " << truth_psnr << " dB, reconstructed "
             << rec_psnr << " dB, mask covered >= " << report.min_coverage << "\n";
   // Scored after the imperfect alignment, so the pose error shows here too, though the
-  // gap is mostly the proxy's. The target is within 1 dB of the ground-truth geometry,
-  // not met in every run: measured 0.7-1.1 dB, and once 1.6 dB (docs/benchmarks.md,
-  // "Issue 12, no masks": the spread of this test's SfM, 0.6 dB from run to run). The
-  // bound leaves room for that spread and still fails the worst proxies before the
-  // voted hull (2.3 dB); the chamfer and coverage bounds fail the rest.
-  EXPECT_GT(rec_psnr, truth_psnr - 1.9);
-  EXPECT_GE(report.min_coverage, 0.99) << "the proxy reaches the object's outline in every test view";
+  // gap is mostly the proxy's. The target: within 1 dB of the ground-truth geometry in
+  // every run. Measured 0.71 dB in three runs with the tracks filtered; with the
+  // mapper's tracks 0.8-1.6 dB (docs/benchmarks.md, "Issue 12, the tracks the last
+  // adjustment trusts").
+  EXPECT_GT(rec_psnr, truth_psnr - 1.0);
+  EXPECT_GE(report.min_coverage, 0.995) << "the proxy reaches the object's outline in every test view";
   for (const StageTime& s : summary.stages) std::cout << "  stage " << s.stage << ": " << s.seconds << " s\n";
 
   // The same photos with masks as people draw them: off by up to 2 px either way,
@@ -147,10 +149,11 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
     return scored;
   };
   const EvalReport drawn_report = score(tmp / "bundle-drawn", "with drawn masks");
-  // Target 1.5 dB of the ground truth (measured 1.3-1.7, once 2.0; masks as law: 6.0 dB,
-  // the lower left of the jug cut away); coverage 98.7-99.6% (as law: 87.6%).
-  EXPECT_GT(drawn_report.mean_psnr_db, truth_psnr - 2.5);
-  EXPECT_GE(drawn_report.min_coverage, 0.98);
+  // Target 1.5 dB of the ground truth and 99.5% covered: measured 1.22-1.26 dB and
+  // 99.48-99.63% in three runs, 1.41 dB in another SfM (the mapper's tracks: 1.3-2.0 dB,
+  // 98.7-99.6%; masks as law: 6.0 dB, the lower left of the jug cut away, 87.6%).
+  EXPECT_GT(drawn_report.mean_psnr_db, truth_psnr - 1.7);
+  EXPECT_GE(drawn_report.min_coverage, 0.99);
 
   // No masks at all: the object's masks are estimated from the photos (GrabCut seeded
   // by the sparse points where the cameras look), again on the same workspace.
@@ -162,11 +165,11 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
   EXPECT_EQ(bare_summary.masks.rfind("estimated by GrabCut", 0), 0u) << bare_summary.masks;
   EXPECT_FALSE(ReadBundle(tmp / "bundle-bare").views.front().mask.empty()) << "the estimates gate the views";
   const EvalReport bare_report = score(tmp / "bundle-bare", "without masks");
-  // Target 2.5 dB of the ground truth (measured 1.6-2.2 in four SfMs, covered 98.9-99.2%;
-  // the sparse points where the cameras look alone: 5.9 dB, the handle missing, covered
-  // 89%: docs/benchmarks.md, "Issue 12, no masks").
-  EXPECT_GT(bare_report.mean_psnr_db, truth_psnr - 2.9);
-  EXPECT_GE(bare_report.min_coverage, 0.98);
+  // Target 2.5 dB of the ground truth: measured 1.36-1.47 dB, covered 99.25-99.34%, in
+  // three runs (the mapper's tracks: 1.6-2.2 dB; the sparse points where the cameras
+  // look alone: 5.9 dB, the handle missing, covered 89%: docs/benchmarks.md).
+  EXPECT_GT(bare_report.mean_psnr_db, truth_psnr - 2.0);
+  EXPECT_GE(bare_report.min_coverage, 0.985);
 }
 
 // Eight photos of one ring of the CI scene, through each route that is not the
@@ -235,7 +238,9 @@ TEST(Reconstruct, EachMatchingRouteAndAWorkingSizeOnEightPhotos) {
   again.mesh = scene / "mesh_gt.ply";
   const ReconstructSummary summary = RunReconstruct(again);
   for (const StageTime& s : summary.stages) {
-    if (s.stage != "inputs" && s.stage != "proxy" && s.stage != "bundle") EXPECT_TRUE(s.reused) << s.stage;
+    if (s.stage != "inputs" && s.stage != "proxy" && s.stage != "bundle") {
+      EXPECT_TRUE(s.reused) << s.stage;
+    }
   }
 }
 
