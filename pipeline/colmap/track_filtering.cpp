@@ -104,7 +104,7 @@ TrackFilterReport TightenTracks(ColmapModel& model, const ColmapInstallation& co
   WriteColmapBinary(filtered, in);
   RunColmap(colmap, "bundle_adjuster",
             {"--input_path", in.string(), "--output_path", out.string(), "--BundleAdjustment.refine_principal_point",
-             "1", "--BundleAdjustment.max_num_iterations", "100"},
+             filter.refine_principal_point ? "1" : "0", "--BundleAdjustment.max_num_iterations", "100"},
             workspace / "bundle_adjuster_tracks.log");
   ColmapModel adjusted = ReadColmapModel(out);
   report.rms_after_px = ReprojectionRms(adjusted);

@@ -21,6 +21,9 @@ struct TrackFilter {
   double min_error_px = 0.5;      // ... but never a threshold below this (pixels of the model)
   size_t min_track_length = 3;    // points seen by fewer photos go (two rays fix nothing)
   double min_angle_deg = 2.0;     // points whose rays meet at less than this go (depth unknown)
+  // The adjustment after filtering refines the principal point too; false keeps it (where
+  // the camera model selection refused to move it: camera_model_selection.h).
+  bool refine_principal_point = true;
 };
 
 struct TrackFilterReport {
@@ -46,8 +49,8 @@ struct Retriangulation {
   std::vector<std::string> args;   // more options (threads, the mapper's tolerances)
 };
 
-// FilterTracks, then COLMAP's bundle_adjuster on the result (intrinsics, principal point
-// included, and poses), then point_triangulator with those cameras held fixed, so that
+// FilterTracks, then COLMAP's bundle_adjuster on the result (intrinsics and poses; the
+// principal point as `filter` says), then point_triangulator with those cameras held fixed, so that
 // the proxy gets back the points the filter took (a short track still says where the
 // surface is); work files and logs under `workspace`. Keeps the model as it was when too
 // few points would be left to adjust (under 100, or an image with under 15).

@@ -547,8 +547,13 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
     std::ifstream tracks(workspace / "tracks.txt");
     std::getline(tracks, summary.tracks);
   } else {
+    // The principal point moves only where the chosen model moved it: where the richer
+    // models were refused, it is because it wandered (a tilt every camera shares).
+    bool principal_point_refined = false;
     if (options.camera_model == "auto") {
-      summary.camera_model = SelectCameraModel(model, colmap, workspace).Reason();
+      const CameraModelChoice choice = SelectCameraModel(model, colmap, workspace);
+      summary.camera_model = choice.Reason();
+      principal_point_refined = choice.trials.size() > 1 && choice.trials[1].accepted;
     } else {
       summary.camera_model = options.camera_model + ": as asked (--camera-model)";
     }
@@ -557,7 +562,9 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
       std::vector<std::string> args = {"--Mapper.num_threads", threads};
       args.insert(args.end(), tolerances.begin(), tolerances.end());
       const Retriangulation again{database, fs::absolute(options.photos).lexically_normal(), args};
-      summary.tracks = TightenTracks(model, colmap, workspace, again).Describe();
+      TrackFilter track_filter;
+      track_filter.refine_principal_point = principal_point_refined;
+      summary.tracks = TightenTracks(model, colmap, workspace, again, track_filter).Describe();
     } else {
       summary.tracks = "as mapped";
     }

@@ -330,8 +330,10 @@ TEST(Reconstruct, MiddleburyTempleRingAgainstItsMeasuredCameras) {
             << "ring radius " << ring << ")\n";
   for (const StageTime& s : summary.stages) std::cout << "  stage " << s.stage << ": " << s.seconds << " s\n";
   EXPECT_GE(summary.registered * 100, summary.photos * 95);
-  EXPECT_LE(c.median_center_error, 0.01 * ring);
-  EXPECT_LE(c.worst_center_error, 0.03 * ring);
+  // Measured 0.08% and 0.34% with the tracks filtered (0.155% and 0.54% before).
+  EXPECT_LE(c.median_center_error, 0.004 * ring);
+  EXPECT_LE(c.worst_center_error, 0.012 * ring);
+  EXPECT_NE(summary.tracks.find("adjusted again"), std::string::npos) << summary.tracks;
 
   // templeR0032-0047 come out turned 180 degrees about their optical axes, centres right:
   // in this copy of the data those photos are stored upside down relative to their
@@ -357,8 +359,11 @@ TEST(Reconstruct, MiddleburyTempleRingAgainstItsMeasuredCameras) {
   std::cout << "after undoing the half turn of " << turned << " views: median rotation error "
             << errors[errors.size() / 2] << " deg, worst " << errors.back() << " deg\n";
   EXPECT_EQ(turned, turned_expected);
-  EXPECT_LE(errors[errors.size() / 2], 1.5);
-  EXPECT_LE(errors.back(), 2.5);
+  // Measured median 0.76-0.82 deg, worst 0.92-0.95 deg. A principal point the last
+  // adjustment lets wander (which the model selection refused) tilts every view: 1.43 /
+  // 1.53 deg (docs/benchmarks.md, "Issue 12, the tracks the last adjustment trusts").
+  EXPECT_LE(errors[errors.size() / 2], 1.1);
+  EXPECT_LE(errors.back(), 1.3);
 }
 
 }  // namespace
