@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "io/core/error.h"
 #include "io/core/format.h"
@@ -9,17 +10,22 @@
 namespace ulr {
 namespace fs = std::filesystem;
 
+double ObservationError(const ColmapModel& model, const ColmapPoint3D& point, const ColmapTrackElement& t) {
+  const ColmapImage& image = model.images.at(t.image_id);
+  const Eigen::Vector3d x = image.CamFromWorld() * point.xyz;
+  if (!(x.z() > 0)) return std::numeric_limits<double>::infinity();
+  return (ImageFromCamera(model.cameras.at(image.camera_id).intrinsics, x) - image.points2D.at(t.point2D_idx).xy)
+      .norm();
+}
+
 double ReprojectionRms(const ColmapModel& model) {
   double sum = 0.0;
   size_t count = 0;
   for (const auto& [id, point] : model.points3D) {
     for (const ColmapTrackElement& t : point.track) {
-      const ColmapImage& image = model.images.at(t.image_id);
-      const Eigen::Vector3d x = image.CamFromWorld() * point.xyz;
-      if (!(x.z() > 0)) continue;
-      const Eigen::Vector2d residual = ImageFromCamera(model.cameras.at(image.camera_id).intrinsics, x) -
-                                       image.points2D.at(t.point2D_idx).xy;
-      sum += residual.squaredNorm();
+      const double error = ObservationError(model, point, t);
+      if (!std::isfinite(error)) continue;
+      sum += error * error;
       ++count;
     }
   }

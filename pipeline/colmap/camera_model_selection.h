@@ -16,7 +16,12 @@
 
 namespace ulr {
 
-// Root mean square of all observations' reprojection errors, pixels.
+// Pixels between where `point` projects in the track element's image and where that
+// image saw it; +inf when the point is behind the camera.
+double ObservationError(const ColmapModel& model, const ColmapPoint3D& point, const ColmapTrackElement& t);
+
+// Root mean square of all observations' reprojection errors (those in front of their
+// cameras), pixels.
 double ReprojectionRms(const ColmapModel& model);
 
 // The same cameras in the next richer model, with the new terms at zero (so the

@@ -14,16 +14,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Pixels between where `point` projects in the element's image and where it was seen;
-// +inf behind the camera.
-double ObservationError(const ColmapModel& model, const ColmapPoint3D& point, const ColmapTrackElement& t) {
-  const ColmapImage& image = model.images.at(t.image_id);
-  const Eigen::Vector3d x = image.CamFromWorld() * point.xyz;
-  if (!(x.z() > 0)) return std::numeric_limits<double>::infinity();
-  return (ImageFromCamera(model.cameras.at(image.camera_id).intrinsics, x) - image.points2D.at(t.point2D_idx).xy)
-      .norm();
-}
-
 // The widest angle between two of the track's rays, degrees.
 double WidestAngleDeg(const ColmapModel& model, const ColmapPoint3D& point) {
   std::vector<Eigen::Vector3d> rays;

@@ -126,21 +126,31 @@ bool InFrame(const PinholeCamera& camera, const Vector2d& pixel) {
   return pixel.x() >= 0.5 && pixel.y() >= 0.5 && pixel.x() <= camera.width - 0.5 && pixel.y() <= camera.height - 0.5;
 }
 
+// The pixel `point` (local frame) falls in, with its camera depth; false behind the
+// camera or out of frame.
+bool PixelOf(const WorkingView& view, const Vector3d& point, int& x, int& y, double& depth) {
+  const Vector3d p = view.cam_from_local * point;
+  if (!(p.z() > 0)) return false;
+  const Vector2d pixel = view.camera.Project(p);
+  if (!InFrame(view.camera, pixel)) return false;
+  x = std::min(static_cast<int>(pixel.x()), view.camera.width - 1);
+  y = std::min(static_cast<int>(pixel.y()), view.camera.height - 1);
+  depth = p.z();
+  return true;
+}
+
 // Whether `view` sees `point` (local frame): in front, in frame, inside its mask, not
 // behind the proxy, and facing it within kMinCosine. Returns the cosine, or 0.
 double Sees(const WorkingView& view, const Vector3d& point, const Vector3d& normal) {
   const Vector3d to_camera = (view.centre - point).normalized();
   const double cosine = normal.dot(to_camera);
   if (!(cosine > kMinCosine)) return 0.0;
-  const Vector3d p = view.cam_from_local * point;
-  if (!(p.z() > 0)) return 0.0;
-  const Vector2d pixel = view.camera.Project(p);
-  if (!InFrame(view.camera, pixel)) return 0.0;
-  const int x = std::min(static_cast<int>(pixel.x()), view.camera.width - 1);
-  const int y = std::min(static_cast<int>(pixel.y()), view.camera.height - 1);
+  int x = 0, y = 0;
+  double z = 0;
+  if (!PixelOf(view, point, x, y, z)) return 0.0;
   if (!view.mask.empty() && !view.mask.at<uint8_t>(y, x)) return 0.0;
   const float depth = view.depth.at<float>(y, x);
-  if (std::isfinite(depth) && p.z() > depth * (1.0 + kDepthTolerance)) return 0.0;
+  if (std::isfinite(depth) && z > depth * (1.0 + kDepthTolerance)) return 0.0;
   return cosine;
 }
 
@@ -357,13 +367,9 @@ size_t RevertRegionsThatUncover(const TriangleMesh& mesh, const std::vector<Vect
     cv::dilate(lost, lost, cv::Mat(), cv::Point(-1, -1), 2);  // the vertices within 2 px answer for a pixel
     for (size_t i = 0; i < mesh.vertices.size(); ++i) {
       if (!kept.contains(region_of[i]) || offsets[i] == 0) continue;
-      const Vector3d p = view.cam_from_local * mesh.vertices[i];
-      if (!(p.z() > 0)) continue;
-      const Vector2d pixel = view.camera.Project(p);
-      if (!InFrame(view.camera, pixel)) continue;
-      const int x = std::min(static_cast<int>(pixel.x()), view.camera.width - 1);
-      const int y = std::min(static_cast<int>(pixel.y()), view.camera.height - 1);
-      if (lost.at<uint8_t>(y, x)) uncovering.insert(region_of[i]);
+      int x = 0, y = 0;
+      double z = 0;
+      if (PixelOf(view, mesh.vertices[i], x, y, z) && lost.at<uint8_t>(y, x)) uncovering.insert(region_of[i]);
     }
   }
   for (const auto& region : uncovering) kept.erase(region);
