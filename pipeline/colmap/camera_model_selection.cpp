@@ -32,6 +32,19 @@ double ReprojectionRms(const ColmapModel& model) {
   return count > 0 ? std::sqrt(sum / static_cast<double>(count)) : 0.0;
 }
 
+ColmapModel AdjustBundle(const ColmapModel& model, const ColmapInstallation& colmap, const fs::path& in,
+                         const fs::path& out, const fs::path& log, bool refine_principal_point) {
+  fs::remove_all(in);
+  fs::remove_all(out);
+  fs::create_directories(out);
+  WriteColmapBinary(model, in);
+  RunColmap(colmap, "bundle_adjuster",
+            {"--input_path", in.string(), "--output_path", out.string(), "--BundleAdjustment.refine_principal_point",
+             refine_principal_point ? "1" : "0", "--BundleAdjustment.max_num_iterations", "100"},
+            log);
+  return ReadColmapModel(out);
+}
+
 CameraIntrinsics PromoteIntrinsics(const CameraIntrinsics& c) {
   CameraIntrinsics out = c;
   const std::vector<double>& p = c.params;
@@ -100,16 +113,10 @@ CameraModelChoice SelectCameraModel(ColmapModel& model, const ColmapInstallation
     ColmapModel candidate = model;
     for (auto& [id, camera] : candidate.cameras) camera.intrinsics = PromoteIntrinsics(camera.intrinsics);
     const std::string name(CameraModelName(candidate.cameras.begin()->second.intrinsics.model));
-    const fs::path in = workspace / ("intrinsics_" + name) / "start";
-    const fs::path out = workspace / ("intrinsics_" + name) / "refined";
-    fs::remove_all(in.parent_path());
-    fs::create_directories(out);
-    WriteColmapBinary(candidate, in);
-    RunColmap(colmap, "bundle_adjuster",
-              {"--input_path", in.string(), "--output_path", out.string(),
-               "--BundleAdjustment.refine_principal_point", "1", "--BundleAdjustment.max_num_iterations", "100"},
-              workspace / ("bundle_adjuster_" + name + ".log"));
-    candidate = ReadColmapModel(out);
+    fs::remove_all(workspace / ("intrinsics_" + name));
+    candidate = AdjustBundle(candidate, colmap, workspace / ("intrinsics_" + name) / "start",
+                             workspace / ("intrinsics_" + name) / "refined",
+                             workspace / ("bundle_adjuster_" + name + ".log"), true);
     CameraModelTrial trial{name, ReprojectionRms(candidate), false, ""};
     const double previous = choice.trials.back().rms_px;
     std::string why;

@@ -24,6 +24,13 @@ double ObservationError(const ColmapModel& model, const ColmapPoint3D& point, co
 // cameras), pixels.
 double ReprojectionRms(const ColmapModel& model);
 
+// COLMAP's bundle_adjuster on `model` (intrinsics and poses, the principal point when
+// asked, 100 iterations at most): written to `in`, adjusted into `out` (both replaced),
+// logged to `log`. Returns the adjusted model.
+ColmapModel AdjustBundle(const ColmapModel& model, const ColmapInstallation& colmap, const std::filesystem::path& in,
+                         const std::filesystem::path& out, const std::filesystem::path& log,
+                         bool refine_principal_point);
+
 // The same cameras in the next richer model, with the new terms at zero (so the
 // projection is unchanged): SIMPLE_RADIAL -> OPENCV -> FULL_OPENCV. Throws for others.
 CameraIntrinsics PromoteIntrinsics(const CameraIntrinsics& camera);

@@ -87,16 +87,9 @@ TrackFilterReport TightenTracks(ColmapModel& model, const ColmapInstallation& co
     report.rms_after_px = report.rms_before_px;
     return report;
   }
-  const fs::path in = workspace / "tracks_filtered", out = workspace / "tracks_adjusted";
-  fs::remove_all(in);
-  fs::remove_all(out);
-  fs::create_directories(out);
-  WriteColmapBinary(filtered, in);
-  RunColmap(colmap, "bundle_adjuster",
-            {"--input_path", in.string(), "--output_path", out.string(), "--BundleAdjustment.refine_principal_point",
-             filter.refine_principal_point ? "1" : "0", "--BundleAdjustment.max_num_iterations", "100"},
-            workspace / "bundle_adjuster_tracks.log");
-  ColmapModel adjusted = ReadColmapModel(out);
+  const fs::path out = workspace / "tracks_adjusted";
+  const ColmapModel adjusted = AdjustBundle(filtered, colmap, workspace / "tracks_filtered", out,
+                                            workspace / "bundle_adjuster_tracks.log", filter.refine_principal_point);
   report.rms_after_px = ReprojectionRms(adjusted);
   report.adjusted = true;
   const fs::path triangulated = workspace / "tracks_triangulated";
