@@ -46,8 +46,9 @@ CellBuckets BucketPoints(const std::vector<Eigen::Vector3d>& points, double radi
 PointBuckets::PointBuckets(const std::vector<Eigen::Vector3d>& points, double radius, int max_cells_along)
     : points_(points), radius_(radius), buckets_(BucketPoints(points, radius, max_cells_along)) {}
 
-bool PointBuckets::AnyWithin(const Eigen::Vector3d& q) const {
-  if (points_.empty()) return false;
+template <typename Visit>
+void PointBuckets::VisitWithin(const Eigen::Vector3d& q, const Visit& visit) const {
+  if (points_.empty()) return;
   const CellLattice& lattice = buckets_.lattice();
   const Eigen::Vector3i c = lattice.CellOf(q);
   const double radius2 = radius_ * radius_;
@@ -56,10 +57,35 @@ bool PointBuckets::AnyWithin(const Eigen::Vector3d& q) const {
       for (int x = c.x() - 1; x <= c.x() + 1; ++x) {
         if (!lattice.Contains(x, y, z)) continue;
         for (const uint32_t i : buckets_.Items(x, y, z)) {
-          if ((points_[i] - q).squaredNorm() < radius2) return true;
+          if ((points_[i] - q).squaredNorm() < radius2 && !visit(i)) return;
         }
       }
-  return false;
+}
+
+bool PointBuckets::AnyWithin(const Eigen::Vector3d& q) const {
+  bool any = false;
+  VisitWithin(q, [&](uint32_t) { return !(any = true); });
+  return any;
+}
+
+std::optional<uint32_t> PointBuckets::NearestWithin(const Eigen::Vector3d& q) const {
+  std::optional<uint32_t> nearest;
+  double best = 0.0;
+  VisitWithin(q, [&](uint32_t i) {
+    const double d = (points_[i] - q).squaredNorm();
+    if (!nearest || d < best) nearest = i, best = d;
+    return true;
+  });
+  return nearest;
+}
+
+std::vector<uint32_t> PointBuckets::AllWithin(const Eigen::Vector3d& q) const {
+  std::vector<uint32_t> within;
+  VisitWithin(q, [&](uint32_t i) {
+    within.push_back(i);
+    return true;
+  });
+  return within;
 }
 
 }  // namespace ulr

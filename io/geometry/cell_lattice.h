@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -95,8 +96,16 @@ class PointBuckets {
  public:
   PointBuckets(const std::vector<Eigen::Vector3d>& points, double radius, int max_cells_along = 256);
   bool AnyWithin(const Eigen::Vector3d& q) const;
+  // The point nearest to q within the radius, if any.
+  std::optional<uint32_t> NearestWithin(const Eigen::Vector3d& q) const;
+  // Every point within the radius of q, in no particular order.
+  std::vector<uint32_t> AllWithin(const Eigen::Vector3d& q) const;
 
  private:
+  // Calls visit(i) for the points within the radius of q until it returns false.
+  template <typename Visit>
+  void VisitWithin(const Eigen::Vector3d& q, const Visit& visit) const;
+
   const std::vector<Eigen::Vector3d>& points_;
   double radius_;
   CellBuckets buckets_;

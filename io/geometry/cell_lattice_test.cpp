@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "io/core/error.h"
@@ -48,14 +49,25 @@ TEST(PointBuckets, AnswersAsABruteForceSearchWould) {
     const PointBuckets buckets(points, radius, /*max_cells_along=*/8);  // cells wider than small radii
     for (int q = 0; q < 2000; ++q) {
       const Vector3d query = 1.3 * Vector3d(coordinate(engine), coordinate(engine), coordinate(engine));
-      bool expected = false;
-      for (const Vector3d& p : points) expected = expected || (p - query).squaredNorm() < radius * radius;
-      ASSERT_EQ(buckets.AnyWithin(query), expected) << "radius " << radius << " query " << query.transpose();
+      std::vector<uint32_t> within;
+      std::optional<uint32_t> nearest;
+      for (uint32_t i = 0; i < points.size(); ++i) {
+        const double d2 = (points[i] - query).squaredNorm();
+        if (d2 >= radius * radius) continue;
+        within.push_back(i);
+        if (!nearest || d2 < (points[*nearest] - query).squaredNorm()) nearest = i;
+      }
+      ASSERT_EQ(buckets.AnyWithin(query), !within.empty()) << "radius " << radius << " query " << query.transpose();
+      ASSERT_EQ(buckets.NearestWithin(query), nearest) << "radius " << radius << " query " << query.transpose();
+      std::vector<uint32_t> found = buckets.AllWithin(query);
+      std::sort(found.begin(), found.end());
+      ASSERT_EQ(found, within) << "radius " << radius << " query " << query.transpose();
     }
     EXPECT_TRUE(buckets.AnyWithin(Vector3d(1.0 + 0.5 * radius, 1.0, 0.5)));
   }
   const std::vector<Vector3d> none;
   EXPECT_FALSE(PointBuckets(none, 1.0).AnyWithin(Vector3d::Zero()));
+  EXPECT_FALSE(PointBuckets(none, 1.0).NearestWithin(Vector3d::Zero()));
 }
 
 }  // namespace

@@ -149,6 +149,33 @@ std::vector<std::vector<uint32_t>> BoundaryLoops(const TriangleMesh& mesh) {
   return loops;
 }
 
+std::vector<bool> FacesReachedFromBoundary(const TriangleMesh& mesh, const std::vector<bool>& through) {
+  internal::CheckFaceIndices(mesh, "FacesReachedFromBoundary");
+  std::vector<std::vector<uint32_t>> faces_of(mesh.vertices.size());
+  for (uint32_t f = 0; f < mesh.faces.size(); ++f) {
+    for (const uint32_t v : mesh.faces[f]) faces_of[v].push_back(f);
+  }
+  std::vector<bool> reached(mesh.faces.size(), false);
+  std::vector<uint32_t> frontier;
+  for (const auto& loop : BoundaryLoops(mesh)) {
+    for (const uint32_t v : loop) {
+      for (const uint32_t f : faces_of[v]) {
+        if (through[f] && !reached[f]) reached[f] = true, frontier.push_back(f);
+      }
+    }
+  }
+  while (!frontier.empty()) {
+    const uint32_t f = frontier.back();
+    frontier.pop_back();
+    for (const uint32_t v : mesh.faces[f]) {
+      for (const uint32_t g : faces_of[v]) {
+        if (through[g] && !reached[g]) reached[g] = true, frontier.push_back(g);
+      }
+    }
+  }
+  return reached;
+}
+
 TopologyReport CleanTopology(TriangleMesh& mesh, const TopologyCleanup& cleanup) {
   TopologyReport report;
   if (mesh.faces.empty()) return report;

@@ -30,6 +30,11 @@ FaceComponents ConnectedComponents(const TriangleMesh& mesh);
 // at a vertex (a pinch) they are split into simple loops there.
 std::vector<std::vector<uint32_t>> BoundaryLoops(const TriangleMesh& mesh);
 
+// The faces of `through` (a flag per face) that a walk from the mesh's boundary reaches
+// stepping only on such faces (faces sharing a vertex are neighbours): a region that
+// touches an opening, as opposed to islands of flagged faces inside the surface.
+std::vector<bool> FacesReachedFromBoundary(const TriangleMesh& mesh, const std::vector<bool>& through);
+
 struct TopologyCleanup {
   double min_component_share = 0.02;  // islands smaller than this share of the largest's area go
   size_t max_hole_edges = 48;          // holes with more edges than this stay open

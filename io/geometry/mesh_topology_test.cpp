@@ -9,6 +9,7 @@
 #include <set>
 #include <numbers>
 
+#include "tests/mesh_checks.h"
 #include "tests/uv_sphere.h"
 
 namespace ulr {
@@ -16,18 +17,10 @@ namespace {
 
 using Eigen::Vector3d;
 
+using testing::UnpairedEdges;
 using testing::UvSphere;
 using testing::UvSphereVertex;
 
-// Directed edges without their twin: 0 for a closed, consistently oriented surface.
-size_t UnpairedEdges(const TriangleMesh& mesh) {
-  std::map<std::pair<uint32_t, uint32_t>, int> edges;
-  for (const auto& f : mesh.faces)
-    for (int k = 0; k < 3; ++k) ++edges[{f[k], f[(k + 1) % 3]}];
-  size_t unpaired = 0;
-  for (const auto& [e, n] : edges) unpaired += n != 1 || !edges.contains({e.second, e.first});
-  return unpaired;
-}
 
 TriangleMesh Merge(TriangleMesh a, const TriangleMesh& b) {
   const auto offset = static_cast<uint32_t>(a.vertices.size());
@@ -126,6 +119,29 @@ TEST(MeshTopology, HolesThatTouchAtAVertexAreTwoHoles) {
   const TopologyReport report = CleanTopology(punched);
   EXPECT_EQ(report.holes_closed, 2u);
   EXPECT_EQ(UnpairedEdges(punched), 0u);
+}
+
+TEST(MeshTopology, AWalkFromTheBoundaryStepsOnlyOnFlaggedFaces) {
+  // A bowl of 8 rings: faces of the two rings at the rim flagged on a quarter of the
+  // way round, and faces of the second ring from the bottom flagged all round.
+  const TriangleMesh bowl = UvSphere(Vector3d::Zero(), 1.0, 16, 24, 8);
+  std::vector<bool> flagged(bowl.faces.size()), near_rim(bowl.faces.size());
+  for (size_t f = 0; f < bowl.faces.size(); ++f) {
+    const Vector3d c = (bowl.vertices[bowl.faces[f][0]] + bowl.vertices[bowl.faces[f][1]] +
+                        bowl.vertices[bowl.faces[f][2]]) / 3.0;
+    const double angle = std::atan2(c.y(), c.x());
+    near_rim[f] = c.z() > -0.3 && angle > 0.1 && angle < 1.5;
+    flagged[f] = near_rim[f] || (c.z() < -0.85 && c.z() > -0.95);
+  }
+  ASSERT_GT(std::count(near_rim.begin(), near_rim.end(), true), 10);
+  ASSERT_GT(std::count(flagged.begin(), flagged.end(), true), std::count(near_rim.begin(), near_rim.end(), true));
+  EXPECT_EQ(FacesReachedFromBoundary(bowl, flagged), near_rim) << "the ring near the bottom touches no rim";
+  EXPECT_EQ(FacesReachedFromBoundary(bowl, std::vector<bool>(bowl.faces.size(), false)),
+            std::vector<bool>(bowl.faces.size(), false));
+  const TriangleMesh sphere = UvSphere(Vector3d::Zero(), 1.0, 16, 24);
+  EXPECT_EQ(FacesReachedFromBoundary(sphere, std::vector<bool>(sphere.faces.size(), true)),
+            std::vector<bool>(sphere.faces.size(), false))
+      << "a closed mesh has no boundary to start from";
 }
 
 TEST(MeshTopology, KeepFacesCarriesNormalsAndColours) {

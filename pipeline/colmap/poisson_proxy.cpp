@@ -36,13 +36,22 @@ TriangleMesh OrientTowardsCameras(const std::vector<SeenPoint>& points, size_t m
   return cloud;
 }
 
-TriangleMesh KeepFacesInside(const TriangleMesh& mesh, const InsideTest& inside) {
-  std::vector<Eigen::Vector3d> centroids;
-  centroids.reserve(mesh.faces.size());
+TriangleMesh FaceCentroids(const TriangleMesh& mesh) {
+  TriangleMesh centroids;
+  centroids.vertices.reserve(mesh.faces.size());
+  centroids.normals.reserve(mesh.faces.size());
   for (const auto& face : mesh.faces) {
-    centroids.push_back((mesh.vertices[face[0]] + mesh.vertices[face[1]] + mesh.vertices[face[2]]) / 3.0);
+    const Eigen::Vector3d &a = mesh.vertices[face[0]], &b = mesh.vertices[face[1]], &c = mesh.vertices[face[2]];
+    centroids.vertices.push_back((a + b + c) / 3.0);
+    const Eigen::Vector3d normal = (b - a).cross(c - a);
+    const double length = normal.norm();
+    centroids.normals.push_back(length > 0.0 ? Eigen::Vector3d(normal / length) : Eigen::Vector3d::UnitZ());
   }
-  return KeepFaces(mesh, inside(centroids));
+  return centroids;
+}
+
+TriangleMesh KeepFacesInside(const TriangleMesh& mesh, const InsideTest& inside) {
+  return KeepFaces(mesh, inside(FaceCentroids(mesh)));
 }
 
 PoissonProxy MeshWithPoisson(const ColmapInstallation& colmap, const TriangleMesh& cloud, const TriangleMesh& measured,

@@ -31,8 +31,15 @@ struct SeenPoint {
 // cancel is dropped): the oriented samples Poisson meshing needs.
 TriangleMesh OrientTowardsCameras(const std::vector<SeenPoint>& points, size_t min_views = 3);
 
-// Which of the given points lie inside the object; one flag per point, in order.
-using InsideTest = std::function<std::vector<bool>(const std::vector<Eigen::Vector3d>&)>;
+// A flag per face of a mesh, read from its faces' centroids (with the faces' unit
+// normals, as FaceCentroids gives them), in order.
+using CentroidTest = std::function<std::vector<bool>(const TriangleMesh& centroids)>;
+// Which faces lie inside the object.
+using InsideTest = CentroidTest;
+
+// The faces' centroids as points, each with its face's unit normal (+z for a face
+// without area).
+TriangleMesh FaceCentroids(const TriangleMesh& mesh);
 
 // The faces whose centroid `inside` keeps, and the vertices they use.
 TriangleMesh KeepFacesInside(const TriangleMesh& mesh, const InsideTest& inside);

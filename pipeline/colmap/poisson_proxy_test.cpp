@@ -23,9 +23,11 @@ TriangleMesh TwoTriangles() {
 }
 
 TEST(PoissonProxy, KeepFacesInsideDropsFacesAndTheirUnusedVertices) {
-  const InsideTest left_of_one = [](const std::vector<Vector3d>& points) {
+  const InsideTest left_of_one = [](const TriangleMesh& centroids) {
     std::vector<bool> flags;
-    for (const Vector3d& p : points) flags.push_back(p.x() < 1.0);
+    for (const Vector3d& p : centroids.vertices) flags.push_back(p.x() < 1.0);
+    EXPECT_EQ(centroids.normals.size(), centroids.vertices.size());
+    for (const Vector3d& n : centroids.normals) EXPECT_NEAR(n.norm(), 1.0, 1e-12);
     return flags;
   };
   const TriangleMesh kept = KeepFacesInside(TwoTriangles(), left_of_one);
@@ -36,8 +38,8 @@ TEST(PoissonProxy, KeepFacesInsideDropsFacesAndTheirUnusedVertices) {
     EXPECT_EQ(kept.vertices[kept.faces[0][k]], TwoTriangles().vertices[k]);
     EXPECT_EQ(kept.colors[kept.faces[0][k]][0], k + 1);  // colours follow their vertices
   }
-  const TriangleMesh none = KeepFacesInside(TwoTriangles(), [](const std::vector<Vector3d>& points) {
-    return std::vector<bool>(points.size(), false);
+  const TriangleMesh none = KeepFacesInside(TwoTriangles(), [](const TriangleMesh& centroids) {
+    return std::vector<bool>(centroids.vertices.size(), false);
   });
   EXPECT_TRUE(none.faces.empty());
   EXPECT_TRUE(none.vertices.empty());

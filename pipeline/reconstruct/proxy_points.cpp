@@ -101,8 +101,7 @@ bool CropToWhereCamerasLook(const ColmapModel& model, TriangleMesh& cloud, std::
   return true;
 }
 
-// The chosen points with normals pointing at the cameras that see them.
-TriangleMesh OrientedPoints(const ColmapModel& model, const std::vector<uint64_t>& ids) {
+std::vector<SeenPoint> SeenPoints(const ColmapModel& model, const std::vector<uint64_t>& ids) {
   std::vector<SeenPoint> points;
   for (const uint64_t id : ids) {
     const ColmapPoint3D& point = model.points3D.at(id);
@@ -111,7 +110,12 @@ TriangleMesh OrientedPoints(const ColmapModel& model, const std::vector<uint64_t
       seen.seen_from.push_back(CameraCenter(model.images.at(t.image_id).CamFromWorld()));
     }
   }
-  return OrientTowardsCameras(points);
+  return points;
+}
+
+// The chosen points with normals pointing at the cameras that see them.
+TriangleMesh OrientedPoints(const ColmapModel& model, const std::vector<uint64_t>& ids) {
+  return OrientTowardsCameras(SeenPoints(model, ids));
 }
 
 // With masks: the visual hull fills where the sparse points leave gaps (samples of its

@@ -11,6 +11,7 @@
 #include "io/colmap/colmap_model.h"
 #include "io/geometry/mesh.h"
 #include "io/geometry/voxel_grid.h"
+#include "pipeline/colmap/poisson_proxy.h"
 #include "pipeline/reconstruct/visual_hull.h"
 
 namespace ulr {
@@ -44,6 +45,8 @@ bool CropToWhereCamerasLook(const ColmapModel& model, TriangleMesh& cloud, std::
 
 // The chosen points with normals pointing at the cameras that see them.
 TriangleMesh OrientedPoints(const ColmapModel& model, const std::vector<uint64_t>& ids);
+// The chosen points and the centres of the cameras that see them.
+std::vector<SeenPoint> SeenPoints(const ColmapModel& model, const std::vector<uint64_t>& ids);
 
 // With masks: the visual hull fills where the sparse points leave gaps (samples of its
 // outline outside the voxels that hold sparse points, and hiding none, join the cloud),

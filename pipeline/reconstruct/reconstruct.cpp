@@ -32,6 +32,7 @@
 #include "pipeline/colmap/workspace.h"
 #include "pipeline/import/photo_bundle.h"
 #include "pipeline/progress.h"
+#include "pipeline/reconstruct/inner_walls.h"
 #include "pipeline/reconstruct/input_checks.h"
 #include "pipeline/reconstruct/mask_estimate.h"
 #include "pipeline/reconstruct/photo_refinement.h"
@@ -633,11 +634,11 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
     // clip's width: docs/benchmarks.md).
     InsideTest inside;
     if (hull) {
-      inside = [&, tolerance = 1.5 * hull->grid.cell_size](const std::vector<Eigen::Vector3d>& points) {
+      inside = [&, tolerance = 1.5 * hull->grid.cell_size](const TriangleMesh& centroids) {
         const std::vector<double> distance =
-            SilhouetteDistance(points, model, masks, std::stoi(threads), hull->voting, offsets);
-        std::vector<bool> flags(points.size());
-        for (size_t i = 0; i < points.size(); ++i) flags[i] = std::isfinite(distance[i]) && distance[i] >= -tolerance;
+            SilhouetteDistance(centroids.vertices, model, masks, std::stoi(threads), hull->voting, offsets);
+        std::vector<bool> flags(distance.size());
+        for (size_t i = 0; i < distance.size(); ++i) flags[i] = std::isfinite(distance[i]) && distance[i] >= -tolerance;
         return flags;
       };
     }
@@ -645,6 +646,19 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
     proxy_reused = !poisson.ran;
     mesh = std::move(poisson.mesh);
     summary.proxy_route = StrCat("points (", selection, ") + ", poisson.route);
+    if (!dense) {
+      // The space the photos see through: faces that hide measured points from photos
+      // that saw past them (the rule that drops hull samples). The lid Poisson lays over
+      // a bowl's opening survives the silhouettes' clip near the rim; a shell's rim is
+      // cut back through it before the inner wall joins there.
+      CentroidTest free_space;
+      if (hull) {
+        free_space = [&, margin = 3 * hull->grid.cell_size](const TriangleMesh& centroids) {
+          return HidesSeenPoints(centroids, model, ids, margin);
+        };
+      }
+      summary.proxy_route += "; " + AddInnerWalls(mesh, SeenPoints(model, ids), free_space).Describe();
+    }
   }
   proxy.Finish(proxy_reused);
 

@@ -346,8 +346,8 @@ TriangleMesh SilhouetteSurfaceSamples(const VoxelGrid& grid, const ColmapModel& 
   return samples;
 }
 
-TriangleMesh SamplesNotHidingPoints(const TriangleMesh& samples, const ColmapModel& model,
-                                    const std::vector<uint64_t>& point_ids, double margin) {
+std::vector<bool> HidesSeenPoints(const TriangleMesh& samples, const ColmapModel& model,
+                                  const std::vector<uint64_t>& point_ids, double margin) {
   std::map<uint32_t, std::vector<Sighting>> seen_by;  // image id -> the points it observes
   for (const uint64_t id : point_ids) {
     const ColmapPoint3D& point = model.points3D.at(id);
@@ -406,9 +406,17 @@ TriangleMesh SamplesNotHidingPoints(const TriangleMesh& samples, const ColmapMod
       }  // nearer than the sample: hidden in this photo, which says nothing
     }
   }
+  std::vector<bool> hides(samples.vertices.size());
+  for (size_t i = 0; i < samples.vertices.size(); ++i) hides[i] = seen_past[i] >= 2 && seen_past[i] >= seen_on[i];
+  return hides;
+}
+
+TriangleMesh SamplesNotHidingPoints(const TriangleMesh& samples, const ColmapModel& model,
+                                    const std::vector<uint64_t>& point_ids, double margin) {
+  const std::vector<bool> hides = HidesSeenPoints(samples, model, point_ids, margin);
   TriangleMesh kept;
   for (size_t i = 0; i < samples.vertices.size(); ++i) {
-    if (seen_past[i] >= 2 && seen_past[i] >= seen_on[i]) continue;
+    if (hides[i]) continue;
     kept.vertices.push_back(samples.vertices[i]);
     kept.normals.push_back(samples.normals[i]);
     kept.colors.push_back(samples.colors[i]);

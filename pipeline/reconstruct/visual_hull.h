@@ -138,5 +138,8 @@ TriangleMesh SilhouetteSurfaceSamples(const VoxelGrid& grid, const ColmapModel& 
 // surface do not drop it for the handful whose nearest point is one behind it.
 TriangleMesh SamplesNotHidingPoints(const TriangleMesh& samples, const ColmapModel& model,
                                     const std::vector<uint64_t>& point_ids, double margin);
+// The same rule as flags, one per sample (true: it hides points, the space is free).
+std::vector<bool> HidesSeenPoints(const TriangleMesh& samples, const ColmapModel& model,
+                                  const std::vector<uint64_t>& point_ids, double margin);
 
 }  // namespace ulr
