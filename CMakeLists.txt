@@ -28,6 +28,18 @@ function(ulr_precompile_headers target)
   endif()
 endfunction()
 
+# Unity build: each target's sources compiled 16 to a translation unit, so the heavy
+# headers (nlohmann-json, Eigen, GoogleTest) are parsed and their templates instantiated
+# once per 16 files, not once per file: a clean build on 2 cores takes 180 s against 320
+# (docs/benchmarks.md, "The test suite"). Helpers in anonymous namespaces must then have
+# names unique to their file (or live in one shared header). Off: one file per unit,
+# for quick rebuilds while editing one file.
+option(ULR_UNITY_BUILD "Compile sources in batches of 16 (a faster clean build)" ON)
+if(ULR_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 16)
+endif()
+
 # Every dependency is a Debian 12 package (config/packages.txt); nothing is downloaded.
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.11 REQUIRED)

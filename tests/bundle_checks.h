@@ -9,7 +9,7 @@
 #include "io/bundle/bundle.h"
 #include "pipeline/eval/eval.h"
 
-namespace ulr::testing {
+namespace ulr::testkit {
 
 // The same cameras view by view: names, intrinsics and world poses (each bundle is
 // re-centred on its own origin) to within `tolerance` (pixels, world units), rotations
@@ -47,4 +47,4 @@ inline void ExpectHeldOutViewsLikeTheTruth(const std::filesystem::path& bundle, 
   EXPECT_NEAR(psnr, truth_psnr, db);
 }
 
-}  // namespace ulr::testing
+}  // namespace ulr::testkit

@@ -11,13 +11,14 @@
 #include <vector>
 
 #include "io/image/image.h"
+#include "tests/have_colmap.h"
 #include "tests/noise_image.h"
 #include "tests/temp_dir.h"
 
 namespace {
 
 namespace fs = std::filesystem;
-using ulr::testing::TempDir;
+using ulr::testkit::TempDir;
 
 struct CommandResult {
   int exit_code;
@@ -277,7 +278,7 @@ void WriteNoisePhotos(const fs::path& folder, int count, int width, int height) 
   fs::create_directories(folder);
   for (int i = 0; i < count; ++i) {
     ulr::WriteImage(folder / ("noise_" + std::to_string(i) + ".png"),
-                    ulr::testing::NoiseImage(width, height, static_cast<uint32_t>(7 + i)));
+                    ulr::testkit::NoiseImage(width, height, static_cast<uint32_t>(7 + i)));
   }
 }
 
@@ -335,7 +336,7 @@ TEST(Cli, ReconstructNeedsAWorkingColmap) {
 }
 
 TEST(Cli, ReconstructNeverReplacesABundleWithoutForce) {
-  if (std::system("command -v colmap > /dev/null 2>&1") != 0) GTEST_SKIP() << "colmap is not installed";
+  if (!ulr::testkit::HaveColmap()) GTEST_SKIP() << "colmap is not installed";
   TempDir tmp;
   WriteNoisePhotos(tmp / "photos", 3, 64, 48);
   fs::create_directories(tmp / "out");
@@ -350,7 +351,7 @@ TEST(Cli, ReconstructNeverReplacesABundleWithoutForce) {
 }
 
 TEST(Cli, ReconstructSaysWhichPhotosFailedToRegister) {
-  if (std::system("command -v colmap > /dev/null 2>&1") != 0) GTEST_SKIP() << "colmap is not installed";
+  if (!ulr::testkit::HaveColmap()) GTEST_SKIP() << "colmap is not installed";
   TempDir tmp;
   // Unrelated photos: features everywhere, but no two photos show the same scene.
   WriteNoisePhotos(tmp / "photos", 5, 96, 72);

@@ -7,7 +7,7 @@
 
 #include <csignal>
 
-namespace ulr::testing {
+namespace ulr::testkit {
 
 class FileSizeLimit {
  public:
@@ -29,4 +29,4 @@ class FileSizeLimit {
   void (*previous_handler_)(int) = SIG_DFL;
 };
 
-}  // namespace ulr::testing
+}  // namespace ulr::testkit

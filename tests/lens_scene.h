@@ -8,7 +8,7 @@
 #include "pipeline/synth/synth.h"
 #include "tests/shared_scene.h"
 
-namespace ulr::testing {
+namespace ulr::testkit {
 
 inline std::filesystem::path LensScene() {
   SynthOptions o;
@@ -20,4 +20,4 @@ inline std::filesystem::path LensScene() {
   return SharedScene("lens", o);
 }
 
-}  // namespace ulr::testing
+}  // namespace ulr::testkit

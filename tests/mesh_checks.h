@@ -6,7 +6,7 @@
 
 #include "io/geometry/mesh.h"
 
-namespace ulr::testing {
+namespace ulr::testkit {
 
 // Directed edges without their twin: 0 for a closed, consistently oriented surface.
 inline size_t UnpairedEdges(const TriangleMesh& mesh) {
@@ -18,4 +18,4 @@ inline size_t UnpairedEdges(const TriangleMesh& mesh) {
   return unpaired;
 }
 
-}  // namespace ulr::testing
+}  // namespace ulr::testkit

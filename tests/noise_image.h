@@ -7,7 +7,7 @@
 
 #include "io/image/image.h"
 
-namespace ulr::testing {
+namespace ulr::testkit {
 
 inline Image NoiseImage(int width, int height, uint32_t seed, int channels = 3) {
   Image image(width, height, channels);
@@ -17,4 +17,4 @@ inline Image NoiseImage(int width, int height, uint32_t seed, int channels = 3) 
   return image;
 }
 
-}  // namespace ulr::testing
+}  // namespace ulr::testkit

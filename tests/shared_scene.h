@@ -17,7 +17,7 @@
 #include "pipeline/progress.h"
 #include "pipeline/synth/synth.h"
 
-namespace ulr::testing {
+namespace ulr::testkit {
 
 // An exclusive lock on a file, held for the object's lifetime (flock: released by the
 // kernel if the process dies, so a killed test never blocks the next run).
@@ -68,4 +68,4 @@ inline std::filesystem::path SharedScene(const std::string& name, SynthOptions o
   return dir;
 }
 
-}  // namespace ulr::testing
+}  // namespace ulr::testkit

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <string>
 
-namespace ulr::testing {
+namespace ulr::testkit {
 
 class TempDir {
  public:
@@ -31,4 +31,4 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-}  // namespace ulr::testing
+}  // namespace ulr::testkit

@@ -6,7 +6,7 @@
 
 #include "io/geometry/mesh.h"
 
-namespace ulr::testing {
+namespace ulr::testkit {
 
 // The index of the vertex on ring r (0: south pole, rows: north pole), column c.
 inline uint32_t UvSphereVertex(int rows, int columns, int r, int c) {
@@ -34,4 +34,4 @@ inline TriangleMesh UvSphere(const Eigen::Vector3d& centre, double radius, int r
   return mesh;
 }
 
-}  // namespace ulr::testing
+}  // namespace ulr::testkit

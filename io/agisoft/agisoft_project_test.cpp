@@ -161,7 +161,7 @@ TEST(AgisoftProject, BadXmlIsNamed) {
 }
 
 // A zip written here, with the members given.
-std::string ZipBytes(const testing::TempDir& tmp, const std::vector<std::pair<std::string, std::string>>& members) {
+std::string ZipBytes(const testkit::TempDir& tmp, const std::vector<std::pair<std::string, std::string>>& members) {
   const fs::path file = tmp / "archive.zip";
   int error = 0;
   zip_t* z = zip_open(file.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &error);
@@ -178,7 +178,7 @@ std::string ZipBytes(const testing::TempDir& tmp, const std::vector<std::pair<st
 }
 
 TEST(ZipArchive, ReadsMembersAndRefusesUnsafeOnes) {
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   const std::string bytes = ZipBytes(tmp, {{"doc.xml", kProject}, {"../evil.txt", "x"}, {"big.bin", std::string(5000, 'a')}});
   ZipArchive zip = ZipArchive::FromBytes(bytes, "p.psz");
   EXPECT_TRUE(zip.Has("doc.xml"));

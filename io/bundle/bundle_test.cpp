@@ -9,12 +9,13 @@
 #include "io/image/image.h"
 #include "io/ply/ply.h"
 #include "tests/temp_dir.h"
+#include "tests/text_files.h"
 
 namespace ulr {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::TempDir;
+using testkit::TempDir;
 
 TriangleMesh Tetrahedron() {
   TriangleMesh mesh;
@@ -40,7 +41,7 @@ Bundle WriteSmallBundle(const fs::path& dir, int views = 3) {
   bundle.provenance = {"ulr test", "0", {"in"}, {{"colmap", "3.8"}}, R"({"alpha":16})"};
   for (int i = 0; i < views; ++i) {
     BundleView v;
-    v.name = "v" + std::to_string(i);
+    v.name = StrCat("v", i);
     v.image = fs::path("images") / (v.name + ".png");
     v.camera = {40, 30, 35.0 + i, 36.0 + 1.0 / 7.0, 20.25, 14.75};
     v.cam_from_local = SomePose(0.1 + i);
@@ -58,11 +59,8 @@ Bundle WriteSmallBundle(const fs::path& dir, int views = 3) {
   return bundle;
 }
 
-std::string ReadText(const fs::path& p) {
-  std::ifstream in(p);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-void WriteText(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
+using testkit::ReadText;
+using testkit::WriteText;
 
 // Edits bundle.json with a regex and expects ReadBundle to fail mentioning `expected`.
 void ExpectReadFails(const fs::path& dir, const std::string& expected) {

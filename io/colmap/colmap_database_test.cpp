@@ -46,7 +46,7 @@ TEST(ColmapDatabase, PairIdsUnpackAsColmapPacksThem) {
 }
 
 TEST(ColmapDatabase, ReadsFeatureCountsAndTheVerifiedPairs) {
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   MakeDatabase(tmp / "database.db", "INSERT INTO two_view_geometries VALUES (" + std::to_string(PairId(1, 2)) +
                                         ", 240, 2, NULL, 2), (" + std::to_string(PairId(1, 3)) +
                                         ", 0, 2, NULL, 1), (" + std::to_string(PairId(2, 3)) + ", 31, 2, NULL, 3);");
@@ -62,7 +62,7 @@ TEST(ColmapDatabase, ReadsFeatureCountsAndTheVerifiedPairs) {
 }
 
 TEST(ColmapDatabase, ClearingTheMatchesKeepsTheFeatures) {
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   MakeDatabase(tmp / "database.db", "INSERT INTO two_view_geometries VALUES (" + std::to_string(PairId(1, 2)) +
                                         ", 240, 2, NULL, 2); INSERT INTO matches VALUES (" +
                                         std::to_string(PairId(1, 2)) + ", 300, 2, NULL);");
@@ -84,7 +84,7 @@ TEST(ColmapDatabase, ClearingTheMatchesKeepsTheFeatures) {
 }
 
 TEST(ColmapDatabase, WhatIsNotAColmapDatabaseIsNamed) {
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   const auto error_of = [](const fs::path& file) -> std::string {
     try {
       ReadColmapViewGraph(file);

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "io/core/error.h"
+#include "tests/text_files.h"
 
 namespace ulr {
 namespace {
@@ -173,17 +174,8 @@ void ExpectModelsEqual(const ColmapModel& a, const ColmapModel& b) {
   }
 }
 
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
-
-void WriteText(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << text;
-}
+using testkit::ReadText;
+using testkit::WriteText;
 
 // Runs `read`, expecting ulr::Error whose message names `file` and contains `needle`.
 template <typename Fn>

@@ -14,7 +14,7 @@ namespace ulr {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::TempDir;
+using testkit::TempDir;
 
 void Touch(const fs::path& p, const std::string& text = "x") { std::ofstream(p) << text; }
 

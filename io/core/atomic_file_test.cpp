@@ -71,7 +71,7 @@ TEST_F(AtomicFileTest, AFullDiskIsAnErrorNamingTheFileAndKeepsTheOldOne) {
   WriteFileAtomically(dir_ / "model.bin", "old");
   std::string message;
   {
-    const testing::FileSizeLimit limit(64 * 1024);
+    const testkit::FileSizeLimit limit(64 * 1024);
     try {
       WriteFileAtomically(dir_ / "model.bin", std::string(4 << 20, 'x'));
     } catch (const Error& e) {

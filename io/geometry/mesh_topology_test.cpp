@@ -17,9 +17,9 @@ namespace {
 
 using Eigen::Vector3d;
 
-using testing::UnpairedEdges;
-using testing::UvSphere;
-using testing::UvSphereVertex;
+using testkit::UnpairedEdges;
+using testkit::UvSphere;
+using testkit::UvSphereVertex;
 
 
 TriangleMesh Merge(TriangleMesh a, const TriangleMesh& b) {

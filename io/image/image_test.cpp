@@ -49,7 +49,7 @@ size_t EntriesIn(const fs::path& dir) {
 }
 
 TEST(Image, PngAndExrRoundTripExactly) {
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   const Image rgb = Gradient(37, 21, 3);
   WriteImage(tmp / "a.png", rgb);
   EXPECT_LT(MaxDifference(ReadImage(tmp / "a.png"), rgb), 1e-6f);  // every value is k/255
@@ -60,12 +60,12 @@ TEST(Image, PngAndExrRoundTripExactly) {
 }
 
 TEST(Image, AFullDiskIsAnErrorNamingTheFileAndKeepsTheOldOne) {
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   WriteImage(tmp / "frame.png", Gradient(8, 8, 3));
   for (const char* name : {"frame.png", "frame.exr"}) {
     std::string message;
     {
-      const testing::FileSizeLimit limit(16 * 1024);
+      const testkit::FileSizeLimit limit(16 * 1024);
       try {
         WriteImage(tmp / name, Noise(256, 256, 4), PixelDepth::kFloat32);
       } catch (const Error& e) {

@@ -27,7 +27,7 @@ Image Disc(int width, int height, double radius) {
 }
 
 TEST(Mask, FindsEachNamingConventionAndSaysWhich) {
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   const Image disc = Disc(40, 30, 10);
   struct Case {
     std::string file;
@@ -59,7 +59,7 @@ TEST(Mask, FindsEachNamingConventionAndSaysWhich) {
 }
 
 TEST(Mask, TriesTheConventionsInOrder) {
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   const Image disc = Disc(40, 30, 10);
   for (const char* file : {"P.JPG.png", "P.JPG", "P.png", "P_mask.png"}) WriteImage(tmp / file, disc);
   EXPECT_EQ(FindMask(tmp.path(), "P.JPG")->naming, MaskNaming::kColmap);
@@ -77,7 +77,7 @@ TEST(Mask, TriesTheConventionsInOrder) {
 }
 
 TEST(Mask, NeverThePhotoItselfWhenMasksLieBesideThePhotos) {
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   WriteImage(tmp / "IMG_1.png", Disc(40, 30, 12));  // the photo
   EXPECT_FALSE(FindMask(tmp.path(), "IMG_1.png", tmp / "IMG_1.png"));
   WriteImage(tmp / "IMG_1_mask.png", Disc(40, 30, 10));
@@ -89,7 +89,7 @@ TEST(Mask, NeverThePhotoItselfWhenMasksLieBesideThePhotos) {
 // A JPEG mask of 0 and 255 comes back with ringing around both (the datasets' masks do);
 // read at 50% it is the mask that was drawn, up to a pixel along the edge.
 TEST(Mask, JpegMasksAreThresholdedAtHalf) {
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   const Image disc = Disc(120, 90, 30);
   WriteImage(tmp / "m.jpg", disc);
   const Image raw = ReadImage(tmp / "m.jpg");

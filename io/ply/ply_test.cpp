@@ -20,6 +20,7 @@
 
 #include "io/core/error.h"
 #include "io/geometry/mesh.h"
+#include "tests/text_files.h"
 
 namespace ulr {
 namespace {
@@ -341,10 +342,7 @@ INSTANTIATE_TEST_SUITE_P(Ply, PlyRoundTripTest,
 
 using PlyWriteTest = TempDirTest;
 
-std::string ReadText(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(file), std::istreambuf_iterator<char>());
-}
+using testkit::ReadText;
 
 TEST_F(PlyWriteTest, HeaderDeclaresTheDocumentedLayout) {
   const fs::path path = dir_.path() / "cube.ply";

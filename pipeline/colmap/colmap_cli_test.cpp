@@ -6,12 +6,13 @@
 #include <fstream>
 
 #include "io/core/error.h"
+#include "tests/have_colmap.h"
 #include "tests/temp_dir.h"
 
 namespace ulr {
 namespace {
 
-bool HaveColmap() { return std::system("command -v colmap > /dev/null 2>&1") == 0; }
+using testkit::HaveColmap;
 
 TEST(ColmapCli, FindsColmapAndReadsItsCapabilities) {
   if (!HaveColmap()) GTEST_SKIP() << "colmap is not installed (Debian package colmap)";
@@ -24,7 +25,7 @@ TEST(ColmapCli, FindsColmapAndReadsItsCapabilities) {
 
 TEST(ColmapCli, AFailingCommandReportsItsLog) {
   if (!HaveColmap()) GTEST_SKIP() << "colmap is not installed (Debian package colmap)";
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   const ColmapInstallation colmap = FindColmap();
   const std::filesystem::path log = tmp / "mapper.log";
   try {

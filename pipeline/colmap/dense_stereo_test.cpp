@@ -29,7 +29,7 @@ TEST(DenseStereo, RefusesACudalessColmap) {
 }
 
 TEST(DenseStereo, RunsUndistortionStereoAndFusionThenReadsTheCloud) {
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   TriangleMesh cloud;
   for (int i = 0; i < 10; ++i) {
     cloud.vertices.emplace_back(i, 2.0 * i, -i);

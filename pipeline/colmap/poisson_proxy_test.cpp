@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "pipeline/progress.h"
+#include "tests/have_colmap.h"
 #include "tests/temp_dir.h"
 
 namespace ulr {
@@ -75,9 +76,9 @@ TriangleMesh SpherePoints(double radius) {
 // Earlier meshes in the workspace stand only for the same points: a mask fixed in
 // place leaves the stage's stamp as it was but changes the points.
 TEST(PoissonMeshing, EarlierMeshesAreReusedOnlyForTheSamePoints) {
-  if (std::system("command -v colmap > /dev/null 2>&1") != 0) GTEST_SKIP() << "colmap is not installed";
+  if (!testkit::HaveColmap()) GTEST_SKIP() << "colmap is not installed";
   Progress::SetQuiet(true);
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   const ColmapInstallation colmap = FindColmap();
   const TriangleMesh sphere = SpherePoints(1.0);
   const PoissonProxy first = MeshWithPoisson(colmap, sphere, sphere, {}, tmp.path(), "2", true);

@@ -22,7 +22,7 @@ namespace ulr {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::TempDir;
+using testkit::TempDir;
 
 class LumigraphTest : public ::testing::Test {
  protected:
@@ -35,12 +35,12 @@ class LumigraphTest : public ::testing::Test {
     dense.width = 160;
     dense.supersampling = 2;
     dense.noise = 0.0;
-    dense_ = new fs::path(testing::SharedScene("lumigraph-dense", dense));
+    dense_ = new fs::path(testkit::SharedScene("lumigraph-dense", dense));
     // One ring of 12: a sparse light field.
     SynthOptions sparse = dense;
     sparse.preset = "sparse";
     sparse.width = 128;
-    sparse_ = new fs::path(testing::SharedScene("lumigraph-sparse", sparse));
+    sparse_ = new fs::path(testkit::SharedScene("lumigraph-sparse", sparse));
   }
   static void TearDownTestSuite() {
     delete tmp_;

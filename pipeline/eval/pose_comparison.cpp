@@ -12,17 +12,12 @@
 #include "io/colmap/colmap_model.h"
 #include "io/core/error.h"
 #include "io/core/format.h"
+#include "io/core/statistics.h"
 #include "io/geometry/angles.h"
 
 namespace ulr {
 namespace {
 
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
-}
 
 // Angle of a rotation matrix from its quaternion: acos of the trace loses all precision
 // near 0, which is exactly where well-aligned poses are.

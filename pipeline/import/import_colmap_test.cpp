@@ -19,11 +19,11 @@ namespace ulr {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::TempDir;
+using testkit::TempDir;
 
 class ImportColmapTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { scene_ = new fs::path(testing::LensScene()); }
+  static void SetUpTestSuite() { scene_ = new fs::path(testkit::LensScene()); }
   static void TearDownTestSuite() { delete scene_; }
   static const fs::path& Scene() { return *scene_; }
 
@@ -46,7 +46,7 @@ TEST_F(ImportColmapTest, UndistortsToTheGroundTruthBundle) {
   const Bundle imported = ReadBundle(out / "bundle");
   const Bundle truth = ReadBundle(Scene() / "bundle");
   // Same cameras in the world, though the bundle is re-centred on the mesh.
-  testing::ExpectSameCameras(imported, truth, 1e-9, 1e-12);
+  testkit::ExpectSameCameras(imported, truth, 1e-9, 1e-12);
   ASSERT_EQ(imported.views.size(), truth.views.size());
   double worst_psnr = 1e9;
   for (size_t i = 0; i < truth.views.size(); ++i) {
@@ -62,7 +62,7 @@ TEST_F(ImportColmapTest, UndistortsToTheGroundTruthBundle) {
   EXPECT_GE(worst_psnr, 36.0);
 
   // The imported bundle renders the held-out test views as well as the ground truth.
-  testing::ExpectHeldOutViewsLikeTheTruth(out / "bundle", Scene(), 0.5);
+  testkit::ExpectHeldOutViewsLikeTheTruth(out / "bundle", Scene(), 0.5);
 }
 
 TEST_F(ImportColmapTest, HoldsOutEveryNthPhoto) {

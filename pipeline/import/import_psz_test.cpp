@@ -20,6 +20,7 @@
 #include "pipeline/progress.h"
 #include "pipeline/synth/synth.h"
 #include "tests/bundle_checks.h"
+#include "tests/have_colmap.h"
 #include "tests/lens_scene.h"
 #include "tests/temp_dir.h"
 
@@ -27,7 +28,7 @@ namespace ulr {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::TempDir;
+using testkit::TempDir;
 
 void WriteZip(const fs::path& file, const std::vector<std::pair<std::string, std::string>>& members) {
   int error = 0;
@@ -114,7 +115,7 @@ std::string FlatDocument(const std::string& chunk) {
 class ImportPszTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    scene_ = new fs::path(testing::LensScene());
+    scene_ = new fs::path(testkit::LensScene());
     model_ = new ColmapModel(ReadColmapModel(*scene_ / "colmap_gt"));
   }
   static void TearDownTestSuite() {
@@ -127,8 +128,8 @@ class ImportPszTest : public ::testing::Test {
   static void ExpectGroundTruth(const fs::path& bundle_dir) {
     const Bundle imported = ReadBundle(bundle_dir);
     const Bundle truth = ReadBundle(Scene() / "bundle");
-    testing::ExpectSameCameras(imported, truth, 1e-9, 1e-9);
-    testing::ExpectHeldOutViewsLikeTheTruth(bundle_dir, Scene(), 0.5);
+    testkit::ExpectSameCameras(imported, truth, 1e-9, 1e-9);
+    testkit::ExpectHeldOutViewsLikeTheTruth(bundle_dir, Scene(), 0.5);
   }
   static fs::path* scene_;
   static ColmapModel* model_;
@@ -326,7 +327,7 @@ const fs::path kAgisoft = fs::path(ULR_SOURCE_DIR) / "../shared/data/agisoft";
 TEST(ImportPszRealData, C4040zPhotosByFileNameAndTiePointProxy) {
   const fs::path psz = kAgisoft / "dbat-c4040z/c4040z.psz";
   if (!fs::exists(psz)) GTEST_SKIP() << "no " << psz << " (optional test data)";
-  if (std::system("command -v colmap > /dev/null 2>&1") != 0) GTEST_SKIP() << "colmap is not installed";
+  if (!testkit::HaveColmap()) GTEST_SKIP() << "colmap is not installed";
   Progress::SetQuiet(true);
   TempDir out;
   ImportPszOptions o;

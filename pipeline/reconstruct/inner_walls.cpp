@@ -5,17 +5,13 @@
 
 #include "io/core/error.h"
 #include "io/core/format.h"
+#include "io/core/statistics.h"
 #include "io/geometry/cell_lattice.h"
 #include "io/geometry/mesh_topology.h"
 
 namespace ulr {
 namespace {
 
-double Median(std::vector<double> values) {
-  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
-}
 
 double MedianEdgeLength(const TriangleMesh& mesh) {
   std::vector<double> lengths;

@@ -18,7 +18,7 @@ using Eigen::Vector3d;
 // The lower half of a unit sphere, as fine as a Poisson proxy: a bowl's outer wall, open
 // at z = 0.
 TriangleMesh OuterWallOfABowl() {
-  const TriangleMesh bowl = testing::UvSphere(Vector3d::Zero(), 1.0, 64, 96, 32);
+  const TriangleMesh bowl = testkit::UvSphere(Vector3d::Zero(), 1.0, 64, 96, 32);
   return KeepFaces(bowl, std::vector<bool>(bowl.faces.size(), true));  // without the unused vertices
 }
 
@@ -57,7 +57,7 @@ TEST(InnerWalls, AShellSeenThroughItsOpeningGetsItsInnerWall) {
   EXPECT_NEAR(report.median_thickness, 0.05, 0.002);
   EXPECT_EQ(report.faces_cut, 0u) << "no free-space test given";
   EXPECT_TRUE(BoundaryLoops(mesh).empty()) << "the rim joins the two walls";
-  EXPECT_EQ(testing::UnpairedEdges(mesh), 0u) << "closed and consistently oriented";
+  EXPECT_EQ(testkit::UnpairedEdges(mesh), 0u) << "closed and consistently oriented";
   ASSERT_EQ(mesh.vertices.size(), 2 * outer_vertices);
   for (size_t v = outer_vertices; v < mesh.vertices.size(); ++v) {
     ASSERT_NEAR(mesh.vertices[v].norm(), 0.95, 0.003) << "inner vertex " << v;
@@ -102,7 +102,7 @@ TEST(InnerWalls, RimsAreCutBackThroughFreeSpaceBeforeTheWallJoins) {
   ASSERT_TRUE(report.skipped.empty()) << report.skipped;
   EXPECT_GT(report.faces_cut, 0u);
   EXPECT_TRUE(BoundaryLoops(mesh).empty());
-  EXPECT_EQ(testing::UnpairedEdges(mesh), 0u);
+  EXPECT_EQ(testkit::UnpairedEdges(mesh), 0u);
   double highest = -1.0, lowest = 0.0;
   for (const Vector3d& v : mesh.vertices) {
     highest = std::max(highest, v.z());
@@ -131,7 +131,7 @@ TEST(InnerWalls, SolidsAndClosedMeshesAreLeftAsTheyAre) {
   EXPECT_NE(AddInnerWalls(mesh, few).skipped.find("too few"), std::string::npos);
   EXPECT_EQ(mesh.faces, before.faces);
 
-  TriangleMesh sphere = testing::UvSphere(Vector3d::Zero(), 1.0, 32, 48);
+  TriangleMesh sphere = testkit::UvSphere(Vector3d::Zero(), 1.0, 32, 48);
   const size_t faces = sphere.faces.size();
   EXPECT_EQ(AddInnerWalls(sphere, PointsOnTheBowl(0.95, kLookingIn, 300, 8)).skipped, "the proxy is closed");
   EXPECT_EQ(sphere.faces.size(), faces);

@@ -19,7 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-using testing::NoiseImage;
+using testkit::NoiseImage;
 
 // A centred block of object on background; `inverted`: the other way round.
 Image BlockMask(int width, int height, bool inverted = false) {
@@ -60,7 +60,7 @@ class InputChecks : public ::testing::Test {
     options.output = tmp / "bundle";
     return options;
   }
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
 };
 
 TEST_F(InputChecks, GoodInputsPassAndSayWhichMaskNamingWasFound) {

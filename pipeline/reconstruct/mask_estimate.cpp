@@ -9,6 +9,7 @@
 
 #include "io/core/error.h"
 #include "io/core/format.h"
+#include "io/core/statistics.h"
 #include "io/geometry/camera_model.h"
 #include "io/image/image.h"
 #include "pipeline/progress.h"
@@ -182,12 +183,6 @@ Image FullSizeMask(const cv::Mat& object, int width, int height) {
   return mask;
 }
 
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
-}
 
 }  // namespace
 

@@ -173,7 +173,7 @@ Agreement Compare(const Image& estimate, const Image& truth) {
 
 TEST(MaskEstimate, SegmentsAnObjectFromItsPointsAndTheRoomsInEveryPhoto) {
   Progress::SetQuiet(true);
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   const Capture capture = CaptureOf(tmp / "photos");
   MaskEstimateOptions options;
   options.threads = 2;
@@ -208,7 +208,7 @@ TEST(MaskEstimate, SegmentsAnObjectFromItsPointsAndTheRoomsInEveryPhoto) {
 
 TEST(MaskEstimate, PhotosWithTooFewPointsAreLeftWholeAndWrongSizesNamed) {
   Progress::SetQuiet(true);
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   Capture capture = CaptureOf(tmp / "photos", 80, 60);
   // Only a handful of object points: no outline to seed from, so nothing is cut away.
   const std::vector<uint64_t> few(capture.object.begin(), capture.object.begin() + 5);

@@ -29,7 +29,7 @@ double Texture(const Vector3d& p) {
 Bundle SphereBundle(const fs::path& dir, double proxy_radius, double mask_radius = 0) {
   Bundle bundle;
   bundle.scene = {Vector3d::Zero(), 1.0, Vector3d::UnitZ()};
-  bundle.mesh = testing::UvSphere(Vector3d::Zero(), proxy_radius, 48, 64);
+  bundle.mesh = testkit::UvSphere(Vector3d::Zero(), proxy_radius, 48, 64);
   fs::create_directories(dir / "images");
   const PinholeCamera camera{160, 160, 180.0, 180.0, 80.0, 80.0};
   for (int i = 0; i < 12; ++i) {
@@ -71,7 +71,7 @@ double MeanRadialError(const TriangleMesh& mesh) {
 
 TEST(PhotoRefinement, MovesAProxyTooLargeOntoTheSurfaceThePhotosShow) {
   Progress::SetQuiet(true);
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   Bundle bundle = SphereBundle(tmp.path(), 1.02);
   RefinementOptions options;
   options.search_share = 0.04;  // the proxy is 2% out
@@ -107,7 +107,7 @@ TEST(PhotoRefinement, NeverPullsTheProxyInsideItsMasks) {
   // generous masks stands): the photos pull the proxy in, but where its outline draws a
   // mask's, a move would leave the mask's rim uncovered, and is reverted.
   Progress::SetQuiet(true);
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   Bundle bundle = SphereBundle(tmp.path(), 1.03, 1.03);
   std::vector<std::vector<double>> before;
   for (const BundleView& view : bundle.views) before.push_back(OutlineAngles(bundle.mesh, view));
@@ -127,7 +127,7 @@ TEST(PhotoRefinement, NeverPullsTheProxyInsideItsMasks) {
 
 TEST(PhotoRefinement, AProxyOnTheSurfaceStaysThere) {
   Progress::SetQuiet(true);
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   Bundle bundle = SphereBundle(tmp.path(), 1.0);
   const double before = MeanRadialError(bundle.mesh);  // the facets' own error
   RefinementOptions options;
@@ -138,7 +138,7 @@ TEST(PhotoRefinement, AProxyOnTheSurfaceStaysThere) {
 
 TEST(PhotoRefinement, OffOrBadOptionsDoNothingOrSayWhy) {
   Progress::SetQuiet(true);
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   Bundle bundle = SphereBundle(tmp.path(), 1.02);
   const TriangleMesh original = bundle.mesh;
   RefinementOptions off;

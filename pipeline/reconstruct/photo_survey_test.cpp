@@ -18,7 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-using testing::NoiseImage;
+using testkit::NoiseImage;
 
 // A JPEG with the EXIF tags a camera writes.
 void WriteJpegWithExif(const fs::path& path, const Image& image, int orientation, float focal_mm,
@@ -52,7 +52,7 @@ class PhotoSurveyTest : public ::testing::Test {
     Progress::SetQuiet(true);
     fs::create_directories(photos);
   }
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   fs::path photos = tmp / "photos";
 };
 

@@ -20,6 +20,7 @@
 #include "pipeline/progress.h"
 #include "pipeline/synth/mask_errors.h"
 #include "pipeline/synth/synth.h"
+#include "tests/have_colmap.h"
 #include "tests/shared_scene.h"
 #include "tests/temp_dir.h"
 
@@ -29,12 +30,12 @@ namespace {
 namespace fs = std::filesystem;
 using Eigen::Vector3d;
 
-bool HaveColmap() { return std::system("command -v colmap > /dev/null 2>&1") == 0; }
+using testkit::HaveColmap;
 
 TEST(Reconstruct, SyntheticCaptureThroughALens) {
   if (!HaveColmap()) GTEST_SKIP() << "colmap is not installed (Debian package colmap)";
   Progress::SetQuiet(true);
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   SynthOptions synth;
   synth.preset = "ci";
   synth.distortion = "opencv";
@@ -42,7 +43,7 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
   // in the middle of the frame only and the lens (principal point, distortion) cannot
   // be calibrated from them.
   synth.background = "cluttered";
-  const fs::path scene = testing::SharedScene("reconstruct-ci", synth);
+  const fs::path scene = testkit::SharedScene("reconstruct-ci", synth);
 
   ReconstructOptions options;
   options.photos = scene / "photos";
@@ -184,8 +185,8 @@ TEST(Reconstruct, EachMatchingRouteAndAWorkingSizeOnEightPhotos) {
   synth.preset = "ci";
   synth.distortion = "opencv";
   synth.background = "cluttered";
-  const fs::path scene = testing::SharedScene("reconstruct-ci", synth);
-  testing::TempDir tmp;
+  const fs::path scene = testkit::SharedScene("reconstruct-ci", synth);
+  testkit::TempDir tmp;
   fs::create_directories(tmp / "photos");
   fs::create_directories(tmp / "masks");
   for (int i = 6; i < 14; ++i) {  // the -22.5 degree ring, 20 degrees apart
@@ -245,7 +246,7 @@ TEST(Reconstruct, EachMatchingRouteAndAWorkingSizeOnEightPhotos) {
 }
 
 TEST(Reconstruct, TooFewPhotosIsAClearError) {
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   fs::create_directories(tmp / "photos");
   std::ofstream(tmp / "photos/notes.txt") << "not a photo";
   ReconstructOptions options;
@@ -295,7 +296,7 @@ TEST(Reconstruct, MiddleburyTempleRingAgainstItsMeasuredCameras) {
   if (!fs::exists(data / "templeR_par.txt")) GTEST_SKIP() << "no " << data << " (optional test data)";
   if (!HaveColmap()) GTEST_SKIP() << "colmap is not installed (Debian package colmap)";
   Progress::SetQuiet(true);
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   // Every other photo of the ring (24 of 47, 15 degrees apart): the ring's real photos
   // and measured cameras still, at a quarter of the matching (276 pairs, not 1081), to
   // shorten CI (docs/benchmarks.md, Middlebury templeRing).

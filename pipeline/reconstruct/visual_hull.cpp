@@ -9,6 +9,7 @@
 
 #include "io/core/error.h"
 #include "io/core/format.h"
+#include "io/core/statistics.h"
 #include "io/geometry/camera_model.h"
 #include "io/image/image.h"
 #include "io/image/mask.h"
@@ -55,11 +56,6 @@ double OffsetOf(const MaskOffsets& offsets, uint32_t image_id) {
   return it == offsets.end() ? 0.0 : it->second;
 }
 
-double Median(std::vector<double> values) {
-  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
-}
 
 struct Sighting {
   Eigen::Vector2d pixel;

@@ -50,7 +50,7 @@ ColmapModel SphereCapture(const fs::path& masks, int size = 64) {
 
 TEST(VisualHull, CarvesASphereFromItsMasks) {
   Progress::SetQuiet(true);
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   const ColmapModel model = SphereCapture(tmp / "masks");
   const VoxelGrid hull =
       CarveVisualHull(model, tmp / "masks", {Vector3d(-1.5, -1.5, -1.5), Vector3d(1.5, 1.5, 1.5)}, 48, 2).grid;
@@ -79,7 +79,7 @@ TEST(VisualHull, CarvesASphereFromItsMasks) {
 
 TEST(VisualHull, OutlineSamplesLieOnTheSphereWithItsNormals) {
   Progress::SetQuiet(true);
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   const ColmapModel model = SphereCapture(tmp / "masks");
   const VoxelGrid hull =
       CarveVisualHull(model, tmp / "masks", {Vector3d(-1.5, -1.5, -1.5), Vector3d(1.5, 1.5, 1.5)}, 48, 2).grid;
@@ -108,7 +108,7 @@ TEST(VisualHull, OutlineSamplesLieOnTheSphereWithItsNormals) {
 
 TEST(VisualHull, SilhouetteDistanceIsSignedInWorldUnits) {
   Progress::SetQuiet(true);
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   const ColmapModel model = SphereCapture(tmp / "masks");
   const std::vector<Vector3d> points = {Vector3d::Zero(), Vector3d(0.5, 0, 0), Vector3d(1.3, 0, 0),
                                         Vector3d(40, 40, 40)};
@@ -148,7 +148,7 @@ double InsideKept(const VoxelGrid& hull) {
 
 TEST(VisualHull, OneMaskCuttingIntoTheObjectIsOverruled) {
   Progress::SetQuiet(true);
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   const ColmapModel model = SphereCapture(tmp / "masks");
   CutMaskInHalf(tmp / "masks");
   const Aabb box{Vector3d(-1.5, -1.5, -1.5), Vector3d(1.5, 1.5, 1.5)};
@@ -177,7 +177,7 @@ TEST(VisualHull, OneMaskCuttingIntoTheObjectIsOverruled) {
 
 TEST(VisualHull, SilhouetteDistanceCanSetTheLowestAside) {
   Progress::SetQuiet(true);
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   const ColmapModel model = SphereCapture(tmp / "masks");
   CutMaskInHalf(tmp / "masks");
   // A point on the sphere's cut side, where view0's mask is now empty: with the lowest
@@ -222,7 +222,7 @@ void OffsetMask(const fs::path& masks, int view, int radius) {
 
 TEST(VisualHull, EachMasksOffsetAgainstTheOthersIsMeasured) {
   Progress::SetQuiet(true);
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   const ColmapModel model = SphereCapture(tmp / "masks");
   OffsetMask(tmp / "masks", 0, 2);   // image 1: drawn 2 px wide
   OffsetMask(tmp / "masks", 5, -2);  // image 6: 2 px narrow
@@ -248,7 +248,7 @@ TEST(VisualHull, EachMasksOffsetAgainstTheOthersIsMeasured) {
 // read from widens with the photo.
 TEST(VisualHull, OffsetsOfTensOfPixelsAreMeasuredOnLargePhotos) {
   Progress::SetQuiet(true);
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   const ColmapModel model = SphereCapture(tmp / "masks", 640);
   OffsetMask(tmp / "masks", 0, 12);  // image 1: 12 px wide on a 640 px photo
   const Aabb box{Vector3d(-1.5, -1.5, -1.5), Vector3d(1.5, 1.5, 1.5)};
@@ -333,7 +333,7 @@ TEST(VisualHull, SamplesSeenOnByMorePhotosThanSeePastThemStay) {
 
 TEST(VisualHull, MissingOrMisSizedMasksAreNamed) {
   Progress::SetQuiet(true);
-  testing::TempDir tmp;
+  testkit::TempDir tmp;
   const ColmapModel model = SphereCapture(tmp / "masks");
   const Aabb box{Vector3d(-1, -1, -1), Vector3d(1, 1, 1)};
   fs::remove(tmp / "masks/view3.png.png");

@@ -10,7 +10,7 @@
 namespace ulr {
 namespace {
 
-using testing::TempDir;
+using testkit::TempDir;
 
 // Runs a chain of three stages with these inputs; returns which were already done.
 std::vector<bool> RunChain(const std::filesystem::path& workspace, const std::vector<std::string>& inputs) {

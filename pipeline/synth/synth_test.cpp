@@ -28,7 +28,7 @@ namespace {
 namespace fs = std::filesystem;
 using Eigen::Vector2d;
 using Eigen::Vector3d;
-using testing::TempDir;
+using testkit::TempDir;
 
 std::string FileBytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -177,7 +177,7 @@ LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem
            {GL_FRAGMENT_SHADER, "lumigraph_depth.frag", ShaderSource("lumigraph_depth.frag")}}),
       GpuMesh(RecentredMesh(bundle.mesh, gpu_origin_)), gl::CreateTexture(GL_TEXTURE_2D_ARRAY),
       gl::CreateTexture(GL_TEXTURE_2D_ARRAY), gl::CreateBuffer(), count, nullptr, gl::Program(),
-      gl::Buffer(), gl::VertexArray(), 0, gl::Program(), gl::VertexArray()});
+      gl::Buffer(), gl::VertexArray(), 0, gl::Program(), gl::VertexArray(), gl::Program()});
 
   // Colours: sRGB storage, so sampling decodes to linear and filtering happens in linear.
   const GLuint colors = gpu_->colors.id();
