@@ -135,10 +135,11 @@ VisualHull AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& 
   // closer to the drawn offsets: docs/benchmarks.md, "Issue 12").
   constexpr int kOffsetRounds = 2;
   offsets = MeasureMaskOffsets(model, masks, box, kResolution, threads, voting, kOffsetRounds);
-  VisualHull carved = CarveVisualHull(model, masks, box, kResolution, threads, voting, offsets);
-  if (MasksAgree(carved, offsets, voting) && voting.agreeing_share < voting.min_veto_share) {
-    HullVoting tighter = voting;
-    tighter.min_veto_share = voting.agreeing_share;
+  const HullVoting voted = WidenedForWobble(voting, offsets);
+  VisualHull carved = CarveVisualHull(model, masks, box, kResolution, threads, voted, offsets);
+  if (MasksAgree(carved, offsets, voted) && voted.agreeing_share < voted.min_veto_share) {
+    HullVoting tighter = voted;
+    tighter.min_veto_share = voted.agreeing_share;
     carved = CarveVisualHull(model, masks, box, kResolution, threads, tighter, offsets);
     carved.rule += " (the masks agree: the tighter share)";
   }

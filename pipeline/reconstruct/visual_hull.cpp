@@ -221,26 +221,35 @@ MaskOffsets MeasureMaskOffsets(const ColmapModel& model, const std::filesystem::
   return offsets;
 }
 
+double MedianOffsetMagnitude(const MaskOffsets& offsets) {
+  std::vector<double> magnitude;
+  for (const auto& [id, offset] : offsets) magnitude.push_back(std::abs(offset));
+  return Median(std::move(magnitude));
+}
+
+HullVoting WidenedForWobble(const HullVoting& voting, const MaskOffsets& offsets) {
+  constexpr double kWobblePerOffset = 3.0;
+  HullVoting widened = voting;
+  widened.min_margin_px = std::max(voting.min_margin_px, kWobblePerOffset * MedianOffsetMagnitude(offsets));
+  return widened;
+}
+
 std::string DescribeMaskOffsets(const MaskOffsets& offsets) {
   if (offsets.empty()) return "no mask offsets measured";
   double low = 0, high = 0;
-  std::vector<double> magnitude;
   for (const auto& [id, offset] : offsets) {
     low = std::min(low, offset);
     high = std::max(high, offset);
-    magnitude.push_back(std::abs(offset));
   }
   return StrCat("mask outlines sit ", Fixed(low, 1), " to +", Fixed(high, 1), " px from the others' (median |offset| ",
-                Fixed(Median(std::move(magnitude)), 1), " px), corrected");
+                Fixed(MedianOffsetMagnitude(offsets), 1), " px), corrected");
 }
 
 bool MasksAgree(const VisualHull& hull, const MaskOffsets& offsets, const HullVoting& voting) {
   for (const OverruledMask& m : hull.overruled) {
     if (m.share >= voting.agreeing_overruled) return false;
   }
-  std::vector<double> magnitude;
-  for (const auto& [id, offset] : offsets) magnitude.push_back(std::abs(offset));
-  return magnitude.empty() || Median(std::move(magnitude)) < voting.agreeing_offset_px;
+  return offsets.empty() || MedianOffsetMagnitude(offsets) < voting.agreeing_offset_px;
 }
 
 TriangleMesh HullSurfaceSamples(const VoxelGrid& grid) {

@@ -96,7 +96,15 @@ MaskOffsets EstimateMaskOffsets(const std::vector<Eigen::Vector3d>& surface, con
 // from the hull's outline samples.
 MaskOffsets MeasureMaskOffsets(const ColmapModel& model, const std::filesystem::path& masks, const Aabb& box,
                                int resolution, int threads, const HullVoting& voting, int rounds);
-std::string DescribeMaskOffsets(const MaskOffsets& offsets);  // "masks sit -2.1 to +1.9 px from ..."
+std::string DescribeMaskOffsets(const MaskOffsets& offsets);
+// The median of the offsets' magnitudes, pixels (0 for none).
+double MedianOffsetMagnitude(const MaskOffsets& offsets);
+// Masks whose outlines sit apart by a median offset also wobble by about that much
+// along them, which the offsets (one per mask) do not take out: `voting` with its
+// margin widened to 3 times the median |offset| where that is more, so that a wobble
+// inwards does not carve. Masks that agree keep the margin they had (drawn masks:
+// docs/benchmarks.md, "Issue 12, the inner wall").
+HullVoting WidenedForWobble(const HullVoting& voting, const MaskOffsets& offsets);  // "masks sit -2.1 to +1.9 px from ..."
 // Whether the masks agree well enough for HullVoting::agreeing_share: none of them
 // overruled on much of `hull`, and their offsets small.
 bool MasksAgree(const VisualHull& hull, const MaskOffsets& offsets, const HullVoting& voting);

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 
 #include "io/core/error.h"
+#include "io/core/format.h"
 #include "io/image/image.h"
 #include "pipeline/progress.h"
 #include "tests/temp_dir.h"
@@ -133,18 +135,21 @@ void CutMaskInHalf(const fs::path& masks) {
   WriteImage(masks / "view0.png.png", mask);
 }
 
-// Share of the voxels well inside the unit sphere (r < 0.9) that the hull keeps.
-double InsideKept(const VoxelGrid& hull) {
+// Share of the voxels within `radius` of the centre that the hull keeps.
+double KeptWithin(const VoxelGrid& hull, double radius) {
   size_t inside = 0, kept = 0;
   for (int z = 0; z < hull.size.z(); ++z)
     for (int y = 0; y < hull.size.y(); ++y)
       for (int x = 0; x < hull.size.x(); ++x) {
-        if (hull.Center(x, y, z).norm() >= 0.9) continue;
+        if (hull.Center(x, y, z).norm() >= radius) continue;
         ++inside;
         kept += hull.Occupied(x, y, z);
       }
   return static_cast<double>(kept) / static_cast<double>(inside);
 }
+
+// Share of the voxels well inside the unit sphere (r < 0.9) that the hull keeps.
+double InsideKept(const VoxelGrid& hull) { return KeptWithin(hull, 0.9); }
 
 TEST(VisualHull, OneMaskCuttingIntoTheObjectIsOverruled) {
   Progress::SetQuiet(true);
@@ -242,6 +247,56 @@ TEST(VisualHull, EachMasksOffsetAgainstTheOthersIsMeasured) {
   const std::vector<double> d = SilhouetteDistance({Vector3d(1.0, 0, 0), Vector3d(0, 1.0, 0)}, model, tmp / "masks", 2,
                                                    HullVoting::Law(), offsets);
   for (const double v : d) EXPECT_NEAR(v, 0.0, 0.06);  // a pixel is 0.0625 at 4 radii
+}
+
+// Wobbles a mask's outline inwards by up to `amplitude` px, five times round: pixels of
+// the object within that distance of the background (varying with the angle about the
+// image centre) become background, as a hand-drawn outline strays inside the object.
+void WobbleMask(const fs::path& masks, int view, double amplitude, double phase) {
+  const fs::path file = masks / StrCat("view", view, ".png.png");
+  const Image mask = ReadImage(file);
+  Image out = mask;
+  const int r = static_cast<int>(std::ceil(amplitude));
+  for (int y = 0; y < mask.height; ++y)
+    for (int x = 0; x < mask.width; ++x) {
+      if (mask.at(x, y, 0) < 0.5f) continue;
+      const double angle = std::atan2(y - 0.5 * mask.height, x - 0.5 * mask.width);
+      const double erosion = amplitude * (0.5 + 0.5 * std::sin(5 * angle + phase));
+      for (int dy = -r; dy <= r; ++dy)
+        for (int dx = -r; dx <= r; ++dx) {
+          const int u = std::clamp(x + dx, 0, mask.width - 1), v = std::clamp(y + dy, 0, mask.height - 1);
+          if (mask.at(u, v, 0) < 0.5f && dx * dx + dy * dy <= erosion * erosion) out.at(x, y, 0) = 0.0f;
+        }
+    }
+  WriteImage(file, out);
+}
+
+TEST(VisualHull, MasksThatWobbleWidenTheMargin) {
+  Progress::SetQuiet(true);
+  testkit::TempDir tmp;
+  const ColmapModel model = SphereCapture(tmp / "masks");
+  // Drawn masks: a third a pixel wide, a third a pixel narrow, all wobbling inwards.
+  for (int view = 0; view < static_cast<int>(model.images.size()); ++view) {
+    if (view % 3 != 2) OffsetMask(tmp / "masks", view, view % 3 == 0 ? 1 : -1);
+    WobbleMask(tmp / "masks", view, 2.5, view);
+  }
+  const Aabb box{Vector3d(-1.5, -1.5, -1.5), Vector3d(1.5, 1.5, 1.5)};
+  const MaskOffsets offsets = MeasureMaskOffsets(model, tmp / "masks", box, 48, 2, HullVoting{}, 2);
+  const HullVoting widened = WidenedForWobble(HullVoting{}, offsets);
+  std::cout << DescribeMaskOffsets(offsets) << "; margin " << widened.min_margin_px << " px\n";
+  EXPECT_GT(widened.min_margin_px, 1.5);
+  EXPECT_EQ(WidenedForWobble(HullVoting{}, {}).min_margin_px, HullVoting{}.min_margin_px) << "exact masks keep 1 px";
+  EXPECT_EQ(WidenedForWobble(HullVoting{}, {{1, 0.1}, {2, -0.1}}).min_margin_px, HullVoting{}.min_margin_px);
+
+  const VisualHull plain = CarveVisualHull(model, tmp / "masks", box, 48, 2, HullVoting{}, offsets);
+  const VisualHull wide = CarveVisualHull(model, tmp / "masks", box, 48, 2, widened, offsets);
+  const double plain_kept = KeptWithin(plain.grid, 0.95), wide_kept = KeptWithin(wide.grid, 0.95);
+  std::cout << "kept within 0.95: " << plain_kept << " with the 1 px margin, " << wide_kept << " widened\n";
+  EXPECT_LT(plain_kept, 0.999) << "the wobble carves into the sphere (measured 0.9971)";
+  EXPECT_EQ(wide_kept, 1.0);
+  EXPECT_NE(wide.Describe().find(StrCat("max(", Fixed(widened.min_margin_px, 1), " px")), std::string::npos)
+      << wide.Describe();
+  EXPECT_FALSE(wide.grid.Near(Vector3d(1.45, 1.45, 1.45), 1)) << "still a hull";
 }
 
 // Large photos: masks drawn by hand err by tens of pixels, and the rim the offset is
