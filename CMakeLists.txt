@@ -18,8 +18,8 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-con
 
 # Most translation units parse the same standard, Eigen and GoogleTest headers; parsing
 # them once per target takes a clean build from 308 to 269 s on 2 cores
-# (docs/benchmarks.md, "The test suite"). Off: every file compiles from its own includes alone,
-# which is how to check that each names what it uses.
+# (docs/benchmarks.md, "The test suite"). Off, with ULR_UNITY_BUILD off too: every file
+# compiles from its own includes alone, which is how to check that each names what it uses.
 option(ULR_PRECOMPILED_HEADERS "Precompile the headers most files include" ON)
 function(ulr_precompile_headers target)
   if(ULR_PRECOMPILED_HEADERS)
