@@ -23,7 +23,17 @@ enum class PlyFormat {
   kBinaryFloatPoints,
 };
 
-TriangleMesh ReadPly(const std::filesystem::path& path);
+struct PlyReadOptions {
+  // Vertices with a non-finite coordinate or normal, and the faces that use them, are
+  // left out instead of failing the read: COLMAP's poisson_mesher now and then writes
+  // one (NaN), and one bad vertex of 40000 must not fail a reconstruction.
+  bool drop_non_finite = false;
+};
+
+// Throws ulr::Error naming the file and what is wrong. `dropped`, if given: how many
+// vertices drop_non_finite left out.
+TriangleMesh ReadPly(const std::filesystem::path& path, const PlyReadOptions& options = {},
+                     size_t* dropped = nullptr);
 
 // Writes positions (and normals, if any) as double, colours (if any) as uchar
 // red/green/blue, faces as `list uchar uint vertex_indices`, so ReadPly gives back the

@@ -250,7 +250,7 @@ class ByteReader {
 
 class PlyParser {
  public:
-  explicit PlyParser(const fs::path& path) : path_(path), reader_(path) {}
+  PlyParser(const fs::path& path, const PlyReadOptions& options) : path_(path), reader_(path), options_(options) {}
 
   TriangleMesh Parse() {
     const PlyHeader header = ReadHeader();
@@ -279,8 +279,11 @@ class PlyParser {
       }
     }
     // Trailing bytes after the last element are ignored: some writers pad files.
+    if (!non_finite_.empty()) DropNonFiniteVertices();
     return std::move(mesh_);
   }
+
+  size_t dropped() const { return non_finite_.size(); }
 
  private:
   enum class LineStatus { kOk, kEndOfFile, kTooLong };
@@ -639,15 +642,18 @@ class PlyParser {
         }
       }
       const Eigen::Vector3d vertex(values[position[0]], values[position[1]], values[position[2]]);
-      if (!vertex.allFinite()) {
+      bool finite = vertex.allFinite();
+      if (!finite && !options_.drop_non_finite) {
         ThrowIn(path_, StrCat("non-finite vertex coordinate at vertex ", item_));
       }
       mesh_.vertices.push_back(vertex);
       if (normal) {
         const Eigen::Vector3d n(values[(*normal)[0]], values[(*normal)[1]], values[(*normal)[2]]);
-        if (!n.allFinite()) ThrowIn(path_, StrCat("non-finite normal at vertex ", item_));
+        if (!n.allFinite() && !options_.drop_non_finite) ThrowIn(path_, StrCat("non-finite normal at vertex ", item_));
+        finite = finite && n.allFinite();
         mesh_.normals.push_back(n);
       }
+      if (!finite) non_finite_.push_back(static_cast<uint32_t>(item_));
       if (color) {
         std::array<uint8_t, 3> rgb;
         for (size_t k = 0; k < 3; ++k) {
@@ -705,8 +711,31 @@ class PlyParser {
     }
   }
 
+  // The vertices of non_finite_ and every face that uses one, removed; the others
+  // renumbered in order.
+  void DropNonFiniteVertices() {
+    std::vector<bool> bad(mesh_.vertices.size(), false);
+    for (const uint32_t v : non_finite_) bad[v] = true;
+    std::vector<uint32_t> index(mesh_.vertices.size(), 0);
+    TriangleMesh kept;
+    for (size_t v = 0; v < mesh_.vertices.size(); ++v) {
+      if (bad[v]) continue;
+      index[v] = static_cast<uint32_t>(kept.vertices.size());
+      kept.vertices.push_back(mesh_.vertices[v]);
+      if (!mesh_.normals.empty()) kept.normals.push_back(mesh_.normals[v]);
+      if (!mesh_.colors.empty()) kept.colors.push_back(mesh_.colors[v]);
+    }
+    for (const auto& f : mesh_.faces) {
+      if (bad[f[0]] || bad[f[1]] || bad[f[2]]) continue;
+      kept.faces.push_back({index[f[0]], index[f[1]], index[f[2]]});
+    }
+    mesh_ = std::move(kept);
+  }
+
   fs::path path_;
   ByteReader reader_;
+  PlyReadOptions options_;
+  std::vector<uint32_t> non_finite_;  // vertices left out under options_.drop_non_finite
   Encoding encoding_ = Encoding::kAscii;
   bool swap_bytes_ = false;
   const PlyElement* element_ = nullptr;
@@ -717,6 +746,11 @@ class PlyParser {
 
 }  // namespace
 
-TriangleMesh ReadPly(const std::filesystem::path& path) { return PlyParser(path).Parse(); }
+TriangleMesh ReadPly(const std::filesystem::path& path, const PlyReadOptions& options, size_t* dropped) {
+  PlyParser parser(path, options);
+  TriangleMesh mesh = parser.Parse();
+  if (dropped != nullptr) *dropped = parser.dropped();
+  return mesh;
+}
 
 }  // namespace ulr

@@ -835,6 +835,26 @@ TEST_F(PlyReadErrorTest, NonFiniteVertexCoordinate) {
       "non-finite normal at vertex 0");
 }
 
+// poisson_mesher's output: a NaN vertex among good ones is left out, with its faces,
+// when the caller asks for that; the rest renumbered in order.
+TEST_F(PlyReadErrorTest, NonFiniteVerticesCanBeDroppedWithTheirFaces) {
+  const std::string header = StrCat("element vertex 5\n", kXyz, "element face 3\nproperty list uchar int vertex_indices\n");
+  const fs::path file =
+      WriteFile("nan_faces.ply", AsciiPly(header, "0 0 0\n1 0 0\n0 1 0\nnan 0 0\n1 1 0\n3 0 1 2\n3 1 3 4\n3 1 4 2\n"));
+  ExpectReadError(file, "non-finite vertex coordinate at vertex 3");
+  size_t dropped = 0;
+  const TriangleMesh mesh = ReadPly(file, {.drop_non_finite = true}, &dropped);
+  EXPECT_EQ(dropped, 1u);
+  ASSERT_EQ(mesh.vertices.size(), 4u);
+  EXPECT_EQ(mesh.vertices[3], Eigen::Vector3d(1, 1, 0)) << "vertex 4 becomes 3";
+  ASSERT_EQ(mesh.faces.size(), 2u) << "the face through vertex 3 goes";
+  EXPECT_EQ(mesh.faces[0], (std::array<uint32_t, 3>{0, 1, 2}));
+  EXPECT_EQ(mesh.faces[1], (std::array<uint32_t, 3>{1, 3, 2}));
+  size_t none = 7;
+  ReadPly(WriteFile("fine.ply", AsciiPly(StrCat("element vertex 1\n", kXyz), "0 0 0\n")), {.drop_non_finite = true}, &none);
+  EXPECT_EQ(none, 0u);
+}
+
 TEST_F(PlyReadErrorTest, InvalidAsciiValues) {
   const std::string header = StrCat("element vertex 2\n", kXyz, "property uchar red\n",
                                     "property uchar green\nproperty uchar blue\n");

@@ -82,12 +82,16 @@ PoissonProxy MeshWithPoisson(const ColmapInstallation& colmap, const TriangleMes
       // poisson_mesher can fail with exit status 0: its log says why.
       throw Error(StrCat("poisson_mesher wrote no mesh; see ", (workspace / "poisson_mesher.log").string()));
     }
-    out.mesh = ReadPly(mesh_file);
+    // poisson_mesher now and then writes a NaN vertex (seen once in the CI-preset test
+    // without masks): it and its faces go, and the hole they leave is closed below.
+    size_t non_finite = 0;
+    out.mesh = ReadPly(mesh_file, {.drop_non_finite = true}, &non_finite);
     if (inside) out.mesh = KeepFacesInside(out.mesh, inside);
     const Aabb box = BoundingBox(measured);
     const double coverage = PointCoverage(measured, out.mesh, 0.025 * (box.max - box.min).norm());
     out.route = StrCat("poisson_mesher (depth 8, trim ", trim, "; covers ", static_cast<int>(100 * coverage),
-                       "% of the points)");
+                       "% of the points", non_finite > 0 ? StrCat("; ", non_finite, " non-finite vertices dropped") : "",
+                       ")");
     if (coverage >= 0.9 && !out.mesh.faces.empty()) break;
   }
   if (out.mesh.faces.empty()) throw Error("poisson_mesher produced no surface; pass --mesh");
