@@ -20,9 +20,10 @@ double MedianEdgeLength(const TriangleMesh& mesh) {
   return Median(std::move(lengths));
 }
 
-// Per vertex, whether it belongs to a component with a boundary (an open sheet).
-std::vector<bool> VerticesOfOpenComponents(const TriangleMesh& mesh,
-                                           const std::vector<std::vector<uint32_t>>& loops) {
+// Per vertex, whether it belongs to a component with a boundary (an open sheet);
+// `count`: how many such components.
+std::vector<bool> VerticesOfOpenComponents(const TriangleMesh& mesh, const std::vector<std::vector<uint32_t>>& loops,
+                                           size_t* count) {
   const FaceComponents components = ConnectedComponents(mesh);
   std::vector<uint32_t> component_of(mesh.vertices.size(), UINT32_MAX);
   for (size_t f = 0; f < mesh.faces.size(); ++f) {
@@ -32,6 +33,7 @@ std::vector<bool> VerticesOfOpenComponents(const TriangleMesh& mesh,
   for (const auto& loop : loops) {
     for (const uint32_t v : loop) open_component[component_of[v]] = true;
   }
+  *count = static_cast<size_t>(std::count(open_component.begin(), open_component.end(), true));
   std::vector<bool> open(mesh.vertices.size(), false);
   for (size_t v = 0; v < mesh.vertices.size(); ++v) {
     open[v] = component_of[v] != UINT32_MAX && open_component[component_of[v]];
@@ -97,13 +99,14 @@ struct OpenSheet {
   std::vector<uint32_t> vertex;  // per sheet vertex: the mesh vertex
   std::vector<Eigen::Vector3d> positions, normals;
   std::vector<std::vector<uint32_t>> rims;
+  size_t components = 0;  // connected components with a rim
 };
 
 OpenSheet OpenSheetOf(const TriangleMesh& mesh) {
   OpenSheet sheet;
   sheet.rims = BoundaryLoops(mesh);
   const std::vector<Eigen::Vector3d> normals = VertexNormals(mesh);
-  const std::vector<bool> open = VerticesOfOpenComponents(mesh, sheet.rims);
+  const std::vector<bool> open = VerticesOfOpenComponents(mesh, sheet.rims, &sheet.components);
   sheet.index.assign(mesh.vertices.size(), UINT32_MAX);
   for (uint32_t v = 0; v < mesh.vertices.size(); ++v) {
     if (!open[v]) continue;
@@ -207,13 +210,8 @@ InnerWallReport AddInnerWalls(TriangleMesh& mesh, const std::vector<SeenPoint>& 
   if (report.faces_cut > 0) sheet = OpenSheetOf(mesh);
   const std::vector<double> offsets =
       OffsetsAt(sheet.positions, behind, depths, options.neighbourhood_share * diagonal, report.median_thickness);
-  const size_t outer_faces = mesh.faces.size();
   AddInnerSheet(mesh, sheet, offsets);
-
-  const FaceComponents components = ConnectedComponents(mesh);
-  std::vector<bool> thickened(components.area.size(), false);
-  for (size_t f = outer_faces; f < mesh.faces.size(); ++f) thickened[components.label[f]] = true;
-  report.components = static_cast<size_t>(std::count(thickened.begin(), thickened.end(), true));
+  report.components = sheet.components;
   report.rims = sheet.rims.size();
   return report;
 }
