@@ -122,7 +122,8 @@ TriangleMesh OrientedPoints(const ColmapModel& model, const std::vector<uint64_t
 // outline outside the voxels that hold sparse points, and hiding none, join the cloud),
 // and sparse points outside the hull (mismatches) leave it. Returns the hull, whose
 // voxel size sets the clip's tolerance.
-VisualHull AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& point_ids, const fs::path& masks,
+VisualHull AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& point_ids,
+                         const std::vector<uint64_t>& occluder_ids, const fs::path& masks,
                          int threads, TriangleMesh& cloud, std::string* note, const HullVoting& voting,
                          MaskOffsets& offsets) {
   Aabb box = BoundingBox(cloud);
@@ -134,8 +135,11 @@ VisualHull AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& 
   // carved again with the offsets taken out, twice (a second round moves the estimates
   // closer to the drawn offsets: docs/benchmarks.md, "Issue 12").
   constexpr int kOffsetRounds = 2;
-  offsets = MeasureMaskOffsets(model, masks, box, kResolution, threads, voting, kOffsetRounds);
-  const HullVoting voted = WidenedForWobble(voting, offsets);
+  HullVoting occluded = voting;
+  occluded.occlusion.gap = kHullSlackVoxels * (box.max - box.min).maxCoeff() / kResolution;
+  occluded.occlusion.point_ids = occluder_ids;
+  offsets = MeasureMaskOffsets(model, masks, box, kResolution, threads, occluded, kOffsetRounds);
+  const HullVoting voted = WidenedForWobble(occluded, offsets);
   VisualHull carved = CarveVisualHull(model, masks, box, kResolution, threads, voted, offsets);
   if (MasksAgree(carved, offsets, voted) && voted.agreeing_share < voted.min_veto_share) {
     HullVoting tighter = voted;
@@ -157,8 +161,7 @@ VisualHull AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& 
   }
   const size_t outside = cloud.vertices.size() - kept.vertices.size();
   const TriangleMesh outline = SilhouetteSurfaceSamples(hull, model, masks, threads, carved.voting, offsets);
-  // 3 voxels: behind the sample by more than the hull's own slack.
-  const TriangleMesh samples = SamplesNotHidingPoints(outline, model, point_ids, 3 * hull.cell_size);
+  const TriangleMesh samples = SamplesNotHidingPoints(outline, model, point_ids, kHullSlackVoxels * hull.cell_size);
   const size_t opened = outline.vertices.size() - samples.vertices.size();
   size_t filled = 0;
   for (size_t i = 0; i < samples.vertices.size(); ++i) {

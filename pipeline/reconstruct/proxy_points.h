@@ -54,9 +54,11 @@ std::vector<SeenPoint> SeenPoints(const ColmapModel& model, const std::vector<ui
 // (`voting`): one mask that cuts into the object does not cut the proxy. Returns the
 // hull, whose voxel size sets the clip's tolerance and whose report names the masks the
 // others overruled; `offsets` gets each mask's offset against the others (the clip must
-// read the masks through them too).
+// read the masks through them too). `occluder_ids`: the sparse points not on the object
+// (outside the masks), which hide it from photos they stand in front of (HullOcclusion).
 VisualHull AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& point_ids,
-                        const std::filesystem::path& masks, int threads, TriangleMesh& cloud, std::string* note,
+                         const std::vector<uint64_t>& occluder_ids,
+                         const std::filesystem::path& masks, int threads, TriangleMesh& cloud, std::string* note,
                          const HullVoting& voting, MaskOffsets& offsets);
 
 }  // namespace ulr

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <optional>
@@ -597,6 +598,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
     std::string selection;
     TriangleMesh sparse_cloud;  // the measured points (sparse or dense), for meshing and coverage
     std::vector<uint64_t> ids;  // the sparse points among them (dense points have no tracks)
+    std::vector<uint64_t> outside_masks;  // the reliable points not on the object (a stand, the room)
     if (dense) {
       sparse_cloud = DenseStereoPoints(colmap, final_model, fs::absolute(options.photos).lexically_normal(), workspace, 2000);
       selection = StrCat("dense stereo: ", sparse_cloud.vertices.size(), " fused points");
@@ -604,7 +606,9 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
       ids = ReliablePoints(model, 2.0 * pixel_scale);
       selection = StrCat("sparse: ", ids.size(), " reliable points");
       if (!masks.empty()) {
-        ids = PointsInsideMasks(model, ids, masks);
+        const std::vector<uint64_t> reliable = std::move(ids);
+        ids = PointsInsideMasks(model, reliable, masks);
+        std::set_difference(reliable.begin(), reliable.end(), ids.begin(), ids.end(), std::back_inserter(outside_masks));
         selection += StrCat(", ", ids.size(), " inside the masks");
       }
       sparse_cloud = OrientedPoints(model, ids);
@@ -625,7 +629,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
     // masks get: 2.2-2.6 dB below the truth with it, 1.6-1.9 without (docs/benchmarks.md).
     if (proxy_masks.estimated) voting.agreeing_share = voting.min_veto_share;
     if (!masks.empty()) {
-      hull = AddVisualHull(model, ids, masks, std::stoi(threads), cloud, &selection, voting, offsets);
+      hull = AddVisualHull(model, ids, outside_masks, masks, std::stoi(threads), cloud, &selection, voting, offsets);
       WarnOfOverruledMasks(*hull);
     }
     // With masks, faces must lie inside every silhouette, to 1.5 voxels: the Poisson
@@ -653,7 +657,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
       // cut back through it before the inner wall joins there.
       CentroidTest free_space;
       if (hull) {
-        free_space = [&, margin = 3 * hull->grid.cell_size](const TriangleMesh& centroids) {
+        free_space = [&, margin = kHullSlackVoxels * hull->grid.cell_size](const TriangleMesh& centroids) {
           return HidesSeenPoints(centroids, model, ids, margin);
         };
       }

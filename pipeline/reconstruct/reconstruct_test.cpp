@@ -153,9 +153,10 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
   // Target 1.5 dB of the ground truth and 99.5% covered: measured 1.22-1.26 dB and
   // 99.48-99.63% in three runs, 1.41 dB in another SfM (the mapper's tracks: 1.3-2.0 dB,
   // 98.7-99.6%; masks as law: 6.0 dB, the lower left of the jug cut away, 87.6%); with
-  // the margin widened for the masks' wobble 1.29 dB, 99.61% (the other SfM: 99.51%).
+  // the margin widened for the masks' wobble 1.29 dB, 99.61% (the other SfM: 99.51%);
+  // with the outlines read without their wobble's order statistic 1.26 dB, 99.98%.
   EXPECT_GT(drawn_report.mean_psnr_db, truth_psnr - 1.7);
-  EXPECT_GE(drawn_report.min_coverage, 0.993);
+  EXPECT_GE(drawn_report.min_coverage, 0.995);
 
   // No masks at all: the object's masks are estimated from the photos (GrabCut seeded
   // by the sparse points where the cameras look), again on the same workspace.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <cstdio>
 #include <map>
 
 #include <opencv2/imgproc.hpp>
@@ -74,6 +75,103 @@ double SightingRadius(const std::vector<Sighting>& sightings) {
   return std::clamp(0.5 * std::sqrt(area / static_cast<double>(sightings.size())), 2.0, 20.0);
 }
 
+// One photo's sightings bucketed in cells of the search radius, so that the nearest to a
+// pixel is found in 9 cells.
+class SightingGrid {
+ public:
+  SightingGrid(std::vector<Sighting> sightings, double radius_px, const CameraIntrinsics& camera)
+      : sightings_(std::move(sightings)),
+        radius_px_(radius_px),
+        columns_(static_cast<int>(camera.width / radius_px) + 1),
+        rows_(static_cast<int>(camera.height / radius_px) + 1),
+        cells_(static_cast<size_t>(columns_ * rows_)) {
+    for (size_t k = 0; k < sightings_.size(); ++k) cells_[CellIndex(CellOf(sightings_[k].pixel))].push_back(k);
+  }
+
+  // The sighting nearest to `pixel` within the radius, or null.
+  const Sighting* Nearest(const Eigen::Vector2d& pixel) const {
+    const Eigen::Vector2i c = CellOf(pixel);
+    const Sighting* nearest = nullptr;
+    double nearest_px = radius_px_;
+    for (int y = std::max(0, c.y() - 1); y <= std::min(rows_ - 1, c.y() + 1); ++y)
+      for (int x = std::max(0, c.x() - 1); x <= std::min(columns_ - 1, c.x() + 1); ++x)
+        for (const size_t k : cells_[CellIndex({x, y})]) {
+          const double d = (sightings_[k].pixel - pixel).norm();
+          if (d <= nearest_px) {
+            nearest_px = d;
+            nearest = &sightings_[k];
+          }
+        }
+    return nearest;
+  }
+
+ private:
+  Eigen::Vector2i CellOf(const Eigen::Vector2d& pixel) const {
+    return {std::clamp(static_cast<int>(pixel.x() / radius_px_), 0, columns_ - 1),
+            std::clamp(static_cast<int>(pixel.y() / radius_px_), 0, rows_ - 1)};
+  }
+  size_t CellIndex(const Eigen::Vector2i& c) const { return static_cast<size_t>(c.y() * columns_ + c.x()); }
+
+  std::vector<Sighting> sightings_;
+  double radius_px_;
+  int columns_, rows_;
+  std::vector<std::vector<size_t>> cells_;
+};
+
+// Where each photo sees the points (by image id; in front of it only): all of the
+// model's points, or those of `point_ids`.
+std::map<uint32_t, std::vector<Sighting>> SightingsByPhoto(const ColmapModel& model,
+                                                           const std::vector<uint64_t>* point_ids = nullptr) {
+  std::map<uint32_t, std::vector<Sighting>> seen_by;
+  const auto add = [&](const ColmapPoint3D& point) {
+    for (const ColmapTrackElement& t : point.track) {
+      const auto image = model.images.find(t.image_id);
+      if (image == model.images.end()) continue;
+      const Eigen::Vector3d p = image->second.CamFromWorld() * point.xyz;
+      if (!(p.z() > 0)) continue;
+      seen_by[t.image_id].push_back({ImageFromCamera(model.cameras.at(image->second.camera_id).intrinsics, p), p.z()});
+    }
+  };
+  if (point_ids != nullptr) {
+    for (const uint64_t id : *point_ids) add(model.points3D.at(id));
+  } else {
+    for (const auto& [id, point] : model.points3D) add(point);
+  }
+  return seen_by;
+}
+
+// What stands in front of the object in one photo: the sparse points it sees outside its
+// mask (a stand, a turntable, a hand). Where one of them lies nearer than a point by
+// more than the gap, within the points' spacing of it in the image, the photo's mask
+// says nothing of that point: outside the mask there means hidden, not free space.
+struct Occluders {
+  SightingGrid grid;
+  double gap = 0;  // world units; 0: nothing hides
+
+  bool Hide(const Eigen::Vector2d& pixel, double depth) const {
+    if (!(gap > 0)) return false;
+    const Sighting* nearest = grid.Nearest(pixel);
+    return nearest != nullptr && nearest->depth < depth - gap;
+  }
+};
+
+// `sightings`: all of the photo's (SightingsByPhoto); `outline`: its mask's signed
+// distance; outside by more than `margin_px`, a sighting is of something else.
+Occluders OccludersIn(const std::vector<Sighting>& all, const CameraIntrinsics& camera, const cv::Mat& outline,
+                      double margin_px, double gap) {
+  std::vector<Sighting> outside;
+  // The spacing of all its points (twice the radius a sighting covers on its own line of
+  // sight): an occluder's points are as sparse as any, and between two of them is the
+  // occluder too.
+  const double spacing_px = all.empty() ? 2.0 : 2 * SightingRadius(all);
+  for (const Sighting& s : all) {
+    const Eigen::Vector2d& q = s.pixel;
+    if (!(q.x() >= 0 && q.y() >= 0 && q.x() < camera.width && q.y() < camera.height)) continue;
+    if (outline.at<float>(static_cast<int>(q.y()), static_cast<int>(q.x())) < -margin_px) outside.push_back(s);
+  }
+  return {SightingGrid(std::move(outside), spacing_px, camera), gap};
+}
+
 // Whether a photo taken from `centre` sees the surface at `position` within 75 degrees of
 // its normal `normal` (unit).
 bool FacesPhoto(const Eigen::Vector3d& position, const Eigen::Vector3d& normal, const Eigen::Vector3d& centre) {
@@ -90,6 +188,9 @@ double HullVoting::MarginPx(int width, int height) const {
 
 std::string VisualHull::Describe() const {
   std::string text = StrCat(rule, "; ", carved_by_one, " voxels only one photo put outside its mask kept");
+  if (voting.occlusion.gap > 0) {
+    text += StrCat("; ", kept_hidden, " voxels kept where a sparse point off the object stands in front of them in the photos that put them outside (a stand)");
+  }
   if (!overruled.empty()) {
     text += "; masks the others overruled:";
     for (size_t i = 0; i < overruled.size() && i < 5; ++i) {
@@ -116,17 +217,20 @@ VisualHull CarveVisualHull(const ColmapModel& model, const std::filesystem::path
   // Per voxel: photos whose frame it falls in, photos that put it outside their mask
   // (beyond the margin), and the first of those (its index + 1), to name a lone veto.
   std::vector<uint16_t> seen(count, 0), vetoes(count, 0), first_veto(count, 0);
+  std::vector<uint16_t> hidden(count, 0);  // vetoes a point in front excused
   // A voxel with this many vetoes is carved whatever else sees it: no need to look again.
   const auto photos = model.images.size();
   const auto certain = static_cast<uint16_t>(voting.VetoesNeeded(static_cast<int>(photos)));
   std::vector<std::string> names;
 
+  auto sightings = voting.occlusion.gap > 0 ? SightingsByPhoto(model, &voting.occlusion.point_ids) : std::map<uint32_t, std::vector<Sighting>>{};
   Progress progress("visual hull (photos carved)", photos);
   for (const auto& [id, image] : model.images) {
     const CameraIntrinsics& camera = model.cameras.at(image.camera_id).intrinsics;
     const cv::Mat outline = SignedOutlineDistance(ReadMaskOf(masks, image, camera));
     // Outside by the margin, from where the mask's outline would be without its offset.
     const float margin = static_cast<float>(voting.MarginPx(camera.width, camera.height) - OffsetOf(offsets, id));
+    const Occluders occluders = OccludersIn(sightings[id], camera, outline, margin, voting.occlusion.gap);
     const Rigid3 cam_from_world = image.CamFromWorld();
     names.push_back(image.name);
     const auto photo = static_cast<uint16_t>(names.size());
@@ -141,10 +245,13 @@ VisualHull CarveVisualHull(const ColmapModel& model, const std::filesystem::path
           if (!(p.z() > 0)) continue;
           const Eigen::Vector2d pixel = ImageFromCamera(camera, p);
           if (!(pixel.x() >= 0 && pixel.y() >= 0 && pixel.x() < camera.width && pixel.y() < camera.height)) continue;
-          ++seen[i];
-          if (outline.at<float>(static_cast<int>(pixel.y()), static_cast<int>(pixel.x())) < -margin) {
-            if (vetoes[i]++ == 0) first_veto[i] = photo;
+          const bool outside = outline.at<float>(static_cast<int>(pixel.y()), static_cast<int>(pixel.x())) < -margin;
+          if (outside && occluders.Hide(pixel, p.z())) {
+            ++hidden[i];  // the photo does not see it
+            continue;
           }
+          ++seen[i];
+          if (outside && vetoes[i]++ == 0) first_veto[i] = photo;
         }
     });
     progress.Advance();
@@ -156,6 +263,7 @@ VisualHull CarveVisualHull(const ColmapModel& model, const std::filesystem::path
     if (carved || seen[i] < 3) continue;
     grid.occupied[i] = 1;
     ++kept;
+    if (hidden[i] > 0 && vetoes[i] + hidden[i] >= voting.VetoesNeeded(seen[i] + hidden[i])) ++hull.kept_hidden;
     if (vetoes[i] == 1) {
       ++lone[first_veto[i]];
       ++hull.carved_by_one;
@@ -171,6 +279,9 @@ VisualHull CarveVisualHull(const ColmapModel& model, const std::filesystem::path
   hull.rule = StrCat("a voxel carved where ", voting.min_vetoes, "+ photos and ", Fixed(100 * voting.min_veto_share, 0),
                      "% of those that see it put it outside their masks by over max(", Fixed(voting.min_margin_px, 1),
                      " px, ", Fixed(100 * voting.margin_share, 1), "% of the long side)");
+  if (voting.wobble_px > 0) {
+    hull.rule += StrCat(", outlines wobbling ", Fixed(voting.wobble_px, 1), " px read without their order statistic's bias");
+  }
   return hull;
 }
 
@@ -231,6 +342,7 @@ HullVoting WidenedForWobble(const HullVoting& voting, const MaskOffsets& offsets
   constexpr double kWobblePerOffset = 3.0;
   HullVoting widened = voting;
   widened.min_margin_px = std::max(voting.min_margin_px, kWobblePerOffset * MedianOffsetMagnitude(offsets));
+  if (widened.min_margin_px > voting.min_margin_px) widened.wobble_px = MedianOffsetMagnitude(offsets);
   return widened;
 }
 
@@ -279,6 +391,12 @@ std::vector<double> SilhouetteDistance(const std::vector<Eigen::Vector3d>& point
   constexpr double kNone = std::numeric_limits<double>::infinity();
   std::vector<double> lowest(points.size() * slots, kNone);
   std::vector<int> seen(points.size(), 0);
+  // Per point, the photos that see it on their outlines (within the wobble's reach), and
+  // the sum of their pixels' size there, for the order statistic's correction.
+  const double on_outline_px = 2 * voting.wobble_px + 0.5;
+  std::vector<int> on_outline(points.size(), 0);
+  std::vector<double> pixel_size(points.size(), 0.0);
+  auto sightings = voting.occlusion.gap > 0 ? SightingsByPhoto(model, &voting.occlusion.point_ids) : std::map<uint32_t, std::vector<Sighting>>{};
   Progress progress("visual hull (outlines)", model.images.size());
   for (const auto& [id, image] : model.images) {
     const CameraIntrinsics& camera = model.cameras.at(image.camera_id).intrinsics;
@@ -287,13 +405,21 @@ std::vector<double> SilhouetteDistance(const std::vector<Eigen::Vector3d>& point
     // A pixel at depth z spans z / f in the world (f: the focal length in pixels).
     const double focal = 0.5 * (FocalX(camera) + FocalY(camera));
     const double offset = OffsetOf(offsets, id);
+    const double margin = voting.MarginPx(camera.width, camera.height) - offset;
+    const Occluders occluders = OccludersIn(sightings[id], camera, outline, margin, voting.occlusion.gap);
     ParallelFor(points.size(), threads, [&](size_t i) {
       const Eigen::Vector3d p = cam_from_world * points[i];
       if (!(p.z() > 0)) return;
       const Eigen::Vector2d pixel = ImageFromCamera(camera, p);
       if (!(pixel.x() >= 0 && pixel.y() >= 0 && pixel.x() < camera.width && pixel.y() < camera.height)) return;
+      const double inside_px = SampleBilinear(outline, pixel);
+      if (inside_px < -margin && occluders.Hide(pixel, p.z())) return;  // as the carving has it
       ++seen[i];
-      double d = (SampleBilinear(outline, pixel) - offset) * p.z() / focal;
+      if (std::abs(inside_px - offset) < on_outline_px) {
+        ++on_outline[i];
+        pixel_size[i] += p.z() / focal;
+      }
+      double d = (inside_px - offset) * p.z() / focal;
       double* kept = &lowest[i * slots];
       for (size_t k = 0; k < slots; ++k) {
         if (d < kept[k]) std::swap(d, kept[k]);  // insertion into the sorted slots
@@ -306,6 +432,12 @@ std::vector<double> SilhouetteDistance(const std::vector<Eigen::Vector3d>& point
     if (seen[i] == 0) continue;
     const int k = std::min({voting.VetoesNeeded(seen[i]), seen[i], static_cast<int>(slots)});
     distance[i] = lowest[i * slots + static_cast<size_t>(k - 1)];
+    if (voting.wobble_px > 0) {
+      // Where many photos see the point on their wobbling outlines, the k-th lowest of
+      // their distances lies inwards of the surface by the k-th order statistic.
+      const double low = ExpectedNormalOrderStatistic(k, on_outline[i]);
+      if (low < 0) distance[i] -= low * voting.wobble_px * pixel_size[i] / on_outline[i];
+    }
   }
   return distance;
 }
@@ -353,35 +485,14 @@ TriangleMesh SilhouetteSurfaceSamples(const VoxelGrid& grid, const ColmapModel& 
 
 std::vector<bool> HidesSeenPoints(const TriangleMesh& samples, const ColmapModel& model,
                                   const std::vector<uint64_t>& point_ids, double margin) {
-  std::map<uint32_t, std::vector<Sighting>> seen_by;  // image id -> the points it observes
-  for (const uint64_t id : point_ids) {
-    const ColmapPoint3D& point = model.points3D.at(id);
-    for (const ColmapTrackElement& t : point.track) {
-      const auto image = model.images.find(t.image_id);
-      if (image == model.images.end()) continue;
-      const Eigen::Vector3d p = image->second.CamFromWorld() * point.xyz;
-      if (!(p.z() > 0)) continue;
-      seen_by[t.image_id].push_back({ImageFromCamera(model.cameras.at(image->second.camera_id).intrinsics, p), p.z()});
-    }
-  }
+  const std::map<uint32_t, std::vector<Sighting>> seen_by = SightingsByPhoto(model, &point_ids);
   // Per sample, the photos whose nearest sighting lies past it, and the photos facing it
   // whose nearest sighting lies on it (docs/benchmarks.md, "Issue 12, continued").
   std::vector<int> seen_past(samples.vertices.size(), 0), seen_on(samples.vertices.size(), 0);
   for (const auto& [image_id, sightings] : seen_by) {
     const ColmapImage& image = model.images.at(image_id);
     const CameraIntrinsics& camera = model.cameras.at(image.camera_id).intrinsics;
-    const double radius_px = SightingRadius(sightings);
-    // Sightings bucketed in cells of radius_px, so each sample looks at 9 cells only.
-    const int columns = static_cast<int>(camera.width / radius_px) + 1, rows = static_cast<int>(camera.height / radius_px) + 1;
-    const auto cell_of = [&](const Eigen::Vector2d& pixel) {
-      return Eigen::Vector2i(std::clamp(static_cast<int>(pixel.x() / radius_px), 0, columns - 1),
-                             std::clamp(static_cast<int>(pixel.y() / radius_px), 0, rows - 1));
-    };
-    std::vector<std::vector<const Sighting*>> cells(static_cast<size_t>(columns * rows));
-    for (const Sighting& s : sightings) {
-      const Eigen::Vector2i c = cell_of(s.pixel);
-      cells[static_cast<size_t>(c.y() * columns + c.x())].push_back(&s);
-    }
+    const SightingGrid grid(sightings, SightingRadius(sightings), camera);
     const Rigid3 cam_from_world = image.CamFromWorld();
     const Eigen::Vector3d centre = CameraCenter(cam_from_world);
     for (size_t i = 0; i < samples.vertices.size(); ++i) {
@@ -389,18 +500,7 @@ std::vector<bool> HidesSeenPoints(const TriangleMesh& samples, const ColmapModel
       if (!(p.z() > 0)) continue;
       const Eigen::Vector2d pixel = ImageFromCamera(camera, p);
       if (!(pixel.x() >= 0 && pixel.y() >= 0 && pixel.x() < camera.width && pixel.y() < camera.height)) continue;
-      const Eigen::Vector2i c = cell_of(pixel);
-      const Sighting* nearest = nullptr;
-      double nearest_px = radius_px;
-      for (int y = std::max(0, c.y() - 1); y <= std::min(rows - 1, c.y() + 1); ++y)
-        for (int x = std::max(0, c.x() - 1); x <= std::min(columns - 1, c.x() + 1); ++x)
-          for (const Sighting* s : cells[static_cast<size_t>(y * columns + x)]) {
-            const double d = (s->pixel - pixel).norm();
-            if (d <= nearest_px) {
-              nearest_px = d;
-              nearest = s;
-            }
-          }
+      const Sighting* nearest = grid.Nearest(pixel);
       if (nearest == nullptr) continue;
       if (nearest->depth > p.z() + margin) {
         ++seen_past[i];

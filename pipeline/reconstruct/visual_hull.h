@@ -19,6 +19,19 @@
 
 namespace ulr {
 
+// How far (voxels) a sparse point must lie behind a hull point for a photo to have seen
+// past it, or in front of it to hide it: beyond the hull's own slack of a voxel or two.
+inline constexpr double kHullSlackVoxels = 3.0;
+
+// A stand or a turntable in front of the object is outside the masks too, so where a
+// photo sees one of the sparse points that are not on the object nearer than a voxel by
+// more than `gap` (within the points' spacing in the image), that photo neither sees
+// the voxel nor vetoes it: its mask says nothing there.
+struct HullOcclusion {
+  double gap = 0.0;                 // world units; 0: nothing hides (the proxy: kHullSlackVoxels voxels)
+  std::vector<uint64_t> point_ids;  // the points that may hide: those outside most of their photos' masks
+};
+
 // Masks are evidence, not law: drawn by hand or thresholded, they sit pixels off the
 // outline and now and then cut into the object. One bad mask must not carve away what
 // the other photos see, so a voxel is carved only when enough of the photos that see it
@@ -36,6 +49,12 @@ struct HullVoting {
   double agreeing_share = 0.05;
   double agreeing_offset_px = 0.5;
   double agreeing_overruled = 0.01;
+  HullOcclusion occlusion;  // none by default
+  // The masks' wobble along their outlines, pixels (one standard deviation). Where many
+  // photos see a point on their outlines, the k-th lowest of their distances, which
+  // SilhouetteDistance returns, lies inwards of the surface by the k-th order statistic
+  // of as many wobbles; it is taken out. 0: outlines that do not wobble.
+  double wobble_px = 0.0;
 
   // Every mask is law: one photo carves, at the outline itself.
   static HullVoting Law() {
@@ -68,6 +87,7 @@ struct VisualHull {
   VoxelGrid grid;
   std::vector<OverruledMask> overruled;  // photos that alone vetoed >= 0.5% of the hull, most first
   size_t carved_by_one = 0;              // voxels only one photo put outside (kept)
+  size_t kept_hidden = 0;                // voxels kept only because points in front hid them (HullOcclusion)
   std::string Describe() const;          // "2+ of the photos (5%) that see a voxel, 1 px margin; ..."
   std::string rule;                      // the voting rule, in words
   HullVoting voting;                     // the rule it was carved by
@@ -102,8 +122,9 @@ double MedianOffsetMagnitude(const MaskOffsets& offsets);
 // Masks whose outlines sit apart by a median offset also wobble by about that much
 // along them, which the offsets (one per mask) do not take out: `voting` with its
 // margin widened to 3 times the median |offset| where that is more, so that a wobble
-// inwards does not carve. Masks that agree keep the margin they had (drawn masks:
-// docs/benchmarks.md, "Issue 12, the inner wall").
+// inwards does not carve, and its wobble_px set to the median |offset|. Masks that
+// agree keep the margin they had and no wobble (drawn masks: docs/benchmarks.md,
+// "Issue 12, the inner wall" and "a stand in front").
 HullVoting WidenedForWobble(const HullVoting& voting, const MaskOffsets& offsets);  // "masks sit -2.1 to +1.9 px from ..."
 // Whether the masks agree well enough for HullVoting::agreeing_share: none of them
 // overruled on much of `hull`, and their offsets small.
@@ -119,7 +140,9 @@ TriangleMesh HullSurfaceSamples(const VoxelGrid& grid);
 // those the k-th lowest, k = voting.VetoesNeeded(photos that see it): the point is
 // outside by more than t exactly when k photos put it there, the rule the carving
 // follows (without its margin). Under HullVoting::Law(), the least. Fewer photos than
-// k: the greatest. +infinity where no photo sees the point. One mask in memory at a time.
+// k: the greatest. +infinity where no photo sees the point. Photos that the occlusion
+// hides the point from (HullOcclusion) do not count; with a wobble (wobble_px), the k-th
+// lowest moves out by its expected bias. One mask in memory at a time.
 std::vector<double> SilhouetteDistance(const std::vector<Eigen::Vector3d>& points, const ColmapModel& model,
                                        const std::filesystem::path& masks, int threads,
                                        const HullVoting& voting = HullVoting::Law(),

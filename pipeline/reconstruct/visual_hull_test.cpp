@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <iostream>
+#include <limits>
+#include <random>
 
 #include "io/core/error.h"
 #include "io/core/format.h"
@@ -18,34 +21,46 @@ namespace {
 namespace fs = std::filesystem;
 using Eigen::Vector3d;
 
+// Whether the pixel shows the object: its centre, the camera's pose and its ray (unit,
+// in the world) from the eye.
+using ObjectTest = std::function<bool(const Eigen::Vector2d& pixel, const Rigid3& cam, const Vector3d& ray)>;
+
+// A photo (camera 1 of `model`) from `eye` looking at the origin, z up, named viewN.png
+// for the N-th; its mask (masks/NAME.png) is `object` at each pixel.
+ColmapImage& AddPhoto(ColmapModel& model, const fs::path& masks, const Vector3d& eye, const ObjectTest& object) {
+  const CameraIntrinsics& camera = model.cameras.at(1).intrinsics;
+  ColmapImage image;
+  image.image_id = static_cast<uint32_t>(model.images.size() + 1);
+  image.camera_id = 1;
+  image.name = "view" + std::to_string(model.images.size()) + ".png";
+  const Rigid3 cam = LookAt(eye, Vector3d::Zero(), Vector3d::UnitZ());
+  image.SetCamFromWorld(cam);
+  Image mask(camera.width, camera.height, 1);
+  for (int y = 0; y < camera.height; ++y)
+    for (int x = 0; x < camera.width; ++x) {
+      const Eigen::Vector2d pixel(x + 0.5, y + 0.5);
+      const Eigen::Vector2d ray = CameraFromImage(camera, pixel);
+      const Vector3d d = (cam.rotation.transpose() * Vector3d(ray.x(), ray.y(), 1.0)).normalized();
+      mask.at(x, y, 0) = object(pixel, cam, d) ? 1.0f : 0.0f;
+    }
+  fs::create_directories(masks);
+  WriteImage(masks / (image.name + ".png"), mask);
+  return model.images[image.image_id] = image;
+}
+
 // Photos of a unit sphere at the origin from a ring and the poles; its exact masks.
 ColmapModel SphereCapture(const fs::path& masks, int size = 64) {
   ColmapModel model;
   const double half = 0.5 * size;
   model.cameras[1] = {1, {CameraModelId::kSimpleRadial, size, size, {1.0 * size, half, half, 0.05}}};
-  fs::create_directories(masks);
   std::vector<Vector3d> eyes;
   for (int i = 0; i < 12; ++i) eyes.emplace_back(4 * std::cos(i * M_PI / 6), 4 * std::sin(i * M_PI / 6), 1.0);
   eyes.emplace_back(0.3, 0, 4);
   eyes.emplace_back(0, 0.3, -4);
-  for (size_t i = 0; i < eyes.size(); ++i) {
-    const Rigid3 cam = LookAt(eyes[i], Vector3d::Zero(), Vector3d::UnitZ());
-    ColmapImage image;
-    image.image_id = static_cast<uint32_t>(i + 1);
-    image.camera_id = 1;
-    image.name = "view" + std::to_string(i) + ".png";
-    image.SetCamFromWorld(cam);
-    Image mask(size, size, 1);
-    const Vector3d center = CameraCenter(cam);
-    for (int y = 0; y < size; ++y)
-      for (int x = 0; x < size; ++x) {
-        const Eigen::Vector2d ray = CameraFromImage(model.cameras[1].intrinsics, Eigen::Vector2d(x + 0.5, y + 0.5));
-        const Vector3d d = (cam.rotation.transpose() * Vector3d(ray.x(), ray.y(), 1.0)).normalized();
-        const double miss = (center - center.dot(d) * d).norm();  // ray's distance from the origin
-        mask.at(x, y, 0) = miss < 1.0 ? 1.0f : 0.0f;
-      }
-    WriteImage(masks / (image.name + ".png"), mask);
-    model.images[image.image_id] = image;
+  for (const Vector3d& eye : eyes) {
+    AddPhoto(model, masks, eye, [&](const Eigen::Vector2d&, const Rigid3&, const Vector3d& d) {
+      return (eye - eye.dot(d) * d).norm() < 1.0;  // the ray's distance from the origin
+    });
   }
   return model;
 }
@@ -299,6 +314,85 @@ TEST(VisualHull, MasksThatWobbleWidenTheMargin) {
   EXPECT_FALSE(wide.grid.Near(Vector3d(1.45, 1.45, 1.45), 1)) << "still a hull";
 }
 
+// A flat coin (radius 1 in z = 0) from 24 photos above it, its masks drawn with an
+// outline that wobbles by `wobble_px` (one standard deviation, smooth along it, zero
+// mean). Its rim is on the outline of every photo, as a thin shell's rim is.
+ColmapModel CoinCapture(const fs::path& masks, double wobble_px) {
+  constexpr int kSize = 96;
+  constexpr double kDistance = 4.0;
+  ColmapModel model;
+  model.cameras[1] = {1, {CameraModelId::kSimpleRadial, kSize, kSize, {1.0 * kSize, 0.5 * kSize, 0.5 * kSize, 0.0}}};
+  const CameraIntrinsics& camera = model.cameras[1].intrinsics;
+  for (uint32_t i = 0; i < 24; ++i) {
+    const double elevation = (i < 12 ? 25.0 : 40.0) * M_PI / 180, azimuth = (i * 30.0 + (i < 12 ? 0 : 15)) * M_PI / 180;
+    const Vector3d eye = kDistance * Vector3d(std::cos(elevation) * std::cos(azimuth),
+                                              std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
+    // Three waves across the image, their phases drawn per photo: unit standard deviation.
+    std::mt19937 rng(i);
+    std::uniform_real_distribution<double> uniform(0.0, 2 * M_PI);
+    const double phase[3] = {uniform(rng), uniform(rng), uniform(rng)};
+    const auto noise = [&](const Eigen::Vector2d& q) {
+      return std::sin(0.21 * q.x() + 0.13 * q.y() + phase[0]) + std::sin(-0.11 * q.x() + 0.27 * q.y() + phase[1]) +
+             std::sin(0.17 * q.x() - 0.19 * q.y() + phase[2]);
+    };
+    // The rim's outline, densely: each pixel's distance to it, signed by whether its ray
+    // meets the coin; the wobble moves that distance's zero.
+    std::vector<Eigen::Vector2d> outline;
+    const Rigid3 cam = LookAt(eye, Vector3d::Zero(), Vector3d::UnitZ());
+    for (int k = 0; k < 720; ++k) {
+      outline.push_back(ImageFromCamera(camera, cam * Vector3d(std::cos(k * M_PI / 360), std::sin(k * M_PI / 360), 0)));
+    }
+    AddPhoto(model, masks, eye, [&](const Eigen::Vector2d& pixel, const Rigid3&, const Vector3d& d) {
+      const Vector3d hit = eye - (eye.z() / d.z()) * d;
+      double to_outline = std::numeric_limits<double>::infinity();
+      for (const Eigen::Vector2d& q : outline) to_outline = std::min(to_outline, (q - pixel).norm());
+      const double inside = d.z() < 0 && std::hypot(hit.x(), hit.y()) < 1.0 ? to_outline : -to_outline;
+      return inside + wobble_px * noise(pixel - Eigen::Vector2d(0.5, 0.5)) * std::sqrt(2.0 / 3.0) > 0;
+    });
+  }
+  return model;
+}
+
+// The k-th lowest of many wobbling outlines lies inside the surface; the wobble's
+// order statistic takes that out.
+TEST(VisualHull, TheLowestOfManyWobblingOutlinesIsNotTakenForTheSurface) {
+  Progress::SetQuiet(true);
+  testkit::TempDir tmp;
+  constexpr double kWobblePx = 1.0;
+  const ColmapModel exact = CoinCapture(tmp / "exact", 0.0);
+  const ColmapModel drawn = CoinCapture(tmp / "drawn", kWobblePx);
+  std::vector<Vector3d> rim;
+  for (int k = 0; k < 36; ++k) rim.emplace_back(std::cos(k * M_PI / 18), std::sin(k * M_PI / 18), 0.0);
+  const auto mean = [](const std::vector<double>& v) {
+    double sum = 0;
+    for (const double x : v) sum += x;
+    return sum / static_cast<double>(v.size());
+  };
+  HullVoting wobbling;  // 3 vetoes of the 24 photos: the 3rd lowest of 24 wobbles, -1.2 sigma
+  wobbling.wobble_px = kWobblePx;
+  const double on_exact = mean(SilhouetteDistance(rim, exact, tmp / "exact", 2, HullVoting{}));
+  const double as_lowest = mean(SilhouetteDistance(rim, drawn, tmp / "drawn", 2, HullVoting{}));
+  const double corrected = mean(SilhouetteDistance(rim, drawn, tmp / "drawn", 2, wobbling));
+  const double pixel = 4.0 / 96;  // world units at the coin
+  std::cout << "mean outline distance of the rim, pixels: exact masks " << on_exact / pixel << ", wobbling "
+            << as_lowest / pixel << ", corrected " << corrected / pixel << "\n";
+  // The rim is at 0. Exact masks read it a third of a pixel in (the 3rd lowest of 24
+  // outlines quantised to pixels), the wobbling ones a pixel (-1.1, as the 3rd lowest of
+  // 24 draws of unit deviation, -1.24, predicts); corrected, a tenth of a pixel out.
+  EXPECT_LT(as_lowest, on_exact - 0.5 * kWobblePx * pixel) << "biased inwards";
+  EXPECT_LT(std::abs(corrected), 0.35 * std::abs(as_lowest));
+  EXPECT_LT(std::abs(corrected), std::abs(on_exact));
+  // Masks that do not wobble are read as they were.
+  EXPECT_EQ(SilhouetteDistance(rim, exact, tmp / "exact", 2, HullVoting{})[0],
+            SilhouetteDistance(rim, exact, tmp / "exact", 2, HullVoting{})[0]);
+  HullVoting none = wobbling;
+  none.wobble_px = 0;
+  EXPECT_EQ(mean(SilhouetteDistance(rim, drawn, tmp / "drawn", 2, none)), as_lowest);
+  // WidenedForWobble sets the wobble from the offsets where it widens the margin.
+  EXPECT_EQ(WidenedForWobble(HullVoting{}, {{1, 0.1}, {2, -0.1}}).wobble_px, 0.0);
+  EXPECT_NEAR(WidenedForWobble(HullVoting{}, {{1, 0.8}, {2, -0.8}, {3, 0.9}}).wobble_px, 0.8, 1e-12);
+}
+
 // Large photos: masks drawn by hand err by tens of pixels, and the rim the offset is
 // read from widens with the photo.
 TEST(VisualHull, OffsetsOfTensOfPixelsAreMeasuredOnLargePhotos) {
@@ -309,6 +403,104 @@ TEST(VisualHull, OffsetsOfTensOfPixelsAreMeasuredOnLargePhotos) {
   const Aabb box{Vector3d(-1.5, -1.5, -1.5), Vector3d(1.5, 1.5, 1.5)};
   const MaskOffsets offsets = MeasureMaskOffsets(model, tmp / "masks", box, 64, 2, HullVoting{}, 2);
   EXPECT_NEAR(offsets.at(1), 12.0, 3.0) << DescribeMaskOffsets(offsets);
+}
+
+// The unit sphere above a disc (z = -1.2, radius 1.5: a stand's base), from a ring at
+// z = 1, the top pole and a low ring at z = -3 that looks up past the disc, which hides
+// the sphere's lower half from it. Masks are what each photo sees of the sphere (the
+// disc cuts them, as a stand cuts a real object's masks); sparse points on the disc,
+// seen by the photos that see them (in frame, not behind the sphere). Without `disc`:
+// the same photos of the sphere alone, and no points.
+ColmapModel SphereAboveADisc(const fs::path& masks, bool disc = true) {
+  constexpr int kSize = 64;
+  constexpr double kDiscZ = -1.2, kDiscRadius = 1.5;
+  ColmapModel model;
+  model.cameras[1] = {1, {CameraModelId::kSimpleRadial, kSize, kSize, {1.0 * kSize, 0.5 * kSize, 0.5 * kSize, 0.0}}};
+  const CameraIntrinsics& camera = model.cameras[1].intrinsics;
+  std::vector<Vector3d> eyes;
+  for (int i = 0; i < 12; ++i) eyes.emplace_back(4 * std::cos(i * M_PI / 6), 4 * std::sin(i * M_PI / 6), 1.0);
+  eyes.emplace_back(0.3, 0, 4);
+  for (int i = 0; i < 6; ++i) eyes.emplace_back(4 * std::cos(i * M_PI / 3), 4 * std::sin(i * M_PI / 3), -3.0);
+  // Distance along the unit ray from `from` to the sphere, or infinity.
+  const auto to_sphere = [](const Vector3d& from, const Vector3d& d) {
+    const double b = from.dot(d), c = from.squaredNorm() - 1.0, discriminant = b * b - c;
+    return discriminant < 0 ? std::numeric_limits<double>::infinity() : -b - std::sqrt(discriminant);
+  };
+  const auto to_disc = [&](const Vector3d& from, const Vector3d& d) {
+    const double t = (kDiscZ - from.z()) / d.z();
+    const Vector3d hit = from + t * d;
+    return t > 0 && std::hypot(hit.x(), hit.y()) < kDiscRadius ? t : std::numeric_limits<double>::infinity();
+  };
+  std::vector<Vector3d> on_disc;
+  for (double y = -1.45; y < 1.5; y += 0.15)
+    for (double x = -1.45; x < 1.5; x += 0.15) {
+      if (disc && std::hypot(x, y) < kDiscRadius) on_disc.emplace_back(x, y, kDiscZ);
+    }
+  for (size_t k = 0; k < on_disc.size(); ++k) model.points3D[k + 1] = {k + 1, on_disc[k], {}, 0.5, {}};
+  for (const Vector3d& eye : eyes) {
+    ColmapImage& image = AddPhoto(model, masks, eye, [&](const Eigen::Vector2d&, const Rigid3&, const Vector3d& d) {
+      const double sphere = to_sphere(eye, d);
+      return std::isfinite(sphere) && (!disc || sphere < to_disc(eye, d));
+    });
+    const Rigid3 cam = image.CamFromWorld();
+    for (size_t k = 0; k < on_disc.size(); ++k) {
+      const Vector3d p = cam * on_disc[k];
+      const Eigen::Vector2d pixel = ImageFromCamera(camera, p);
+      const bool in_frame = p.z() > 0 && pixel.x() >= 0 && pixel.y() >= 0 && pixel.x() < kSize && pixel.y() < kSize;
+      const Vector3d d = (on_disc[k] - eye).normalized();
+      if (!in_frame || to_sphere(eye, d) < (on_disc[k] - eye).norm()) continue;
+      model.points3D[k + 1].track.push_back({image.image_id, static_cast<uint32_t>(image.points2D.size())});
+      image.points2D.push_back({pixel, k + 1});
+    }
+  }
+  return model;
+}
+
+// Voxels outside the sphere by more than `margin` that the hull keeps.
+size_t KeptOutside(const VoxelGrid& hull, double margin) {
+  size_t kept = 0;
+  for (int z = 0; z < hull.size.z(); ++z)
+    for (int y = 0; y < hull.size.y(); ++y)
+      for (int x = 0; x < hull.size.x(); ++x) kept += hull.Occupied(x, y, z) && hull.Center(x, y, z).norm() > 1 + margin;
+  return kept;
+}
+
+TEST(VisualHull, AStandInFrontHidesTheObjectItDoesNotCarveIt) {
+  Progress::SetQuiet(true);
+  testkit::TempDir tmp;
+  const ColmapModel model = SphereAboveADisc(tmp / "masks");
+  const ColmapModel alone = SphereAboveADisc(tmp / "alone", false);
+  const Aabb box{Vector3d(-1.5, -1.5, -1.5), Vector3d(1.5, 1.5, 1.5)};
+  constexpr int kResolution = 48;
+  ASSERT_GT(model.points3D.size(), 250u);
+  // The low ring's six masks (of 19) put the lower half outside: carved, whatever the vote.
+  const VisualHull cut = CarveVisualHull(model, tmp / "masks", box, kResolution, 2);
+  EXPECT_LT(InsideKept(cut.grid), 0.8);
+  // The disc's points stand in front of what those masks leave out: the photos that see
+  // them there neither see nor veto the sphere behind them.
+  HullVoting occluded;
+  occluded.occlusion.gap = kHullSlackVoxels * 3.0 / kResolution;
+  for (const auto& [id, point] : model.points3D) occluded.occlusion.point_ids.push_back(id);
+  const VisualHull hull = CarveVisualHull(model, tmp / "masks", box, kResolution, 2, occluded);
+  EXPECT_EQ(InsideKept(hull.grid), 1.0);
+  EXPECT_GT(hull.kept_hidden, 1000u) << hull.Describe();
+  EXPECT_NE(hull.Describe().find("stands in front of them"), std::string::npos) << hull.Describe();
+  // Still a hull: points behind the sphere (the disc seen from above) excuse nothing, so
+  // it carves about as tight as the sphere's masks alone do.
+  const VisualHull exact = CarveVisualHull(alone, tmp / "alone", box, kResolution, 2);
+  std::cout << "voxels kept 2 voxels outside the sphere: occluded " << KeptOutside(hull.grid, 0.125)
+            << ", the sphere alone " << KeptOutside(exact.grid, 0.125) << "; inside kept: cut " << InsideKept(cut.grid)
+            << "\n";
+  EXPECT_LE(KeptOutside(hull.grid, 0.125), KeptOutside(exact.grid, 0.125) * 5 / 4 + 10);
+  // The outline distance reads the masks the same way: a point on the sphere's lower
+  // half is inside as the photos that see it say, not outside as the low ring's do.
+  const std::vector<Vector3d> lower = {Vector3d(0, 0, -0.7), Vector3d(0.5, 0, -0.6), Vector3d(1.4, 0, -0.5)};
+  const std::vector<double> as_cut = SilhouetteDistance(lower, model, tmp / "masks", 2, HullVoting{});
+  const std::vector<double> as_hidden = SilhouetteDistance(lower, model, tmp / "masks", 2, occluded);
+  EXPECT_LT(as_cut[0], 0.0);
+  EXPECT_GT(as_hidden[0], 0.05);
+  EXPECT_GT(as_hidden[1], 0.05);
+  EXPECT_LT(as_hidden[2], -0.1);  // outside stays outside
 }
 
 // `count` photos 3 units above the plane z = 0, side by side, looking down at `target`.
