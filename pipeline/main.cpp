@@ -170,7 +170,7 @@ void AddEvalCommand(CLI::App& app, EvalArgs& a) {
   cmd->add_option("--json", a.options.json, "Also write the scores as JSON to this file");
   cmd->add_option("--pictures", a.options.pictures,
                   "Write reference | render | error pictures into this directory");
-  cmd->add_flag("--force", a.options.force, "Replace an earlier pictures directory");
+  cmd->add_flag("--force", a.options.force, "Replace an earlier eval report (--json) or pictures directory (nothing else)");
   cmd->add_option("--poses", a.options.poses,
                   "Instead of rendering: compare the bundle's camera poses with a reference bundle or "
                   "COLMAP model (by image name) after a similarity alignment");

@@ -249,6 +249,63 @@ TEST(Cli, RenderAndEvalHeadless) {
   EXPECT_FALSE(fs::exists(tmp / "d"));
 }
 
+// eval's outputs follow the same rules: an existing --json is replaced only with --force
+// and only when it is an earlier report, and nothing is written inside an input.
+TEST(Cli, EvalNeverOverwritesWhatItDidNotWrite) {
+  TempDir tmp;
+  const std::string scene = (tmp / "scene").string();
+  ASSERT_EQ(Ulr("-q synth " + scene + " --preset tiny --test-views 1 --noise 0").exit_code, 0);
+  const std::string eval = "-q eval " + scene + "/bundle --reference " + scene + "/test";
+  std::ofstream(tmp / "notes.json") << "{\"mine\": true}\n";
+  const CommandResult refused = Ulr(eval + " --json " + (tmp / "notes.json").string());
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_NE(refused.output.find("notes.json: already exists; pass --force"), std::string::npos) << refused.output;
+  const CommandResult forced = Ulr(eval + " --json " + (tmp / "notes.json").string() + " --force");
+  EXPECT_EQ(forced.exit_code, 1);
+  EXPECT_NE(forced.output.find("is not an earlier `ulr eval` report"), std::string::npos) << forced.output;
+  EXPECT_EQ(ReadAll(tmp / "notes.json"), "{\"mine\": true}\n");
+  // An earlier report is replaced with --force, and only then.
+  ASSERT_EQ(Ulr(eval + " --json " + (tmp / "scores.json").string()).exit_code, 0);
+  EXPECT_EQ(Ulr(eval + " --json " + (tmp / "scores.json").string()).exit_code, 1);
+  EXPECT_EQ(Ulr(eval + " --json " + (tmp / "scores.json").string() + " --force").exit_code, 0);
+  EXPECT_NE(ReadAll(tmp / "scores.json").find("\"mean_psnr_db\""), std::string::npos);
+  // Never inside an input, --force or not: the bundle stays readable.
+  const std::string bundle_json = ReadAll(tmp / "scene/bundle/bundle.json");
+  const CommandResult inside = Ulr(eval + " --json " + scene + "/bundle/bundle.json --force");
+  EXPECT_EQ(inside.exit_code, 1);
+  EXPECT_NE(inside.output.find("--json lies inside the bundle"), std::string::npos) << inside.output;
+  EXPECT_EQ(ReadAll(tmp / "scene/bundle/bundle.json"), bundle_json);
+  const CommandResult pictures = Ulr(eval + " --pictures " + scene + "/test/pictures");
+  EXPECT_EQ(pictures.exit_code, 1);
+  EXPECT_NE(pictures.output.find("--pictures lies inside the reference views"), std::string::npos) << pictures.output;
+  EXPECT_FALSE(fs::exists(tmp / "scene/test/pictures"));
+  EXPECT_EQ(Ulr("info " + scene + "/bundle").exit_code, 0);
+}
+
+// Numbers out of range, NaN and infinity are refused before anything renders, naming
+// the option; no output appears.
+TEST(Cli, BadNumbersAreRefusedNamingTheOption) {
+  TempDir tmp;
+  const std::string scene = (tmp / "scene").string();
+  ASSERT_EQ(Ulr("-q synth " + scene + " --preset tiny --test-views 1 --noise 0").exit_code, 0);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--elevation nan", "--elevation"},     {"--elevation inf", "--elevation"},
+      {"--elevation 95", "--elevation"},      {"--depth-tolerance -1", "--depth-tolerance"},
+      {"--depth-tolerance nan", "--depth-tolerance"}, {"--border-fade 5", "--border-fade"},
+      {"--gpu-memory 0.001", "--gpu-memory"}, {"--gpu-memory inf", "--gpu-memory"},
+      {"--alpha nan", "--alpha"}};
+  for (const auto& [option, named] : cases) {
+    const fs::path out = tmp / "frames";
+    const CommandResult render = Ulr("-q render " + scene + "/bundle " + out.string() + " --frames 1 " + option);
+    EXPECT_EQ(render.exit_code, 1) << option << ": " << render.output;
+    EXPECT_NE(render.output.find(named), std::string::npos) << option << ": " << render.output;
+    EXPECT_FALSE(fs::exists(out)) << option;
+  }
+  const CommandResult eval = Ulr("-q eval " + scene + "/bundle --reference " + scene + "/test --border-fade -0.1");
+  EXPECT_EQ(eval.exit_code, 1) << eval.output;
+  EXPECT_NE(eval.output.find("--border-fade"), std::string::npos) << eval.output;
+}
+
 TEST(Cli, ViewerScreenshotMatchesTheHeadlessRender) {
   if (std::system("command -v xvfb-run > /dev/null") != 0) {
     GTEST_SKIP() << "xvfb-run not installed (package xvfb)";

@@ -153,12 +153,13 @@ Bundle ReadBundle(const fs::path& directory) {
   const fs::path file = directory / kBundleFileName;
   std::error_code ec;
   if (!fs::is_directory(directory, ec)) ThrowIn(directory, "not a bundle directory (missing)");
+  if (fs::exists(file, ec) && !fs::is_regular_file(file, ec)) ThrowIn(file, "is not a file");
   std::ifstream stream(file);
   if (!stream) ThrowIn(file, "cannot open (is this a lumigraph bundle?)");
   json root;
   try {
     root = json::parse(stream);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse errors, and numbers past double's range (1e999)
     ThrowIn(file, StrCat("malformed JSON: ", e.what()));
   }
   const JsonReader in(file);

@@ -220,6 +220,26 @@ TEST(Bundle, RejectsMalformedJsonAndMissingDirectory) {
   ExpectReadFails(tmp / "nowhere", "not a bundle directory");
 }
 
+// Hostile numbers and files: an integer past int is refused, not wrapped (2^32 + 128
+// would read as 128); a number past double's range is malformed JSON naming the file;
+// bundle.json as a folder is named, not a stream error.
+TEST(Bundle, RejectsHostileNumbersAndAFolderForAFile) {
+  TempDir tmp;
+  WriteSmallBundle(tmp.path());
+  const std::string good = ReadText(tmp / "bundle.json");
+  EditJson(tmp.path(), R"("width": [0-9]+)", R"("width": 4294967424)");
+  ExpectReadFails(tmp.path(), "views[0].width: out of range (4294967424)");
+  WriteText(tmp / "bundle.json", good);
+  EditJson(tmp.path(), R"("width": [0-9]+)", R"("width": -4294967296)");
+  ExpectReadFails(tmp.path(), "views[0].width: out of range (-4294967296)");
+  WriteText(tmp / "bundle.json", good);
+  EditJson(tmp.path(), R"("fx": [0-9.e]+)", R"("fx": 1e999)");
+  ExpectReadFails(tmp.path(), "bundle.json: malformed JSON");
+  fs::remove(tmp / "bundle.json");
+  fs::create_directory(tmp / "bundle.json");
+  ExpectReadFails(tmp.path(), "bundle.json: is not a file");
+}
+
 TEST(Bundle, RejectsDuplicateViewNames) {
   TempDir tmp;
   Bundle b = WriteSmallBundle(tmp.path());

@@ -6,6 +6,8 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <map>
+#include <mutex>
 #include <cerrno>
 #include <cstring>
 #include <system_error>
@@ -33,7 +35,40 @@ fs::path Normalized(fs::path path) {
   return path;
 }
 
+// The live staging directories and their destinations, for AsCommitted.
+std::mutex& StagingMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+std::map<fs::path, fs::path>& LiveStagings() {
+  static std::map<fs::path, fs::path> stagings;
+  return stagings;
+}
+
+void Forget(const fs::path& staging) {
+  const std::lock_guard<std::mutex> lock(StagingMutex());
+  LiveStagings().erase(staging);
+}
+
+// Whether `path` is `folder` or lies below it, lexically.
+bool LexicallyInside(const fs::path& path, const fs::path& folder) {
+  auto p = path.begin();
+  for (auto f = folder.begin(); f != folder.end(); ++f, ++p) {
+    if (p == path.end() || *p != *f) return false;
+  }
+  return true;
+}
+
 }  // namespace
+
+fs::path AsCommitted(const fs::path& path) {
+  const fs::path absolute = path.is_absolute() ? path.lexically_normal() : fs::absolute(path).lexically_normal();
+  const std::lock_guard<std::mutex> lock(StagingMutex());
+  for (const auto& [staging, destination] : LiveStagings()) {
+    if (LexicallyInside(absolute, staging)) return destination / absolute.lexically_relative(staging);
+  }
+  return path;
+}
 
 AtomicDirectory::AtomicDirectory(fs::path destination, AtomicDirectoryOptions options)
     : destination_(Normalized(std::move(destination))), options_(std::move(options)) {
@@ -50,9 +85,12 @@ AtomicDirectory::AtomicDirectory(fs::path destination, AtomicDirectoryOptions op
   if (!fs::create_directory(staging_, ec) || ec) {
     ThrowIn(staging_, StrCat("cannot create staging directory: ", ec.message()));
   }
+  const std::lock_guard<std::mutex> lock(StagingMutex());
+  LiveStagings()[staging_] = destination_;
 }
 
 AtomicDirectory::~AtomicDirectory() {
+  Forget(staging_);
   if (committed_) return;
   std::error_code ignored;
   fs::remove_all(staging_, ignored);
@@ -92,6 +130,7 @@ void AtomicDirectory::RemoveStaleStagingDirectories() const {
 
 void AtomicDirectory::Commit() {
   if (committed_) throw Error(StrCat(destination_.string(), ": committed twice"));
+  Forget(staging_);  // errors from here on name the destination itself
   std::error_code ec;
   if (!fs::exists(destination_, ec)) {
     // rename(2) fails with EEXIST/ENOTEMPTY if someone created the destination meanwhile:

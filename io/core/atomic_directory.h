@@ -47,4 +47,9 @@ class AtomicDirectory {
   bool committed_ = false;
 };
 
+// `path` as it will be once its directory is committed, where it lies inside a live
+// AtomicDirectory's staging directory; other paths as they are. Errors name what the
+// user asked for (OUT/frame_000.png), not the hidden staging path.
+std::filesystem::path AsCommitted(const std::filesystem::path& path);
+
 }  // namespace ulr

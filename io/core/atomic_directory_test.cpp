@@ -7,7 +7,9 @@
 
 #include <fstream>
 
+#include "io/core/atomic_file.h"
 #include "io/core/error.h"
+#include "tests/file_size_limit.h"
 #include "tests/temp_dir.h"
 
 namespace ulr {
@@ -91,6 +93,30 @@ TEST(AtomicDirectory, FailureBeforeCommitLeavesNothing) {
   }
   EXPECT_FALSE(fs::exists(tmp / "out"));
   EXPECT_EQ(CountStaging(tmp.path()), 0);
+}
+
+// A write that fails inside the staging directory (here a full disk) names the file the
+// user asked for, not the hidden staging path; committed, paths are themselves again.
+TEST(AtomicDirectory, ErrorsNameTheDestinationNotTheStaging) {
+  TempDir tmp;
+  std::string message;
+  {
+    AtomicDirectory out(tmp / "frames", {});
+    EXPECT_EQ(AsCommitted(out.staging() / "sub/frame_000.png"), out.destination() / "sub/frame_000.png");
+    try {
+      const testkit::FileSizeLimit full(64);
+      WriteFileAtomically(out.staging() / "frame_000.png", std::string(4096, 'x'));
+    } catch (const Error& e) {
+      message = e.what();
+    }
+  }
+  EXPECT_NE(message.find((tmp / "frames/frame_000.png").string() + ": cannot write: File too large"), std::string::npos)
+      << message;
+  EXPECT_EQ(message.find(".partial"), std::string::npos) << message;
+  EXPECT_FALSE(fs::exists(tmp / "frames"));
+  // Once the directory is gone (or committed), its staging path means nothing more.
+  const fs::path elsewhere = tmp / ".frames.partial-1-0/x.png";
+  EXPECT_EQ(AsCommitted(elsewhere), elsewhere);
 }
 
 TEST(AtomicDirectory, KilledWriterLeavesNoPartialOutputAndIsCleanedUp) {

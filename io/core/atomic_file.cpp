@@ -8,6 +8,7 @@
 #include <fstream>
 #include <system_error>
 
+#include "io/core/atomic_directory.h"
 #include "io/core/error.h"
 
 namespace ulr {
@@ -72,12 +73,15 @@ void AtomicFile::Commit() {
   file_ = nullptr;
   if (std::fclose(file) != 0) Fail("cannot write");
   fs::rename(staging_, target_, ec);
-  if (ec) ThrowIn(target_, StrCat("cannot rename '", staging_.string(), "' to it: ", ec.message()));
+  if (ec) ThrowIn(AsCommitted(target_), StrCat("cannot move the written file into place: ", ec.message()));
   committed_ = true;
 }
 
 void AtomicFile::Fail(std::string_view what) const {
-  ThrowIn(target_, StrCat(what, " '", staging_.string(), "': ", std::strerror(errno)));
+  const int error = errno;  // before anything else can change it
+  // The staging file is ours, not the user's: the message names the target, as it will
+  // be once its directory is committed.
+  ThrowIn(AsCommitted(target_), StrCat(what, ": ", std::strerror(error)));
 }
 
 void WriteFileAtomically(const fs::path& path, std::string_view bytes) {

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <filesystem>
 #include <string>
 
@@ -35,6 +37,12 @@ class JsonReader {
   int Integer(const json& object, const std::string& key, const std::string& field) const {
     const json& value = Member(object, key, field);
     if (!value.is_number_integer()) ThrowIn(file_, Join(field, key), "expected an integer");
+    // Checked before narrowing: 2^32 + 128 must not pass as 128.
+    if (value.is_number_unsigned() ? value.get<uint64_t>() > static_cast<uint64_t>(std::numeric_limits<int>::max())
+                                   : value.get<int64_t>() < std::numeric_limits<int>::min() ||
+                                         value.get<int64_t>() > std::numeric_limits<int>::max()) {
+      ThrowIn(file_, Join(field, key), StrCat("out of range (", value.dump(), ")"));
+    }
     return value.get<int>();
   }
   std::string String(const json& object, const std::string& key, const std::string& field) const {

@@ -14,6 +14,7 @@
 #include "io/core/atomic_file.h"
 #include "io/core/error.h"
 #include "io/core/format.h"
+#include "io/core/paths.h"
 #include "pipeline/progress.h"
 #include "pipeline/show/render_command.h"
 #include "pipeline/show/view_cameras.h"
@@ -63,9 +64,43 @@ std::vector<ReferenceView> ReferenceViews(const EvalOptions& options, const Bund
   return views;
 }
 
+// Whether `file` holds an earlier `ulr eval` report: the only file --force replaces.
+bool IsEvalReport(const fs::path& file) {
+  std::ifstream in(file);
+  const nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
+  return report.is_object() && report.contains("mean_psnr_db") && report.contains("views");
+}
+
+// The outputs checked before anything renders: none inside an input (the bundle, the
+// reference views), and no existing file replaced unless --force and it is an earlier
+// report (a wrong --json must not overwrite a bundle.json or a user's file).
+void CheckEvalOutputs(const EvalOptions& options) {
+  const auto outside_inputs = [&](const fs::path& output, const char* option) {
+    for (const auto& [input, role] : {std::pair{options.bundle, "the bundle"}, std::pair{options.reference, "the reference views"}}) {
+      if (!input.empty() && IsInsideFolder(output, input)) {
+        throw Error(StrCat(output.string(), ": ", option, " lies inside ", role, " (", input.string(),
+                           "); inputs are never written to: put it elsewhere"));
+      }
+    }
+  };
+  if (!options.pictures.empty()) outside_inputs(options.pictures, "--pictures");
+  if (options.json.empty()) return;
+  outside_inputs(options.json, "--json");
+  std::error_code ec;
+  const fs::file_status status = fs::status(options.json, ec);
+  if (!fs::exists(status)) return;
+  if (!fs::is_regular_file(status)) ThrowIn(options.json, "--json names something that is not a file");
+  if (!options.force) ThrowIn(options.json, "already exists; pass --force to replace an earlier eval report");
+  if (!IsEvalReport(options.json)) {
+    ThrowIn(options.json, "is not an earlier `ulr eval` report (no mean_psnr_db and views): not replaced, even with --force");
+  }
+}
+
 }  // namespace
 
 EvalReport RunEval(const EvalOptions& options) {
+  CheckBlendOptions(options.blend, options.load);
+  CheckEvalOutputs(options);
   const Bundle bundle = ReadBundle(options.bundle);
   EvalReport report;
   if (!options.align_to.empty()) {

@@ -18,11 +18,13 @@ struct EvalOptions {
   // Reference views: a directory with colmap/ (PINHOLE cameras), images/ and optional
   // masks/ (as `ulr synth` writes OUT/test). Empty: the bundle's held-out views.
   std::filesystem::path reference;
-  std::filesystem::path json;       // write the scores here too (optional)
-  std::filesystem::path pictures;   // write reference | render | error pictures here (optional)
+  // Write the scores here too (optional). An existing file is replaced only with
+  // --force, and only an earlier eval report; never inside the bundle or the reference.
+  std::filesystem::path json;
+  std::filesystem::path pictures;   // write reference | render | error pictures here (optional; same rules)
   BlendSettings blend;
   LumigraphLoadOptions load;
-  bool force = false;               // replace an earlier pictures directory
+  bool force = false;               // replace an earlier report (--json) or pictures directory
   // Compare camera poses with this reference (a bundle or a COLMAP model, matched by
   // image name) instead of rendering: after a similarity alignment, see pose_comparison.h.
   // A reference bundle's mesh is compared with the proxy too (chamfer distance).

@@ -8,6 +8,7 @@
 #include "io/bundle/bundle.h"
 #include "io/core/atomic_directory.h"
 #include "io/core/error.h"
+#include "io/core/paths.h"
 #include "io/image/mask.h"
 #include "io/ply/ply.h"
 #include "pipeline/colmap/feature_budget.h"
@@ -172,20 +173,6 @@ void CheckDiskSpace(const ReconstructOptions& options, const PhotoSurvey& survey
 }
 
 }  // namespace
-
-bool IsInsideFolder(const fs::path& inner, const fs::path& outer) {
-  std::error_code ec;
-  const fs::path in = fs::weakly_canonical(fs::absolute(inner), ec);
-  if (ec) return false;
-  const fs::path out = fs::weakly_canonical(fs::absolute(outer), ec);
-  if (ec) return false;
-  auto i = in.begin();
-  for (auto o = out.begin(); o != out.end(); ++o, ++i) {
-    if (o->empty()) continue;  // a trailing separator
-    if (i == in.end() || *i != *o) return false;
-  }
-  return true;
-}
 
 DiskNeed EstimateDiskNeed(const PhotoSurvey& survey, int max_features, int bundle_max_size) {
   DiskNeed need;

@@ -38,7 +38,4 @@ struct DiskNeed {
 };
 DiskNeed EstimateDiskNeed(const PhotoSurvey& survey, int max_features, int bundle_max_size);
 
-// Whether `inner` is `outer` or lies below it (after resolving links and ..).
-bool IsInsideFolder(const std::filesystem::path& inner, const std::filesystem::path& outer);
-
 }  // namespace ulr

@@ -1,5 +1,7 @@
 #include "pipeline/show/render_command.h"
 
+#include <cmath>
+
 #include <chrono>
 #include <fstream>
 
@@ -38,18 +40,32 @@ Fallback ParseFallback(const std::string& name) {
   throw Error(StrCat("--fallback: unknown '", name, "' (nearest, mesh, transparent)"));
 }
 
+void CheckBlendOptions(const BlendSettings& blend, const LumigraphLoadOptions& load) {
+  // Written as !(in range), so that NaN fails too.
+  if (blend.alpha != 0.0 && !(blend.alpha >= 1.0 && blend.alpha <= 1e4)) {
+    throw Error("--alpha: must be in [1, 10000] (or 0 for automatic)");
+  }
+  if (blend.k < 1 || blend.k > 16) throw Error("--k: must be 1..16");
+  if (!(blend.depth_epsilon >= 0.0 && blend.depth_epsilon <= 0.5)) {
+    throw Error(StrCat("--depth-tolerance: must be in [0, 0.5] (a share of the depth), not ", blend.depth_epsilon));
+  }
+  if (!(blend.border_fade >= 0.0 && blend.border_fade <= 0.5)) {
+    throw Error(StrCat("--border-fade: must be in [0, 0.5] (a share of the view's short side), not ", blend.border_fade));
+  }
+  if (load.texture_size < 16 || load.texture_size > 16384) throw Error("--texture-size: 16..16384");
+  if (!(load.gpu_memory_mib > 0 && std::isfinite(load.gpu_memory_mib))) {
+    throw Error("--gpu-memory: must be a finite number of MiB above 0");
+  }
+}
+
 void RenderOptions::Check() const {
   if (frames < 1 || frames > 3600) throw Error("--frames: must be 1..3600");
   if (width < 16 || height < 16 || width > 8192 || height > 8192) {
     throw Error("--width/--height: must be 16..8192 pixels");
   }
+  if (!(std::abs(elevation_deg) < 90.0)) throw Error("--elevation: must be in (-90, 90) degrees");
   if (format != "png" && format != "exr") throw Error("--format: png or exr");
-  if (blend.alpha != 0.0 && !(blend.alpha >= 1.0 && blend.alpha <= 1e4)) {
-    throw Error("--alpha: must be in [1, 10000] (or 0 for automatic)");
-  }
-  if (blend.k < 1 || blend.k > 16) throw Error("--k: must be 1..16");
-  if (load.texture_size < 16 || load.texture_size > 16384) throw Error("--texture-size: 16..16384");
-  if (!(load.gpu_memory_mib > 0)) throw Error("--gpu-memory: must be > 0 MiB");
+  CheckBlendOptions(blend, load);
 }
 
 RenderSummary RunRender(const RenderOptions& options) {

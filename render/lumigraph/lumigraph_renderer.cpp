@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "io/core/error.h"
+#include "io/core/format.h"
 #include "render/gl/gl_objects.h"
 #include "render/gl/gpu_mesh.h"
 #include "render/gl/offscreen_target.h"
@@ -96,9 +97,16 @@ GpuMemoryEstimate EstimateGpuMemory(const std::vector<BundleView>& views, int te
 }
 
 int FitTextureSize(const std::vector<BundleView>& views, int requested, double budget_bytes) {
-  int size = std::max(requested, 16);
-  while (size > 16 && EstimateGpuMemory(views, size).total_bytes() > budget_bytes) {
-    size = static_cast<int>(size * 0.9);
+  constexpr int kFloor = 16;  // below this a view is no picture
+  int size = std::max(requested, kFloor);
+  while (size > kFloor && EstimateGpuMemory(views, size).total_bytes() > budget_bytes) {
+    size = std::max(kFloor, static_cast<int>(size * 0.9));
+  }
+  const double needed = EstimateGpuMemory(views, size).total_bytes();
+  if (needed > budget_bytes) {
+    throw Error(StrCat("GPU memory budget (--gpu-memory) of ", Fixed(budget_bytes / (1024.0 * 1024.0), 3),
+                       " MiB cannot hold ", views.size(), " views even at ", kFloor, " px: they need ",
+                       Fixed(needed / (1024.0 * 1024.0), 3), " MiB"));
   }
   return size;
 }

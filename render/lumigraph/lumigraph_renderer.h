@@ -52,7 +52,8 @@ struct GpuMemoryEstimate {
   double total_bytes() const { return color_bytes + depth_bytes; }
 };
 GpuMemoryEstimate EstimateGpuMemory(const std::vector<BundleView>& views, int texture_size);
-// The largest texture size <= requested whose estimate fits the budget (at least 16).
+// The largest texture size <= requested whose estimate fits the budget, at least 16;
+// throws ulr::Error when not even 16 px textures fit.
 int FitTextureSize(const std::vector<BundleView>& views, int requested, double budget_bytes);
 
 // `fragment_source` with the weight functions (lumigraph_weights.glsl) prepended.
