@@ -6,6 +6,8 @@
 #include <iostream>
 
 #include "io/core/error.h"
+#include "io/core/format.h"
+#include "io/image/image.h"
 #include "pipeline/eval/eval.h"
 #include "pipeline/eval/pose_comparison.h"
 #include "pipeline/import/import_colmap.h"
@@ -300,6 +302,10 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("ulr ") + ULR_VERSION);
   bool quiet = false;
   app.add_flag("-q,--quiet", quiet, "No progress on stderr");
+  double max_image_megapixels = 0;
+  app.add_option("--max-image-megapixels", max_image_megapixels,
+                 "Refuse images declaring more pixels than this, before decoding (default: sized to this "
+                 "machine's memory, " + ulr::Fixed(static_cast<double>(ulr::DefaultImagePixelLimit()) / 1e6, 0) + " MP here)");
 
   ulr::SynthOptions synth;
   InfoArgs info;
@@ -329,6 +335,12 @@ int main(int argc, char** argv) {
   ulr::Progress::SetQuiet(quiet);
 
   try {
+    if (max_image_megapixels != 0) {
+      if (!(max_image_megapixels > 0 && max_image_megapixels <= 1e6)) {
+        throw ulr::Error("--max-image-megapixels: must be in (0, 1000000]");
+      }
+      ulr::SetImagePixelLimit(static_cast<uint64_t>(max_image_megapixels * 1e6));
+    }
     if (app.got_subcommand("synth")) {
       const ulr::SynthSummary s = ulr::RunSynth(synth);
       std::cout << "wrote " << s.output.string() << ": " << s.photos << " photos and "

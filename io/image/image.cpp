@@ -5,7 +5,10 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <memory>
@@ -15,19 +18,46 @@
 
 #include "io/core/atomic_file.h"
 #include "io/core/error.h"
+#include "io/core/format.h"
 
 namespace ulr {
 namespace {
+
+std::atomic<uint64_t> pixel_limit{0};  // 0: the default
 
 std::unique_ptr<OIIO::ImageInput> OpenInput(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) ThrowIn(path, "image file does not exist");
   auto input = OIIO::ImageInput::open(path.string());
   if (!input) ThrowIn(path, StrCat("cannot read image: ", OIIO::geterror()));
+  const OIIO::ImageSpec& spec = input->spec();
+  // In 64 bits: the header's numbers are the file's, not ours.
+  const uint64_t pixels = static_cast<uint64_t>(std::max(spec.width, 0)) * static_cast<uint64_t>(std::max(spec.height, 0));
+  if (pixels > ImagePixelLimit()) {
+    ThrowIn(path, StrCat("declares ", spec.width, "x", spec.height, " pixels (", Fixed(static_cast<double>(pixels) / 1e6, 1),
+                         " MP), more than the limit of ", Fixed(static_cast<double>(ImagePixelLimit()) / 1e6, 1),
+                         " MP for this machine's memory; if the file is genuine, raise it with --max-image-megapixels"));
+  }
+  if (spec.nchannels > 64) ThrowIn(path, StrCat("declares ", spec.nchannels, " channels"));
   return input;
 }
 
 }  // namespace
+
+uint64_t DefaultImagePixelLimit() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
+  const uint64_t memory = pages > 0 && page > 0 ? static_cast<uint64_t>(pages) * static_cast<uint64_t>(page)
+                                                : uint64_t{8} << 30;  // unknown: as if 8 GiB
+  constexpr uint64_t kBytesPerPixel = 4 * sizeof(float);
+  return std::max<uint64_t>(memory / 8 / kBytesPerPixel, uint64_t{16} << 20);  // never under 16 MP
+}
+
+void SetImagePixelLimit(uint64_t pixels) { pixel_limit = pixels; }
+
+uint64_t ImagePixelLimit() {
+  const uint64_t set = pixel_limit;
+  return set > 0 ? set : DefaultImagePixelLimit();
+}
 
 ImageInfo ReadImageInfo(const std::filesystem::path& path) {
   auto input = OpenInput(path);

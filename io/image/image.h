@@ -29,13 +29,23 @@ struct Image {
   bool empty() const { return data.empty(); }
 };
 
+// Images are checked against a pixel limit before a pixel is decoded: a 389 KB PNG may
+// declare 20000x20000 (1.6 GB as floats), and a render would fail far from the file.
+// The default is sized to this machine's memory: an eighth of it, read as 4 float
+// channels (24 GiB: 201 MP; a 45 MP photo needs 0.7 GiB).
+uint64_t DefaultImagePixelLimit();
+// Sets the limit for this process (0: the default); `ulr --max-image-megapixels`.
+void SetImagePixelLimit(uint64_t pixels);
+uint64_t ImagePixelLimit();
+
 struct ImageInfo {
   int width = 0;
   int height = 0;
   int channels = 0;
 };
 
-// Reads the header only: size and channel count. Throws ulr::Error naming the file.
+// Reads the header only: size and channel count. Throws ulr::Error naming the file, also
+// where the size passes the pixel limit (as every reader here does before decoding).
 ImageInfo ReadImageInfo(const std::filesystem::path& path);
 
 // What a photo's header says about the camera (EXIF, as OpenImageIO reads it).
