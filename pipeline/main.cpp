@@ -12,6 +12,7 @@
 #include "pipeline/eval/pose_comparison.h"
 #include "pipeline/import/import_colmap.h"
 #include "pipeline/import/import_psz.h"
+#include "pipeline/interrupt.h"
 #include "pipeline/progress.h"
 #include "pipeline/reconstruct/reconstruct.h"
 #include "pipeline/show/bundle_info.h"
@@ -294,6 +295,7 @@ void AddReconstructCommand(CLI::App& app, ulr::ReconstructOptions& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  ulr::InstallInterruptHandlers();
   CLI::App app{
       "ulr: photographs of an object -> an unstructured lumigraph, rendered so gloss and metal "
       "look as they did in the room."};
@@ -394,6 +396,9 @@ int main(int argc, char** argv) {
       std::cout << "wrote " << s.frames << " frames to " << s.output.string() << " ("
                 << s.ms_per_frame << " ms per frame; " << s.gl_description << ")\n";
     }
+  } catch (const ulr::Interrupted& e) {
+    std::cerr << "ulr: " << e.what() << "\n";
+    return 128 + e.signal();
   } catch (const std::exception& e) {
     std::cerr << "ulr: error: " << e.what() << "\n";
     return 1;

@@ -1,5 +1,7 @@
 #include "pipeline/progress.h"
 
+#include "pipeline/interrupt.h"
+
 #include <unistd.h>
 
 #include <atomic>
@@ -38,6 +40,7 @@ double Progress::ElapsedSeconds() const {
 }
 
 void Progress::Advance(size_t count) {
+  ThrowIfInterrupted();  // long work advances a bar: the place a signal stops it
   done_ += count;
   const auto now = std::chrono::steady_clock::now();
   const double since = std::chrono::duration<double>(now - last_print_).count();

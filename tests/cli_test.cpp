@@ -1,8 +1,12 @@
 // End-to-end runs of the `ulr` executable: exit codes, messages, files.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
+#include <chrono>
+#include <thread>
 #include <cstdlib>
 #include <cstdio>
 #include <fstream>
@@ -422,6 +426,81 @@ TEST(Cli, ReconstructSaysWhichPhotosFailedToRegister) {
     EXPECT_NE(r.output.find("try"), std::string::npos) << r.output;
     ExpectNothingWritten(tmp / "out");
   }
+}
+
+// `ulr ARGS` started in the background (output to `log`), for a signal to reach it.
+pid_t StartUlr(const std::string& args, const std::string& env, const fs::path& log) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const std::string command = "exec env -u DISPLAY " + env + " " + std::string(ULR_EXECUTABLE) + " " + args +
+                                " > " + log.string() + " 2>&1";
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// Waits up to `seconds` for `pid` to end; its exit code, or -1 if it did not end.
+int WaitFor(pid_t pid, double seconds) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  int status = 0;
+  while (std::chrono::steady_clock::now() < until) {
+    if (::waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, &status, 0);
+  return -1;
+}
+
+// SIGTERM stops a reconstruct cleanly: the COLMAP it waits for (a stand-in that hangs)
+// ends with it, no bundle or staging folder is left, and the exit code says so.
+TEST(Cli, SigtermEndsReconstructAndTheColmapItRuns) {
+  TempDir tmp;
+  WriteNoisePhotos(tmp / "photos", 3, 64, 48);
+  const fs::path colmap = tmp / "colmap", child = tmp / "child.pid";
+  std::ofstream(colmap) << "#!/bin/sh\nif [ \"$1\" = -h ]; then\n"
+                           "  echo 'COLMAP 3.8 -- Structure-from-Motion and Multi-View Stereo'\n"
+                           "  echo '(Commit Unknown on Unknown without CUDA)'; exit 0\nfi\n"
+                           "echo $$ > " << child.string() << ".tmp && mv " << child.string() << ".tmp " << child.string()
+                        << "\nexec sleep 120\n";
+  fs::permissions(colmap, fs::perms::owner_all);
+  const pid_t ulr = StartUlr("reconstruct " + (tmp / "photos").string() + " " + (tmp / "out").string() +
+                                 " --workspace " + (tmp / "ws").string(),
+                             "ULR_COLMAP=" + colmap.string(), tmp / "log");
+  for (int i = 0; i < 400 && !fs::exists(child); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(fs::exists(child)) << "the stand-in colmap never ran: " << ReadAll(tmp / "log");
+  std::ifstream in(child);
+  pid_t colmap_pid = 0;
+  in >> colmap_pid;
+  ASSERT_GT(colmap_pid, 0);
+  ::kill(ulr, SIGTERM);
+  EXPECT_EQ(WaitFor(ulr, 20), 128 + SIGTERM) << ReadAll(tmp / "log");
+  EXPECT_NE(ReadAll(tmp / "log").find("interrupted by SIGTERM"), std::string::npos) << ReadAll(tmp / "log");
+  EXPECT_NE(::kill(colmap_pid, 0), 0) << "colmap outlived ulr";
+  ExpectNothingWritten(tmp / "out");
+}
+
+// SIGTERM during a render: no frames folder and no staging folder are left.
+TEST(Cli, SigtermDuringARenderLeavesNoPartialOutput) {
+  TempDir tmp;
+  const std::string scene = (tmp / "scene").string();
+  ASSERT_EQ(Ulr("-q synth " + scene + " --preset tiny --test-views 0").exit_code, 0);
+  const pid_t ulr = StartUlr("-q render " + scene + "/bundle " + (tmp / "frames").string() +
+                                 " --frames 3600 --width 320 --height 240",
+                             "", tmp / "log");
+  // Until it writes into its staging folder.
+  const auto staging_has_frames = [&] {
+    for (const auto& entry : fs::directory_iterator(tmp.path())) {
+      if (entry.path().filename().string().rfind(".frames.partial-", 0) == 0 && !fs::is_empty(entry.path())) return true;
+    }
+    return false;
+  };
+  for (int i = 0; i < 600 && !staging_has_frames(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_TRUE(staging_has_frames()) << ReadAll(tmp / "log");
+  ::kill(ulr, SIGTERM);
+  EXPECT_EQ(WaitFor(ulr, 20), 128 + SIGTERM) << ReadAll(tmp / "log");
+  ExpectNothingWritten(tmp / "frames");
 }
 
 TEST(Cli, ImportPszRefusesWhatIsNotAProject) {

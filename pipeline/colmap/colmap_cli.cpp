@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "io/core/error.h"
+#include "pipeline/interrupt.h"
 #include "pipeline/progress.h"
 
 extern char** environ;
@@ -50,10 +51,12 @@ int Spawn(const std::vector<std::string>& argv, const fs::path& log, const LogPr
   const int error = posix_spawn(&pid, argv[0].c_str(), &actions, nullptr, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (error != 0) throw Error(StrCat("cannot start ", argv[0], ": ", std::strerror(error)));
+  const ForwardSignalsTo forward(pid);  // a SIGTERM to ulr ends the child too
   int status = 0;
   if (!progress) {
     while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
     }
+    ThrowIfInterrupted();
     return status;
   }
   Progress bar(progress->stage, progress->total);
@@ -80,6 +83,7 @@ int Spawn(const std::vector<std::string>& argv, const fs::path& log, const LogPr
     read_new_lines();
     ::usleep(200'000);
   }
+  ThrowIfInterrupted();  // the child is gone: stop before reading what it left
   read_new_lines();
   if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && done < progress->total) bar.Advance(progress->total - done);
   return status;

@@ -12,6 +12,7 @@
 #include "io/geometry/angles.h"
 #include "io/geometry/orbit.h"
 #include "io/image/image.h"
+#include "pipeline/interrupt.h"
 #include "pipeline/show/render_command.h"
 #include "render/context/window_context.h"
 #include "render/overlay/text_overlay.h"
@@ -219,6 +220,7 @@ void RunViewer(const ViewerOptions& options) {
   double fps = 0.0;
   while (!window.ShouldClose()) {
     window.PollEvents();
+    ThrowIfInterrupted();  // Ctrl-C in the terminal closes the window, as Esc does
     if (!path.empty() && frame < path.size()) {
       // Replay: the path's own cameras, exactly (what `ulr render --cameras PATH` renders).
       viewer.DrawFrame(path[frame].camera, path[frame].cam_from_local);
