@@ -12,6 +12,10 @@ namespace ulr {
 namespace fs = std::filesystem;
 namespace {
 
+// A project's doc.xml lists chunks, cameras and sensors: a few MB for thousands of
+// photos. More is not a project but a bomb, refused before it is inflated.
+constexpr uint64_t kMaxDocumentBytes = uint64_t{256} << 20;
+
 std::string Lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
   return s;
@@ -59,14 +63,14 @@ void LoadNested(const AgisoftDocument& doc, int chunk_id, const std::string& sou
   const int id = ChooseChunkId(doc.chunk_paths, chunk_id, doc.active_chunk_id, source);
   const std::string chunk_path = doc.chunk_paths.at(id);
   const ZipArchive chunk_zip = open(chunk_path);
-  p.chunk = ParseAgisoftChunk(chunk_zip.Read("doc.xml"), chunk_zip.name() + ":doc.xml");
+  p.chunk = ParseAgisoftChunk(chunk_zip.Read("doc.xml", kMaxDocumentBytes), chunk_zip.name() + ":doc.xml");
   p.chunk.id = id;
   p.photo_bases.assign(p.chunk.cameras.size(), root_folder);
   for (const auto& [frame_id, frame_path] : p.chunk.frame_paths) {
     const std::string frame_member = MemberBeside(chunk_path, frame_path, source);
     const ZipArchive frame_zip = open(frame_member);
     const std::map<int, std::string> photos =
-        ParseAgisoftFramePhotos(frame_zip.Read("doc.xml"), frame_zip.name() + ":doc.xml");
+        ParseAgisoftFramePhotos(frame_zip.Read("doc.xml", kMaxDocumentBytes), frame_zip.name() + ":doc.xml");
     for (size_t i = 0; i < p.chunk.cameras.size(); ++i) {
       const auto photo = photos.find(p.chunk.cameras[i].id);
       if (photo == photos.end()) continue;
@@ -86,7 +90,7 @@ AgisoftProject LoadAgisoftProject(const fs::path& project, int chunk_id) {
   if (ext == ".psz") {
     const ZipArchive zip = ZipArchive::Open(project);
     if (!zip.Has("doc.xml")) ThrowIn(project, "holds no doc.xml: not a PhotoScan/Metashape project");
-    const AgisoftDocument doc = ParseAgisoftDocument(zip.Read("doc.xml"), project.string() + ":doc.xml");
+    const AgisoftDocument doc = ParseAgisoftDocument(zip.Read("doc.xml", kMaxDocumentBytes), project.string() + ":doc.xml");
     if (!doc.chunks.empty()) {
       p.layout = "psz (flat doc.xml)";
       p.chunk = ChooseChunk(doc.chunks, chunk_id, doc.active_chunk_id, project.string());
@@ -96,7 +100,7 @@ AgisoftProject LoadAgisoftProject(const fs::path& project, int chunk_id) {
       p.layout = "psz (nested archives)";
       LoadNested(doc, chunk_id, project.string(), folder,
                  [&](const std::string& member) {
-                   return ZipArchive::FromBytes(zip.Read(member), project.string() + ":" + member);
+                   return ZipArchive::FromBytes(zip.Read(member), project.string() + ":" + member, &zip);
                  },
                  p);
     }
@@ -105,13 +109,13 @@ AgisoftProject LoadAgisoftProject(const fs::path& project, int chunk_id) {
     const fs::path project_zip = folder / ParsePsxStub(stub, project.string(), project.stem().string());
     const fs::path files = project_zip.parent_path();
     const ZipArchive zip = ZipArchive::Open(project_zip);
-    const AgisoftDocument doc = ParseAgisoftDocument(zip.Read("doc.xml"), project_zip.string() + ":doc.xml");
+    const AgisoftDocument doc = ParseAgisoftDocument(zip.Read("doc.xml", kMaxDocumentBytes), project_zip.string() + ":doc.xml");
     if (doc.chunk_paths.empty()) ThrowIn(project_zip, "lists no chunk archives");
     p.layout = "psx (nested archives)";
     LoadNested(doc, chunk_id, project_zip.string(), files,
                [&](const std::string& member) {
                  if (!IsSafeMemberName(member)) ThrowIn(project_zip, StrCat("path '", member, "' leaves the project"));
-                 return ZipArchive::Open(files / member);
+                 return ZipArchive::Open(files / member, &zip);
                },
                p);
   } else if (ext == ".xml") {

@@ -205,6 +205,30 @@ TEST(ZipArchive, ReadsMembersAndRefusesUnsafeOnes) {
   EXPECT_TRUE(IsSafeMemberName("0/0/frame.zip"));
 }
 
+// A zip bomb with honest sizes: each member under its limit, but together (nested
+// archives included) more than the archive may inflate.
+TEST(ZipArchive, NestedArchivesShareOneInflateBudget) {
+  testkit::TempDir tmp;
+  const std::string inner = ZipBytes(tmp, {{"b.bin", std::string(3000, 'b')}});
+  const std::string bytes = ZipBytes(tmp, {{"a.bin", std::string(3000, 'a')}, {"inner.zip", inner}});
+  ZipArchive outer = ZipArchive::FromBytes(bytes, "p.psz");
+  EXPECT_GE(ZipArchive::DefaultBudgetBytes(), uint64_t{256} << 20);
+  EXPECT_EQ(outer.BudgetLeft(), ZipArchive::DefaultBudgetBytes());
+  outer.LimitBudget(5000 + inner.size());
+  EXPECT_EQ(outer.Read("a.bin").size(), 3000u);
+  const ZipArchive nested = ZipArchive::FromBytes(outer.Read("inner.zip"), "p.psz:inner.zip", &outer);
+  EXPECT_EQ(nested.BudgetLeft(), 2000u);
+  try {
+    nested.Read("b.bin");
+    FAIL() << "the nested member inflated past the shared budget";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("p.psz:inner.zip: member 'b.bin' inflates to 3000 bytes, more than the 2000 left"),
+              std::string::npos) << e.what();
+  }
+  // An archive opened on its own has a budget of its own.
+  EXPECT_EQ(ZipArchive::FromBytes(inner, "other.zip").Read("b.bin").size(), 3000u);
+}
+
 // Tie points of a real PhotoScan project, reprojected with its cameras: the median
 // error says whether the camera model, dialect and frames are read right.
 std::vector<double> TiePointErrors(const fs::path& psz, bool swap_p = false) {

@@ -2,9 +2,11 @@
 
 #include <zip.h>
 
+#include <algorithm>
 #include <sstream>
 
 #include "io/core/error.h"
+#include "io/core/memory.h"
 
 namespace ulr {
 
@@ -16,12 +18,19 @@ struct ZipArchive::State {
   }
 };
 
-ZipArchive::ZipArchive(std::unique_ptr<State> state, std::string name) : state_(std::move(state)), name_(std::move(name)) {}
+ZipArchive::ZipArchive(std::unique_ptr<State> state, std::string name, std::shared_ptr<Budget> budget)
+    : state_(std::move(state)), name_(std::move(name)), budget_(std::move(budget)) {}
+
+uint64_t ZipArchive::DefaultBudgetBytes() { return std::max<uint64_t>(PhysicalMemoryBytes() / 4, uint64_t{256} << 20); }
+
+uint64_t ZipArchive::BudgetLeft() const { return budget_->left; }
+
+void ZipArchive::LimitBudget(uint64_t bytes) { budget_->left = std::min(budget_->left, bytes); }
 ZipArchive::~ZipArchive() = default;
 ZipArchive::ZipArchive(ZipArchive&&) noexcept = default;
 ZipArchive& ZipArchive::operator=(ZipArchive&&) noexcept = default;
 
-ZipArchive ZipArchive::Open(const std::filesystem::path& file) {
+ZipArchive ZipArchive::Open(const std::filesystem::path& file, const ZipArchive* outer) {
   if (!std::filesystem::is_regular_file(file)) ThrowIn(file, "no such file");
   int error = 0;
   auto state = std::make_unique<State>();
@@ -33,10 +42,11 @@ ZipArchive ZipArchive::Open(const std::filesystem::path& file) {
     zip_error_fini(&e);
     ThrowIn(file, StrCat("not a readable zip archive (", why, ")"));
   }
-  return ZipArchive(std::move(state), file.string());
+  return ZipArchive(std::move(state), file.string(),
+                    outer ? outer->budget_ : std::make_shared<Budget>(Budget{DefaultBudgetBytes()}));
 }
 
-ZipArchive ZipArchive::FromBytes(std::string bytes, const std::string& name) {
+ZipArchive ZipArchive::FromBytes(std::string bytes, const std::string& name, const ZipArchive* outer) {
   auto state = std::make_unique<State>();
   state->bytes = std::move(bytes);
   zip_error_t error;
@@ -50,7 +60,8 @@ ZipArchive ZipArchive::FromBytes(std::string bytes, const std::string& name) {
     throw Error(StrCat(name, ": not a readable zip archive (", why, ")"));
   }
   zip_error_fini(&error);
-  return ZipArchive(std::move(state), name);
+  return ZipArchive(std::move(state), name,
+                    outer ? outer->budget_ : std::make_shared<Budget>(Budget{DefaultBudgetBytes()}));
 }
 
 std::vector<std::string> ZipArchive::Names() const {
@@ -91,6 +102,12 @@ std::string ZipArchive::Read(const std::string& member, uint64_t max_bytes) cons
     throw Error(StrCat(name_, ": member '", member, "' inflates to ", stat.size, " bytes, over the limit of ",
                        max_bytes));
   }
+  if (stat.size > budget_->left) {
+    throw Error(StrCat(name_, ": member '", member, "' inflates to ", stat.size, " bytes, more than the ",
+                       budget_->left, " left of what this archive and those inside it may inflate together (",
+                       DefaultBudgetBytes(), " bytes: a quarter of this machine's memory)"));
+  }
+  budget_->left -= stat.size;
   zip_file_t* file = zip_fopen(state_->archive, member.c_str(), 0);
   if (!file) throw Error(StrCat(name_, ": cannot open member '", member, "'"));
   std::string bytes(stat.size, '\0');

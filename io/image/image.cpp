@@ -5,8 +5,6 @@
 #include <OpenImageIO/imagebufalgo.h>
 #include <OpenImageIO/imageio.h>
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <atomic>
 #include <cctype>
@@ -19,6 +17,7 @@
 #include "io/core/atomic_file.h"
 #include "io/core/error.h"
 #include "io/core/format.h"
+#include "io/core/memory.h"
 
 namespace ulr {
 namespace {
@@ -45,11 +44,8 @@ std::unique_ptr<OIIO::ImageInput> OpenInput(const std::filesystem::path& path) {
 }  // namespace
 
 uint64_t DefaultImagePixelLimit() {
-  const long pages = ::sysconf(_SC_PHYS_PAGES), page = ::sysconf(_SC_PAGE_SIZE);
-  const uint64_t memory = pages > 0 && page > 0 ? static_cast<uint64_t>(pages) * static_cast<uint64_t>(page)
-                                                : uint64_t{8} << 30;  // unknown: as if 8 GiB
   constexpr uint64_t kBytesPerPixel = 4 * sizeof(float);
-  return std::max<uint64_t>(memory / 8 / kBytesPerPixel, uint64_t{16} << 20);  // never under 16 MP
+  return std::max<uint64_t>(PhysicalMemoryBytes() / 8 / kBytesPerPixel, uint64_t{16} << 20);  // never under 16 MP
 }
 
 void SetImagePixelLimit(uint64_t pixels) { pixel_limit = pixels; }
