@@ -286,6 +286,22 @@ TEST(Cli, EvalNeverOverwritesWhatItDidNotWrite) {
   EXPECT_EQ(Ulr("info " + scene + "/bundle").exit_code, 0);
 }
 
+// A reference mask of the wrong size is named with both sizes, not as a library's text.
+TEST(Cli, EvalNamesAMaskOfTheWrongSize) {
+  TempDir tmp;
+  const std::string scene = (tmp / "scene").string();
+  ASSERT_EQ(Ulr("-q synth " + scene + " --preset tiny --test-views 1 --noise 0").exit_code, 0);
+  const fs::path mask = tmp / "scene/test/masks/test_000.png";
+  ASSERT_TRUE(fs::exists(mask));
+  const ulr::ImageInfo image = ulr::ReadImageInfo(tmp / "scene/test/images/test_000.png");
+  ulr::WriteImage(mask, ulr::Image(image.width / 2, image.height / 2, 1, 1.0f));
+  const CommandResult r = Ulr("-q eval " + scene + "/bundle --reference " + scene + "/test");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find(mask.string() + ": is " + std::to_string(image.width / 2) + "x" +
+                          std::to_string(image.height / 2) + " but its image"),
+            std::string::npos) << r.output;
+}
+
 // Numbers out of range, NaN and infinity are refused before anything renders, naming
 // the option; no output appears.
 TEST(Cli, BadNumbersAreRefusedNamingTheOption) {
@@ -379,7 +395,8 @@ TEST(Cli, ReconstructNeedsAWorkingColmap) {
   const std::string args = "reconstruct " + (tmp / "photos").string() + " " + (tmp / "out").string();
   CommandResult r = Ulr(args, "ULR_COLMAP=" + (tmp / "no-such-colmap").string());
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.output.find("colmap not found"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("ULR_COLMAP=" + (tmp / "no-such-colmap").string() + ": no such file"), std::string::npos)
+      << r.output;
   // A COLMAP older than the options ulr uses.
   const fs::path old = tmp / "colmap-3.6";
   std::ofstream(old) << "#!/bin/sh\necho 'COLMAP 3.6 -- Structure-from-Motion and Multi-View Stereo'\n"

@@ -120,10 +120,22 @@ std::string Tail(const fs::path& file, size_t lines) {
 ColmapInstallation FindColmap() {
   ColmapInstallation c;
   const char* override_path = std::getenv("ULR_COLMAP");
-  c.executable = override_path && *override_path ? fs::path(override_path) : FindInPath("colmap");
-  if (c.executable.empty() || ::access(c.executable.c_str(), X_OK) != 0) {
-    throw Error("colmap not found on PATH: install Debian's package `colmap` (scripts/setup does), "
-                "or set ULR_COLMAP to its path");
+  if (override_path && *override_path) {
+    c.executable = override_path;
+    std::error_code ec;
+    const fs::perms exec = fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec;
+    if (!fs::is_regular_file(c.executable, ec) || (fs::status(c.executable, ec).permissions() & exec) == fs::perms::none ||
+        ::access(c.executable.c_str(), X_OK) != 0) {
+      throw Error(StrCat("ULR_COLMAP=", c.executable.string(), ": ",
+                         fs::exists(c.executable, ec) ? "not an executable file" : "no such file",
+                         " (unset it to use the colmap on PATH)"));
+    }
+  } else {
+    c.executable = FindInPath("colmap");
+    if (c.executable.empty()) {
+      throw Error("colmap not found on PATH: install Debian's package `colmap` (scripts/setup does), "
+                  "or set ULR_COLMAP to its path");
+    }
   }
   const fs::path log = fs::temp_directory_path() / StrCat("ulr-colmap-help-", ::getpid(), ".log");
   fs::remove(log);

@@ -44,15 +44,29 @@ TEST(ColmapCli, AFailingCommandReportsItsLog) {
   EXPECT_NE(text.find("$ "), std::string::npos);  // the command line heads its log
 }
 
+// A wrong ULR_COLMAP is named as such (not "not found on PATH"); with an empty PATH
+// and no ULR_COLMAP, the message says how to install it.
 TEST(ColmapCli, MissingExecutableIsAClearError) {
+  const auto message = [] {
+    try {
+      FindColmap();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
   ::setenv("ULR_COLMAP", "/nonexistent/colmap", 1);
-  try {
-    FindColmap();
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("install Debian's package `colmap`"), std::string::npos);
-  }
+  EXPECT_NE(message().find("ULR_COLMAP=/nonexistent/colmap: no such file"), std::string::npos) << message();
+  testkit::TempDir tmp;
+  std::ofstream(tmp / "colmap") << "#!/bin/sh\n";
+  std::filesystem::permissions(tmp / "colmap", std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  ::setenv("ULR_COLMAP", (tmp / "colmap").c_str(), 1);
+  EXPECT_NE(message().find("colmap: not an executable file"), std::string::npos) << message();
   ::unsetenv("ULR_COLMAP");
+  const std::string path = std::getenv("PATH") ? std::getenv("PATH") : "";
+  ::setenv("PATH", "/nonexistent", 1);
+  EXPECT_NE(message().find("install Debian's package `colmap`"), std::string::npos) << message();
+  ::setenv("PATH", path.c_str(), 1);
 }
 
 }  // namespace

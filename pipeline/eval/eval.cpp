@@ -133,6 +133,10 @@ EvalReport RunEval(const EvalOptions& options) {
                               r.camera.camera.width, "x", r.camera.camera.height));
     }
     const Image mask = r.mask.empty() ? Image() : ReadImage(r.mask);
+    if (!mask.empty() && (mask.width != reference.width || mask.height != reference.height)) {
+      ThrowIn(r.mask, StrCat("is ", mask.width, "x", mask.height, " but its image ", r.image.string(), " is ",
+                             reference.width, "x", reference.height));
+    }
     const auto start = std::chrono::steady_clock::now();
     const Image rgba = renderer.Render(r.camera.camera, r.camera.cam_from_local, options.blend);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

@@ -47,7 +47,8 @@ ImageScores ScoreImage(const Image& reference, const Image& test, const Image& m
                        test.width, "x", test.height, " one"));
   }
   if (!mask.empty() && (mask.width != reference.width || mask.height != reference.height)) {
-    throw Error("the mask's size differs from the image's");
+    throw Error(StrCat("the mask is ", mask.width, "x", mask.height, " but the image is ", reference.width, "x",
+                       reference.height));
   }
   const auto scored = [&](int x, int y) { return mask.empty() || mask.at(x, y, 0) > 0.5f; };
   double squared = 0.0;

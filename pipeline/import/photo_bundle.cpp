@@ -64,7 +64,14 @@ Bundle WriteBundleFromPhotos(const std::vector<DistortedPhoto>& photos, const Tr
                                         [](float v) { return v == 0.0f; });
     if (!p.mask.empty() || lens_clips) {
       view.mask = fs::path("masks") / (p.name + ".png");
-      const Image mask = p.mask.empty() ? undistorter->valid() : undistorter->UndistortMask(ReadMask(p.mask));
+      Image mask = undistorter->valid();
+      if (!p.mask.empty()) {
+        try {
+          mask = undistorter->UndistortMask(ReadMask(p.mask));
+        } catch (const Error& e) {
+          ThrowIn(p.mask, e.what());  // which mask, as the user named it
+        }
+      }
       WriteImage(directory / view.mask, mask);
     }
     const bool heldout = options.holdout_every >= 2 &&

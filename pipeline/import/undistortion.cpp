@@ -84,7 +84,8 @@ Image Undistorter::UndistortPhoto(const Image& photo) const {
 
 Image Undistorter::UndistortMask(const Image& mask) const {
   if (mask.width != distorted_width_ || mask.height != distorted_height_) {
-    throw Error("undistort: mask size differs from its camera's");
+    throw Error(StrCat("undistort: mask is ", mask.width, "x", mask.height, " but its camera is ", distorted_width_,
+                       "x", distorted_height_));
   }
   Image out = Remap(mask, map_x_, map_y_, undistorted_.width, undistorted_.height, cv::INTER_NEAREST);
   for (size_t i = 0; i < out.data.size(); i += static_cast<size_t>(out.channels)) {
