@@ -61,8 +61,9 @@ inline std::filesystem::path SharedScene(const std::string& name, SynthOptions o
   std::error_code ec;
   if (fs::exists(stamp, ec) && ReadWholeFile(stamp) == identity && fs::is_directory(dir, ec)) return dir;
   fs::remove(stamp, ec);
+  fs::remove_all(dir, ec);  // the harness's own cache (an older build's may predate output manifests)
   options.output = dir;
-  options.force = true;
+  options.force = false;
   RunSynth(options);
   WriteFileAtomically(stamp, identity);
   return dir;

@@ -5,18 +5,26 @@
 #include <stdio.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <fstream>
 #include <map>
 #include <mutex>
 #include <cerrno>
 #include <cstring>
+#include <set>
 #include <system_error>
 
+#include <nlohmann/json.hpp>
+
+#include "io/core/atomic_file.h"
 #include "io/core/error.h"
 
 namespace ulr {
 namespace fs = std::filesystem;
 namespace {
+
+constexpr char kManifest[] = ".ulr-output.json";
 
 std::string StagingPrefix(const fs::path& destination) {
   return StrCat(".", destination.filename().string(), ".partial-");
@@ -57,6 +65,38 @@ bool LexicallyInside(const fs::path& path, const fs::path& folder) {
     if (p == path.end() || *p != *f) return false;
   }
   return true;
+}
+
+// What an earlier commit wrote into `directory`, from its manifest.
+std::set<std::string> ManifestOf(const fs::path& directory) {
+  const fs::path file = directory / kManifest;
+  std::ifstream in(file);
+  const nlohmann::json manifest = in ? nlohmann::json::parse(in, nullptr, false) : nlohmann::json();
+  if (!manifest.is_object() || !manifest.contains("files") || !manifest["files"].is_array()) {
+    ThrowIn(directory, StrCat("has no readable ", kManifest, " (the list of what ulr wrote there), so nothing says "
+                              "all of it is ulr's; refusing to replace it even with --force (an output of an older "
+                              "ulr: delete it yourself)"));
+  }
+  std::set<std::string> files;
+  for (const nlohmann::json& f : manifest["files"]) {
+    if (f.is_string()) files.insert(f.get<std::string>());
+  }
+  return files;
+}
+
+// Lists every file under `staging` in its manifest; errors name `destination`.
+void WriteManifest(const fs::path& staging, const fs::path& destination) {
+  nlohmann::json files = nlohmann::json::array();
+  std::error_code ec;
+  std::vector<std::string> names;
+  for (fs::recursive_directory_iterator it(staging, ec), end; it != end && !ec; it.increment(ec)) {
+    if (it->is_regular_file(ec)) names.push_back(it->path().lexically_relative(staging).generic_string());
+  }
+  if (ec) ThrowIn(destination, StrCat("cannot list what was written: ", ec.message()));
+  std::sort(names.begin(), names.end());
+  for (const std::string& n : names) files.push_back(n);
+  const nlohmann::json manifest = {{"format", "ulr-output"}, {"version", 1}, {"files", files}};
+  WriteFileAtomically(staging / kManifest, manifest.dump(1) + "\n");
 }
 
 }  // namespace
@@ -102,16 +142,28 @@ void AtomicDirectory::CheckDestination() const {
   if (!options_.force) {
     ThrowIn(destination_, "already exists; pass --force to replace it");
   }
-  if (!fs::is_directory(destination_, ec)) {
+  if (!fs::is_directory(destination_, ec) || fs::is_symlink(destination_, ec)) {
     ThrowIn(destination_, "exists and is not a directory; refusing to replace it");
   }
   if (fs::is_empty(destination_, ec)) return;
-  for (const std::string& marker : options_.replaceable_if_contains) {
-    if (fs::exists(destination_ / marker, ec)) return;
+  const bool marked = std::any_of(options_.replaceable_if_contains.begin(), options_.replaceable_if_contains.end(),
+                                  [&](const std::string& marker) { return fs::exists(destination_ / marker, ec); });
+  if (!marked) {
+    ThrowIn(destination_,
+            "exists and does not look like an output of this command; refusing to replace it "
+            "even with --force");
   }
-  ThrowIn(destination_,
-          "exists and does not look like an output of this command; refusing to replace it "
-          "even with --force");
+  // The marker's name is not enough: a folder of the user's may hold a render.json.
+  // Only what the manifest of an earlier commit lists may be replaced.
+  const std::set<std::string> written = ManifestOf(destination_);
+  for (fs::recursive_directory_iterator it(destination_, ec), end; it != end && !ec; it.increment(ec)) {
+    const std::string relative = it->path().lexically_relative(destination_).generic_string();
+    if (relative == kManifest || it->is_directory(ec)) continue;
+    if (!written.count(relative)) {
+      ThrowIn(destination_, StrCat("holds ", relative, ", which ulr did not write there; refusing to replace it even "
+                                   "with --force (move it out first)"));
+    }
+  }
 }
 
 void AtomicDirectory::RemoveStaleStagingDirectories() const {
@@ -130,6 +182,7 @@ void AtomicDirectory::RemoveStaleStagingDirectories() const {
 
 void AtomicDirectory::Commit() {
   if (committed_) throw Error(StrCat(destination_.string(), ": committed twice"));
+  WriteManifest(staging_, destination_);
   Forget(staging_);  // errors from here on name the destination itself
   std::error_code ec;
   if (!fs::exists(destination_, ec)) {

@@ -16,8 +16,10 @@ namespace ulr {
 struct AtomicDirectoryOptions {
   // Replace an existing destination. Without it an existing destination is an error.
   bool force = false;
-  // With `force`, an existing destination is replaced only if it is empty or holds
-  // one of these files: a guard against `--force` pointed at the wrong folder.
+  // With `force`, an existing destination is replaced only if it is empty, or holds one
+  // of these files and nothing but what an earlier commit wrote there (the manifest,
+  // .ulr-output.json, that Commit writes lists it): a guard against `--force` pointed
+  // at the wrong folder, or at an output the user has since put files into.
   std::vector<std::string> replaceable_if_contains;
 };
 
@@ -34,7 +36,8 @@ class AtomicDirectory {
   const std::filesystem::path& staging() const { return staging_; }
   const std::filesystem::path& destination() const { return destination_; }
 
-  // Moves the staging directory into place. After this, staging() is gone.
+  // Lists what the staging directory holds in its manifest, then moves it into place.
+  // After this, staging() is gone.
   void Commit();
 
  private:

@@ -6,6 +6,9 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "io/core/atomic_file.h"
 #include "io/core/error.h"
@@ -59,11 +62,20 @@ TEST(AtomicDirectory, RefusesExistingWithoutForce) {
   EXPECT_EQ(Read(tmp / "out/bundle.json"), "old");
 }
 
+// An earlier output: written through an AtomicDirectory, so its manifest lists it.
+void WriteOutput(const fs::path& out, const std::vector<std::pair<std::string, std::string>>& files) {
+  AtomicDirectory dir(out, {true, {"bundle.json"}});
+  for (const auto& [name, text] : files) {
+    fs::create_directories((dir.staging() / name).parent_path());
+    Touch(dir.staging() / name, text);
+  }
+  dir.Commit();
+}
+
 TEST(AtomicDirectory, ForceReplacesAnOutputAtomically) {
   TempDir tmp;
-  fs::create_directories(tmp / "out");
-  Touch(tmp / "out/bundle.json", "old");
-  Touch(tmp / "out/stale.txt");
+  WriteOutput(tmp / "out", {{"bundle.json", "old"}, {"stale.txt", "x"}, {"images/v0.png", "x"}});
+  EXPECT_TRUE(fs::exists(tmp / "out/.ulr-output.json"));
   AtomicDirectory dir(tmp / "out", {true, {"bundle.json"}});
   Touch(dir.staging() / "bundle.json", "new");
   EXPECT_EQ(Read(tmp / "out/bundle.json"), "old");  // untouched until commit
@@ -81,6 +93,34 @@ TEST(AtomicDirectory, ForceNeverReplacesAForeignDirectory) {
   EXPECT_TRUE(fs::exists(tmp / "photos/IMG_0001.JPG"));
   Touch(tmp / "file");
   EXPECT_THROW(AtomicDirectory(tmp / "file", {true, {"bundle.json"}}), Error);
+}
+
+// The marker's name is not enough: a user's folder that happens to hold a render.json,
+// or an earlier output the user has since put a file into, is not replaced.
+TEST(AtomicDirectory, ForceReplacesOnlyWhatAnEarlierCommitWrote) {
+  TempDir tmp;
+  const auto refused = [&](const fs::path& out) {
+    try {
+      AtomicDirectory(out, {true, {"bundle.json"}});
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  fs::create_directories(tmp / "notes");
+  Touch(tmp / "notes/bundle.json", "mine");
+  Touch(tmp / "notes/letter.txt", "precious");
+  EXPECT_NE(refused(tmp / "notes").find("has no readable .ulr-output.json"), std::string::npos) << refused(tmp / "notes");
+  WriteOutput(tmp / "out", {{"bundle.json", "b"}, {"images/v0.png", "x"}});
+  EXPECT_EQ(refused(tmp / "out"), "");
+  Touch(tmp / "out/images/mine.jpg", "precious");
+  EXPECT_NE(refused(tmp / "out").find("holds images/mine.jpg, which ulr did not write there"), std::string::npos)
+      << refused(tmp / "out");
+  EXPECT_EQ(Read(tmp / "notes/letter.txt"), "precious");
+  EXPECT_EQ(Read(tmp / "out/images/mine.jpg"), "precious");
+  // Once the user's file is gone, the output is replaceable again.
+  fs::remove(tmp / "out/images/mine.jpg");
+  EXPECT_EQ(refused(tmp / "out"), "");
 }
 
 TEST(AtomicDirectory, FailureBeforeCommitLeavesNothing) {
