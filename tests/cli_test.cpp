@@ -286,6 +286,26 @@ TEST(Cli, EvalNeverOverwritesWhatItDidNotWrite) {
   EXPECT_EQ(Ulr("info " + scene + "/bundle").exit_code, 0);
 }
 
+// An import never writes into its inputs, nor replaces a bundle that holds one of them
+// (--images pointing into the bundle it would replace).
+TEST(Cli, ImportsNeverWriteIntoOrReplaceTheirInputs) {
+  TempDir tmp;
+  const std::string scene = (tmp / "scene").string();
+  ASSERT_EQ(Ulr("-q synth " + scene + " --preset tiny --test-views 0 --noise 0").exit_code, 0);
+  const std::string model = scene + "/colmap_gt --mesh " + scene + "/mesh_gt.ply";
+  const std::string bundle = (tmp / "b").string();
+  ASSERT_EQ(Ulr("-q import-colmap " + model + " --images " + scene + "/photos " + bundle).exit_code, 0);
+  const size_t images = static_cast<size_t>(std::distance(fs::directory_iterator(tmp / "b/images"), {}));
+  const CommandResult own = Ulr("-q import-colmap " + model + " --images " + bundle + "/images " + bundle + " --force");
+  EXPECT_EQ(own.exit_code, 1);
+  EXPECT_NE(own.output.find("--images is inside the output"), std::string::npos) << own.output;
+  EXPECT_EQ(static_cast<size_t>(std::distance(fs::directory_iterator(tmp / "b/images"), {})), images);
+  const CommandResult inside = Ulr("-q import-colmap " + model + " --images " + scene + "/photos " + scene + "/photos/b");
+  EXPECT_EQ(inside.exit_code, 1);
+  EXPECT_NE(inside.output.find("the output is inside --images"), std::string::npos) << inside.output;
+  EXPECT_FALSE(fs::exists(tmp / "scene/photos/b"));
+}
+
 // A reference mask of the wrong size is named with both sizes, not as a library's text.
 TEST(Cli, EvalNamesAMaskOfTheWrongSize) {
   TempDir tmp;

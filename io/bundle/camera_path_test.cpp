@@ -25,7 +25,7 @@ std::vector<CameraPathFrame> OneFrame() {
   return {frame};
 }
 
-std::string ReadError(const fs::path& file) {
+std::string CameraPathError(const fs::path& file) {
   try {
     ReadCameraPath(file);
   } catch (const Error& e) {
@@ -44,12 +44,12 @@ TEST(CameraPath, RoundTripsAndRefusesHostileNumbersNamingTheFile) {
   // An integer past int is refused, not wrapped; a number past double's range and a
   // folder named like the file are errors naming it, not a library's text.
   WriteText(file, std::regex_replace(good, std::regex(R"("width": 64)"), R"("width": 4294967360)"));
-  EXPECT_NE(ReadError(file).find("frames[0].width: out of range"), std::string::npos) << ReadError(file);
+  EXPECT_NE(CameraPathError(file).find("frames[0].width: out of range"), std::string::npos) << CameraPathError(file);
   WriteText(file, std::regex_replace(good, std::regex(R"("fx": [0-9.e]+)"), R"("fx": 1e999)"));
-  EXPECT_NE(ReadError(file).find("path.json: malformed JSON"), std::string::npos) << ReadError(file);
+  EXPECT_NE(CameraPathError(file).find("path.json: malformed JSON"), std::string::npos) << CameraPathError(file);
   fs::remove(file);
   fs::create_directory(file);
-  EXPECT_NE(ReadError(file).find("path.json: is not a file"), std::string::npos) << ReadError(file);
+  EXPECT_NE(CameraPathError(file).find("path.json: is not a file"), std::string::npos) << CameraPathError(file);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include "io/colmap/colmap_model.h"
 #include "io/core/atomic_directory.h"
 #include "io/core/error.h"
+#include "io/core/paths.h"
 #include "io/ply/ply.h"
 #include "pipeline/import/photo_bundle.h"
 
@@ -33,6 +34,9 @@ void ImportColmapOptions::Check() const {
 ImportSummary RunImportColmap(const ImportColmapOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   options.Check();
+  ThrowIfMisplaced({{"the output", options.output}},
+                   {{"the model", options.sparse}, {"--images", options.images}, {"--mesh", options.mesh},
+                    {"--masks", options.masks}});
   const ColmapModel model = ReadColmapModel(options.sparse);
   if (model.images.empty()) ThrowIn(options.sparse, "the model has no registered images");
   ColmapBundleInputs inputs{&model, options.images, options.masks, ReadPly(options.mesh),

@@ -10,6 +10,7 @@
 #include "io/agisoft/agisoft_archive.h"
 #include "io/core/atomic_directory.h"
 #include "io/core/error.h"
+#include "io/core/paths.h"
 #include "io/image/image.h"
 #include "io/ply/ply.h"
 #include "pipeline/colmap/colmap_cli.h"
@@ -107,6 +108,8 @@ TriangleMesh OrientedTiePoints(const AgisoftProject& p, const std::map<int, Agis
 ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   options.Check();
+  ThrowIfMisplaced({{"the output", options.output}},
+                   {{"the project", options.project}, {"--photos", options.photos}, {"--mesh", options.mesh}});
   const AgisoftProject project = LoadAgisoftProject(options.project, options.chunk);
   { AtomicDirectory probe(options.output, {options.force, {kBundleFileName}}); }  // refuse early
   ImportPszSummary summary;

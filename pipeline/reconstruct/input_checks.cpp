@@ -43,24 +43,10 @@ std::string Gib(double bytes) {
 // Problems with where things are: an output or workspace inside an input would be seen
 // as input (or replaced with it); an input inside them could be deleted.
 void CheckPlaces(const ReconstructOptions& options, const fs::path& workspace, std::vector<std::string>& problems) {
-  // Built whole, not grown: GCC 12 warns falsely (-Wstringop-overflow) on growing a
-  // vector of paths once the headers are precompiled.
-  const std::pair<const char*, fs::path> candidates[] = {
-      {"the photo folder", options.photos}, {"the mask folder", options.masks}, {"--mesh", options.mesh}};
-  std::vector<std::pair<const char*, fs::path>> inputs;
-  std::copy_if(std::begin(candidates), std::end(candidates), std::back_inserter(inputs),
-               [](const auto& candidate) { return !candidate.second.empty(); });
-  const std::pair<const char*, fs::path> outputs[] = {{"the output", options.output}, {"the workspace", workspace}};
-  for (const auto& [output_role, output] : outputs) {
-    for (const auto& [input_role, input] : inputs) {
-      if (IsInsideFolder(output, input)) {
-        problems.push_back(StrCat(output.string(), ": ", output_role, " is inside ", input_role, " (",
-                                  input.string(), "); put it elsewhere (inputs are never written to)"));
-      } else if (IsInsideFolder(input, output)) {
-        problems.push_back(StrCat(input.string(), ": ", input_role, " is inside ", output_role, " (",
-                                  output.string(), "), which the run writes and replaces"));
-      }
-    }
+  for (std::string& p : PlacementProblems({{"the output", options.output}, {"the workspace", workspace}},
+                                          {{"the photo folder", options.photos}, {"the mask folder", options.masks},
+                                           {"--mesh", options.mesh}})) {
+    problems.push_back(std::move(p));
   }
   try {
     AtomicDirectory probe(options.output, {options.force, {kBundleFileName}});
