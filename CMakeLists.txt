@@ -13,6 +13,17 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(ULR_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(ULR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# Fuzzing (clang only): every target built with AddressSanitizer, UBSan and libFuzzer's
+# coverage, and one fuzzer per parser (tests/fuzz/, scripts/fuzz). A build of its own:
+# CC=clang CXX=clang++ cmake -B build-fuzz -DULR_FUZZ=ON.
+option(ULR_FUZZ "Build the libFuzzer harnesses (clang, sanitizers)" OFF)
+if(ULR_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ULR_FUZZ needs clang: CC=clang CXX=clang++ cmake -DULR_FUZZ=ON ...")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
@@ -60,6 +71,13 @@ if(ULR_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   include(tests/ulr_tests.cmake)
+endif()
+
+# The fuzzers need the parsers (io) only.
+if(ULR_FUZZ)
+  add_subdirectory(io)
+  add_subdirectory(tests/fuzz)
+  return()
 endif()
 
 # Module order (docs/architecture.md): io <- render <- pipeline. Links enforce it.

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "io/core/error.h"
@@ -399,6 +400,12 @@ int main(int argc, char** argv) {
   } catch (const ulr::Interrupted& e) {
     std::cerr << "ulr: " << e.what() << "\n";
     return 128 + e.signal();
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A library's raw text ("filesystem error: cannot ...: [path]") as ulr says it: the
+    // file, then what is wrong.
+    std::cerr << "ulr: error: " << (e.path1().empty() ? std::string("(no path)") : e.path1().string()) << ": "
+              << e.code().message() << (e.path2().empty() ? "" : " (and " + e.path2().string() + ")") << "\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "ulr: error: " << e.what() << "\n";
     return 1;

@@ -11,3 +11,5 @@ ulr_add_gtests(ulr_cli_test)
 add_test(NAME Layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                                -P ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.cmake)
 set_tests_properties(Layering PROPERTIES LABELS unit TIMEOUT ${ULR_TIMEOUT_UNIT})
+
+add_subdirectory(fuzz)
