@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <fstream>
+#include <iostream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -31,8 +32,9 @@ struct CommandResult {
 
 // Runs `ulr ARGS` with DISPLAY unset: everything but `ulr view` must work headless.
 // `env` adds variables (NAME=value ...).
-CommandResult Ulr(const std::string& args, const std::string& env = "") {
-  const std::string command = "env -u DISPLAY -u WAYLAND_DISPLAY " + env + " " + std::string(ULR_EXECUTABLE) +
+// `shell`: commands the shell runs first (a file-size limit).
+CommandResult Ulr(const std::string& args, const std::string& env = "", const std::string& shell = "") {
+  const std::string command = shell + "env -u DISPLAY -u WAYLAND_DISPLAY " + env + " " + std::string(ULR_EXECUTABLE) +
                               " " + args + " 2>&1";
   FILE* pipe = ::popen(command.c_str(), "r");
   if (pipe == nullptr) return {-1, "popen failed"};
@@ -407,6 +409,52 @@ TEST(Cli, ReconstructRefusesBadPhotoFolders) {
   EXPECT_NE(r.output.find("found 2 usable photos"), std::string::npos) << r.output;
   ExpectNothingWritten(tmp / "out");
   EXPECT_FALSE(fs::exists(tmp / "out.workspace"));
+}
+
+// A full disk at any point: the command either succeeds with every file whole (each
+// image decodes, each report parses) or fails naming the file, with no output and no
+// staging folder left. RLIMIT_FSIZE (ulimit -f, SIGXFSZ ignored) at several sizes.
+TEST(Cli, AFullDiskNeverLeavesAPartialOutput) {
+  TempDir tmp;
+  const std::string scene = (tmp / "scene").string();
+  ASSERT_EQ(Ulr("-q synth " + scene + " --preset tiny --test-views 1 --noise 0").exit_code, 0);
+  const std::vector<std::pair<std::string, std::string>> commands = {
+      {"render", "-q render " + scene + "/bundle OUT --frames 3 --width 64 --height 48"},
+      {"preview", "-q preview " + scene + "/bundle OUT --frames 3 --width 64 --height 48"},
+      {"eval", "-q eval " + scene + "/bundle --reference " + scene + "/test --pictures OUT"},
+      {"synth", "-q synth OUT --preset tiny --test-views 1"}};
+  const auto StrCatSpace = [](int kib, const char* outcome) { return " " + std::to_string(kib) + " " + outcome; };
+  for (const auto& [name, command] : commands) {
+    std::string outcomes;
+    for (const int kib : {1, 4, 16, 64, 4096}) {
+      const fs::path out = tmp / (name + "-" + std::to_string(kib));
+      std::string args = command;
+      args.replace(args.find("OUT"), 3, out.string());
+      const CommandResult r = Ulr(args, "", "trap '' XFSZ; ulimit -f " + std::to_string(kib) + "; ");
+      if (r.exit_code == 0) {
+        for (const auto& entry : fs::recursive_directory_iterator(out)) {
+          const fs::path p = entry.path();
+          if (p.extension() == ".png") {
+            EXPECT_NO_THROW(ulr::CheckImageDecodes(p)) << p;
+          } else if (p.extension() == ".json") {
+            EXPECT_NE(ReadAll(p).find('}'), std::string::npos) << p;
+          }
+        }
+      } else {
+        EXPECT_EQ(r.exit_code, 1) << name << " at " << kib << " KiB: " << r.output;
+        EXPECT_NE(r.output.find("File too large"), std::string::npos) << name << " at " << kib << " KiB: " << r.output;
+        EXPECT_EQ(r.output.find(".partial"), std::string::npos) << "names the staging path: " << r.output;
+        ExpectNothingWritten(out);
+      }
+      outcomes += StrCatSpace(kib, r.exit_code == 0 ? "ok" : "refused");
+      if (kib == 4096) {
+        EXPECT_EQ(r.exit_code, 0) << name << ": " << r.output;
+      } else if (kib == 1) {
+        EXPECT_EQ(r.exit_code, 1) << name << " wrote less than a KiB?";
+      }
+    }
+    std::cout << name << " under a file-size limit (KiB):" << outcomes << "\n";
+  }
 }
 
 TEST(Cli, ReconstructNeedsAWorkingColmap) {
