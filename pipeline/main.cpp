@@ -232,7 +232,7 @@ void AddImportPszCommand(CLI::App& app, ulr::ImportPszOptions& o) {
                     "frame, a proxy from its tie points or --mesh.");
   cmd->add_option("project", o.project, "The .psz, .psx or cameras .xml")->required();
   cmd->add_option("output", o.output, "Bundle directory to create (must not exist, unless --force)")->required();
-  cmd->add_option("--chunk", o.chunk, "Chunk id (default: the active chunk)");
+  cmd->add_option("--chunk", o.chunk, "Chunk id (-1, the default: the active chunk)");
   cmd->add_option("--photos", o.photos, "Also look for photos by file name in this folder");
   cmd->add_option("--mesh", o.mesh, "Proxy mesh (PLY) in chunk coordinates (default: from the tie points)");
   cmd->add_flag("--allow-missing-photos", o.allow_missing_photos,

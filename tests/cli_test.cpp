@@ -596,6 +596,11 @@ TEST(Cli, ImportPszRefusesWhatIsNotAProject) {
   EXPECT_NE(r.output.find("scan.psz: not a readable zip archive"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(tmp / "out"));
   EXPECT_EQ(Ulr("import-psz --help").exit_code, 0);
+  const CommandResult chunk = Ulr("import-psz " + (tmp / "scan.psz").string() + " " + (tmp / "out").string() +
+                                  " --chunk -5");
+  EXPECT_EQ(chunk.exit_code, 1);
+  EXPECT_NE(chunk.output.find("--chunk: a chunk id (0 or more), or -1 for the active chunk; not -5"), std::string::npos)
+      << chunk.output;
 }
 
 // Every input problem is found before COLMAP runs: a stand-in colmap that records each

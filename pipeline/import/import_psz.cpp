@@ -26,6 +26,7 @@ void ImportPszOptions::Check() const {
   if (!mesh.empty() && !fs::is_regular_file(mesh)) ThrowIn(mesh, "no such mesh file");
   if (holdout_every < 0 || holdout_every == 1) throw Error("--holdout-every: 0 or at least 2");
   if (max_size < 0) throw Error("--max-size: must be >= 0");
+  if (chunk < -1) throw Error(StrCat("--chunk: a chunk id (0 or more), or -1 for the active chunk; not ", chunk));
 }
 
 namespace {
