@@ -1,7 +1,6 @@
 #include "pipeline/interrupt.h"
 
 #include <signal.h>
-#include <string.h>
 
 #include "io/core/format.h"
 
@@ -40,8 +39,6 @@ void InstallInterruptHandlers() {
   ::sigaction(SIGINT, &action, nullptr);
   ::sigaction(SIGTERM, &action, nullptr);
 }
-
-int InterruptSignal() { return g_signal; }
 
 void ThrowIfInterrupted() {
   if (const int signal = g_signal; signal != 0) throw Interrupted(signal);

@@ -24,9 +24,6 @@ class Interrupted : public Error {
 // Once, at the start of main.
 void InstallInterruptHandlers();
 
-// The signal that arrived (SIGINT, SIGTERM), or 0.
-int InterruptSignal();
-
 // Throws Interrupted if a signal arrived.
 void ThrowIfInterrupted();
 

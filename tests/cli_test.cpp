@@ -279,11 +279,11 @@ TEST(Cli, EvalNeverOverwritesWhatItDidNotWrite) {
   const std::string bundle_json = ReadAll(tmp / "scene/bundle/bundle.json");
   const CommandResult inside = Ulr(eval + " --json " + scene + "/bundle/bundle.json --force");
   EXPECT_EQ(inside.exit_code, 1);
-  EXPECT_NE(inside.output.find("--json lies inside the bundle"), std::string::npos) << inside.output;
+  EXPECT_NE(inside.output.find("--json is inside the bundle"), std::string::npos) << inside.output;
   EXPECT_EQ(ReadAll(tmp / "scene/bundle/bundle.json"), bundle_json);
   const CommandResult pictures = Ulr(eval + " --pictures " + scene + "/test/pictures");
   EXPECT_EQ(pictures.exit_code, 1);
-  EXPECT_NE(pictures.output.find("--pictures lies inside the reference views"), std::string::npos) << pictures.output;
+  EXPECT_NE(pictures.output.find("--pictures is inside the reference views"), std::string::npos) << pictures.output;
   EXPECT_FALSE(fs::exists(tmp / "scene/test/pictures"));
   EXPECT_EQ(Ulr("info " + scene + "/bundle").exit_code, 0);
 }

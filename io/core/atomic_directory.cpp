@@ -19,6 +19,7 @@
 
 #include "io/core/atomic_file.h"
 #include "io/core/error.h"
+#include "io/core/paths.h"
 
 namespace ulr {
 namespace fs = std::filesystem;
@@ -56,15 +57,6 @@ std::map<fs::path, fs::path>& LiveStagings() {
 void Forget(const fs::path& staging) {
   const std::lock_guard<std::mutex> lock(StagingMutex());
   LiveStagings().erase(staging);
-}
-
-// Whether `path` is `folder` or lies below it, lexically.
-bool LexicallyInside(const fs::path& path, const fs::path& folder) {
-  auto p = path.begin();
-  for (auto f = folder.begin(); f != folder.end(); ++f, ++p) {
-    if (p == path.end() || *p != *f) return false;
-  }
-  return true;
 }
 
 // What an earlier commit wrote into `directory`, from its manifest.
@@ -105,7 +97,7 @@ fs::path AsCommitted(const fs::path& path) {
   const fs::path absolute = path.is_absolute() ? path.lexically_normal() : fs::absolute(path).lexically_normal();
   const std::lock_guard<std::mutex> lock(StagingMutex());
   for (const auto& [staging, destination] : LiveStagings()) {
-    if (LexicallyInside(absolute, staging)) return destination / absolute.lexically_relative(staging);
+    if (IsLexicallyInside(absolute, staging)) return destination / absolute.lexically_relative(staging);
   }
   return path;
 }

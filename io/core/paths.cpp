@@ -12,10 +12,14 @@ bool IsInsideFolder(const fs::path& inner, const fs::path& outer) {
   if (ec) return false;
   const fs::path out = fs::weakly_canonical(fs::absolute(outer), ec);
   if (ec) return false;
-  auto i = in.begin();
-  for (auto o = out.begin(); o != out.end(); ++o, ++i) {
+  return IsLexicallyInside(in, out);
+}
+
+bool IsLexicallyInside(const fs::path& inner, const fs::path& outer) {
+  auto i = inner.begin();
+  for (auto o = outer.begin(); o != outer.end(); ++o, ++i) {
     if (o->empty()) continue;  // a trailing separator
-    if (i == in.end() || *i != *o) return false;
+    if (i == inner.end() || *i != *o) return false;
   }
   return true;
 }

@@ -11,6 +11,8 @@ namespace ulr {
 // Whether `inner` is `outer` or lies below it (after resolving links and ..; either may
 // not exist yet). False where either cannot be resolved.
 bool IsInsideFolder(const std::filesystem::path& inner, const std::filesystem::path& outer);
+// The same by their components alone (paths already absolute and normal).
+bool IsLexicallyInside(const std::filesystem::path& inner, const std::filesystem::path& outer);
 
 // A path with the role it plays, for messages ("the photo folder", "--images").
 using RolePath = std::pair<std::string, std::filesystem::path>;

@@ -75,17 +75,9 @@ bool IsEvalReport(const fs::path& file) {
 // reference views), and no existing file replaced unless --force and it is an earlier
 // report (a wrong --json must not overwrite a bundle.json or a user's file).
 void CheckEvalOutputs(const EvalOptions& options) {
-  const auto outside_inputs = [&](const fs::path& output, const char* option) {
-    for (const auto& [input, role] : {std::pair{options.bundle, "the bundle"}, std::pair{options.reference, "the reference views"}}) {
-      if (!input.empty() && IsInsideFolder(output, input)) {
-        throw Error(StrCat(output.string(), ": ", option, " lies inside ", role, " (", input.string(),
-                           "); inputs are never written to: put it elsewhere"));
-      }
-    }
-  };
-  if (!options.pictures.empty()) outside_inputs(options.pictures, "--pictures");
+  ThrowIfMisplaced({{"--pictures", options.pictures}, {"--json", options.json}},
+                   {{"the bundle", options.bundle}, {"the reference views", options.reference}});
   if (options.json.empty()) return;
-  outside_inputs(options.json, "--json");
   std::error_code ec;
   const fs::file_status status = fs::status(options.json, ec);
   if (!fs::exists(status)) return;

@@ -66,8 +66,9 @@ Bundle WriteBundleFromPhotos(const std::vector<DistortedPhoto>& photos, const Tr
       view.mask = fs::path("masks") / (p.name + ".png");
       Image mask = undistorter->valid();
       if (!p.mask.empty()) {
+        const Image drawn = ReadMask(p.mask);  // its errors name the file already
         try {
-          mask = undistorter->UndistortMask(ReadMask(p.mask));
+          mask = undistorter->UndistortMask(drawn);
         } catch (const Error& e) {
           ThrowIn(p.mask, e.what());  // which mask, as the user named it
         }

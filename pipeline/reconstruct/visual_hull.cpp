@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <cstdio>
 #include <map>
 
 #include <opencv2/imgproc.hpp>
@@ -118,12 +117,12 @@ class SightingGrid {
   std::vector<std::vector<size_t>> cells_;
 };
 
-// Where each photo sees the points (by image id; in front of it only): all of the
-// model's points, or those of `point_ids`.
+// Where each photo sees the points of `point_ids` (by image id; in front of it only).
 std::map<uint32_t, std::vector<Sighting>> SightingsByPhoto(const ColmapModel& model,
-                                                           const std::vector<uint64_t>* point_ids = nullptr) {
+                                                           const std::vector<uint64_t>& point_ids) {
   std::map<uint32_t, std::vector<Sighting>> seen_by;
-  const auto add = [&](const ColmapPoint3D& point) {
+  for (const uint64_t id : point_ids) {
+    const ColmapPoint3D& point = model.points3D.at(id);
     for (const ColmapTrackElement& t : point.track) {
       const auto image = model.images.find(t.image_id);
       if (image == model.images.end()) continue;
@@ -131,13 +130,13 @@ std::map<uint32_t, std::vector<Sighting>> SightingsByPhoto(const ColmapModel& mo
       if (!(p.z() > 0)) continue;
       seen_by[t.image_id].push_back({ImageFromCamera(model.cameras.at(image->second.camera_id).intrinsics, p), p.z()});
     }
-  };
-  if (point_ids != nullptr) {
-    for (const uint64_t id : *point_ids) add(model.points3D.at(id));
-  } else {
-    for (const auto& [id, point] : model.points3D) add(point);
   }
   return seen_by;
+}
+
+// Where each photo sees the points that may hide the object (none without a gap).
+std::map<uint32_t, std::vector<Sighting>> OccluderSightings(const ColmapModel& model, const HullOcclusion& occlusion) {
+  return occlusion.gap > 0 ? SightingsByPhoto(model, occlusion.point_ids) : std::map<uint32_t, std::vector<Sighting>>{};
 }
 
 // What stands in front of the object in one photo: the sparse points it sees outside its
@@ -223,7 +222,7 @@ VisualHull CarveVisualHull(const ColmapModel& model, const std::filesystem::path
   const auto certain = static_cast<uint16_t>(voting.VetoesNeeded(static_cast<int>(photos)));
   std::vector<std::string> names;
 
-  auto sightings = voting.occlusion.gap > 0 ? SightingsByPhoto(model, &voting.occlusion.point_ids) : std::map<uint32_t, std::vector<Sighting>>{};
+  auto sightings = OccluderSightings(model, voting.occlusion);
   Progress progress("visual hull (photos carved)", photos);
   for (const auto& [id, image] : model.images) {
     const CameraIntrinsics& camera = model.cameras.at(image.camera_id).intrinsics;
@@ -396,7 +395,7 @@ std::vector<double> SilhouetteDistance(const std::vector<Eigen::Vector3d>& point
   const double on_outline_px = 2 * voting.wobble_px + 0.5;
   std::vector<int> on_outline(points.size(), 0);
   std::vector<double> pixel_size(points.size(), 0.0);
-  auto sightings = voting.occlusion.gap > 0 ? SightingsByPhoto(model, &voting.occlusion.point_ids) : std::map<uint32_t, std::vector<Sighting>>{};
+  auto sightings = OccluderSightings(model, voting.occlusion);
   Progress progress("visual hull (outlines)", model.images.size());
   for (const auto& [id, image] : model.images) {
     const CameraIntrinsics& camera = model.cameras.at(image.camera_id).intrinsics;
@@ -485,7 +484,7 @@ TriangleMesh SilhouetteSurfaceSamples(const VoxelGrid& grid, const ColmapModel& 
 
 std::vector<bool> HidesSeenPoints(const TriangleMesh& samples, const ColmapModel& model,
                                   const std::vector<uint64_t>& point_ids, double margin) {
-  const std::map<uint32_t, std::vector<Sighting>> seen_by = SightingsByPhoto(model, &point_ids);
+  const std::map<uint32_t, std::vector<Sighting>> seen_by = SightingsByPhoto(model, point_ids);
   // Per sample, the photos whose nearest sighting lies past it, and the photos facing it
   // whose nearest sighting lies on it (docs/benchmarks.md, "Issue 12, continued").
   std::vector<int> seen_past(samples.vertices.size(), 0), seen_on(samples.vertices.size(), 0);
