@@ -65,6 +65,7 @@ pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)  # COLMAP's database (its view graph)  # its CMake config wants the zipcmp tool too
 find_package(Threads REQUIRED)
+find_package(ZLIB REQUIRED)
 
 if(ULR_BUILD_TESTS)
   enable_testing()

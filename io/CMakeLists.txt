@@ -8,7 +8,7 @@ target_include_directories(ulr_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ulr_io
   PUBLIC Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO pugixml::pugixml PkgConfig::LIBZIP
-          PkgConfig::SQLITE3)
+          PkgConfig::SQLITE3 ZLIB::ZLIB)
 target_compile_definitions(ulr_io PUBLIC ULR_VERSION="${PROJECT_VERSION}")
 ulr_precompile_headers(ulr_io <nlohmann/json.hpp>)
 
@@ -16,7 +16,7 @@ if(ULR_BUILD_TESTS)
   file(GLOB_RECURSE ULR_IO_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
   add_executable(ulr_io_test ${ULR_IO_TESTS})
   target_link_libraries(ulr_io_test PRIVATE ulr_io nlohmann_json::nlohmann_json
-                        OpenImageIO::OpenImageIO PkgConfig::LIBZIP PkgConfig::SQLITE3 GTest::gtest_main)
+                        OpenImageIO::OpenImageIO PkgConfig::LIBZIP PkgConfig::SQLITE3 ZLIB::ZLIB GTest::gtest_main)
   target_compile_definitions(ulr_io_test PRIVATE ULR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   ulr_precompile_headers(ulr_io_test <nlohmann/json.hpp> <gtest/gtest.h>)
   ulr_add_gtests(ulr_io_test)

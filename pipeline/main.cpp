@@ -148,7 +148,7 @@ void AddRenderCommand(CLI::App& app, ulr::RenderOptions& o, BlendArgs& blend) {
   cmd->add_option("bundle", o.bundle, "Bundle directory")->required();
   cmd->add_option("output", o.output, "Output directory (must not exist, unless --force)")->required();
   cmd->add_option("--cameras", o.cameras,
-                  "views (the bundle's own), heldout, orbit, or a COLMAP model directory (PINHOLE)")
+                  "views (the bundle's own), heldout, orbit, a camera path (.json, as `ulr view` records), or a COLMAP model directory (PINHOLE)")
       ->capture_default_str();
   cmd->add_option("--frames", o.frames, "Orbit: frames per turn")->capture_default_str();
   cmd->add_option("--width", o.width, "Orbit: frame width")->capture_default_str();

@@ -1,6 +1,8 @@
 // End-to-end runs of the `ulr` executable: exit codes, messages, files.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/mount.h>
+#include <sys/statvfs.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,6 +13,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,32 +21,18 @@
 #include "io/image/image.h"
 #include "tests/have_colmap.h"
 #include "tests/noise_image.h"
+#include "tests/run_ulr.h"
 #include "tests/temp_dir.h"
 
 namespace {
 
 namespace fs = std::filesystem;
+using ulr::testkit::CommandResult;
+using ulr::testkit::ExpectNothingWritten;
+using ulr::testkit::FilesUnder;
+using ulr::testkit::ReadText;
 using ulr::testkit::TempDir;
-
-struct CommandResult {
-  int exit_code;
-  std::string output;  // stdout and stderr together
-};
-
-// Runs `ulr ARGS` with DISPLAY unset: everything but `ulr view` must work headless.
-// `env` adds variables (NAME=value ...).
-// `shell`: commands the shell runs first (a file-size limit).
-CommandResult Ulr(const std::string& args, const std::string& env = "", const std::string& shell = "") {
-  const std::string command = shell + "env -u DISPLAY -u WAYLAND_DISPLAY " + env + " " + std::string(ULR_EXECUTABLE) +
-                              " " + args + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return {-1, "popen failed"};
-  std::string output;
-  std::array<char, 4096> buffer;
-  while (size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
-  const int status = ::pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+using ulr::testkit::Ulr;
 
 // Option lines of a CLI11 help page ("  --name TYPE=default   description") whose
 // description is missing: neither after the option on its line nor on the next line.
@@ -179,15 +168,10 @@ TEST(Cli, InfoRejectsABrokenBundleNamingFileAndField) {
 
 namespace {
 
-std::string ReadAll(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 // A camera path through a bundle's held-out views, written by hand as a user's
 // recorded file would be.
 void WritePathFromHeldout(const fs::path& bundle_json, const fs::path& path) {
-  const std::string text = ReadAll(bundle_json);
+  const std::string text = ReadText(bundle_json);
   const size_t start = text.find("\"heldout_views\"");
   ASSERT_NE(start, std::string::npos);
   const size_t open = text.find('[', start);
@@ -220,7 +204,7 @@ TEST(Cli, RenderAndEvalHeadless) {
                                  (tmp / "scores.json").string() + " --pictures " + (tmp / "pictures").string());
   ASSERT_EQ(eval.exit_code, 0) << eval.output;
   EXPECT_NE(eval.output.find("mean  PSNR"), std::string::npos) << eval.output;
-  EXPECT_NE(ReadAll(tmp / "scores.json").find("\"mean_ssim\""), std::string::npos);
+  EXPECT_NE(ReadText(tmp / "scores.json").find("\"mean_ssim\""), std::string::npos);
   EXPECT_TRUE(fs::exists(tmp / "pictures/test_001.png"));
   // Without --reference: the bundle's own held-out views.
   EXPECT_EQ(Ulr("-q eval " + scene + "/bundle").exit_code, 0);
@@ -269,18 +253,18 @@ TEST(Cli, EvalNeverOverwritesWhatItDidNotWrite) {
   const CommandResult forced = Ulr(eval + " --json " + (tmp / "notes.json").string() + " --force");
   EXPECT_EQ(forced.exit_code, 1);
   EXPECT_NE(forced.output.find("is not an earlier `ulr eval` report"), std::string::npos) << forced.output;
-  EXPECT_EQ(ReadAll(tmp / "notes.json"), "{\"mine\": true}\n");
+  EXPECT_EQ(ReadText(tmp / "notes.json"), "{\"mine\": true}\n");
   // An earlier report is replaced with --force, and only then.
   ASSERT_EQ(Ulr(eval + " --json " + (tmp / "scores.json").string()).exit_code, 0);
   EXPECT_EQ(Ulr(eval + " --json " + (tmp / "scores.json").string()).exit_code, 1);
   EXPECT_EQ(Ulr(eval + " --json " + (tmp / "scores.json").string() + " --force").exit_code, 0);
-  EXPECT_NE(ReadAll(tmp / "scores.json").find("\"mean_psnr_db\""), std::string::npos);
+  EXPECT_NE(ReadText(tmp / "scores.json").find("\"mean_psnr_db\""), std::string::npos);
   // Never inside an input, --force or not: the bundle stays readable.
-  const std::string bundle_json = ReadAll(tmp / "scene/bundle/bundle.json");
+  const std::string bundle_json = ReadText(tmp / "scene/bundle/bundle.json");
   const CommandResult inside = Ulr(eval + " --json " + scene + "/bundle/bundle.json --force");
   EXPECT_EQ(inside.exit_code, 1);
   EXPECT_NE(inside.output.find("--json is inside the bundle"), std::string::npos) << inside.output;
-  EXPECT_EQ(ReadAll(tmp / "scene/bundle/bundle.json"), bundle_json);
+  EXPECT_EQ(ReadText(tmp / "scene/bundle/bundle.json"), bundle_json);
   const CommandResult pictures = Ulr(eval + " --pictures " + scene + "/test/pictures");
   EXPECT_EQ(pictures.exit_code, 1);
   EXPECT_NE(pictures.output.find("--pictures is inside the reference views"), std::string::npos) << pictures.output;
@@ -381,14 +365,6 @@ void WriteNoisePhotos(const fs::path& folder, int count, int width, int height) 
   }
 }
 
-// A failed reconstruct leaves neither a bundle nor a half-made one behind.
-void ExpectNothingWritten(const fs::path& out) {
-  EXPECT_FALSE(fs::exists(out)) << out;
-  for (const auto& entry : fs::directory_iterator(out.parent_path())) {
-    EXPECT_EQ(entry.path().filename().string().find(".partial"), std::string::npos) << entry.path();
-  }
-}
-
 }  // namespace
 
 TEST(Cli, ReconstructRefusesBadPhotoFolders) {
@@ -437,7 +413,7 @@ TEST(Cli, AFullDiskNeverLeavesAPartialOutput) {
           if (p.extension() == ".png") {
             EXPECT_NO_THROW(ulr::CheckImageDecodes(p)) << p;
           } else if (p.extension() == ".json") {
-            EXPECT_NE(ReadAll(p).find('}'), std::string::npos) << p;
+            EXPECT_NE(ReadText(p).find('}'), std::string::npos) << p;
           }
         }
       } else {
@@ -454,6 +430,91 @@ TEST(Cli, AFullDiskNeverLeavesAPartialOutput) {
       }
     }
     std::cout << name << " under a file-size limit (KiB):" << outcomes << "\n";
+  }
+}
+
+// A small tmpfs, mounted for the object's lifetime: a disk that really fills (ENOSPC,
+// for every process and the staging folder too), not a per-process file-size limit.
+// Needs root (or CAP_SYS_ADMIN); Mounted() says whether it worked.
+class SmallTmpfs {
+ public:
+  SmallTmpfs(const fs::path& at, size_t bytes) : at_(at) {
+    fs::create_directories(at);
+    mounted_ = ::geteuid() == 0 &&
+               ::mount("tmpfs", at.c_str(), "tmpfs", 0, ("size=" + std::to_string(bytes)).c_str()) == 0;
+  }
+  ~SmallTmpfs() {
+    if (mounted_) ::umount2(at_.c_str(), MNT_DETACH);
+  }
+  SmallTmpfs(const SmallTmpfs&) = delete;
+  SmallTmpfs& operator=(const SmallTmpfs&) = delete;
+  bool Mounted() const { return mounted_; }
+  // Writes a file that leaves `bytes` free (to the filesystem's block).
+  void FillLeaving(const fs::path& filler, size_t bytes) const {
+    struct statvfs info {};
+    ::statvfs(at_.c_str(), &info);
+    const size_t free_bytes = static_cast<size_t>(info.f_bavail) * info.f_frsize;
+    std::ofstream out(filler, std::ios::binary);
+    const std::string block(4096, 'x');
+    for (size_t written = 0; written + bytes + block.size() <= free_bytes; written += block.size()) out << block;
+  }
+
+ private:
+  fs::path at_;
+  bool mounted_ = false;
+};
+
+// A disk that fills up: a new output is refused whole (nothing left, no staging folder);
+// a --force replacement that does not fit fails and leaves the earlier output exactly
+// as it was. Only where a tmpfs can be mounted (root); the file-size limit above
+// covers the rest without root.
+TEST(Cli, AFullTmpfsKeepsTheEarlierOutputAndLeavesNoPartialOne) {
+  TempDir tmp;
+  SmallTmpfs disk(tmp / "disk", 16 << 20);
+  if (!disk.Mounted()) GTEST_SKIP() << "cannot mount a tmpfs here (needs root): the file-size-limit test stands in";
+  const std::string scene = (tmp / "scene").string();
+  ASSERT_EQ(Ulr("-q synth " + scene + " --preset tiny --test-views 1 --noise 0").exit_code, 0);
+  // Each command twice: a first output, then a different one over it with --force.
+  struct Command {
+    std::string name, first, second;
+  };
+  const std::vector<Command> commands = {
+      {"render", "-q render " + scene + "/bundle OUT --frames 2 --width 64 --height 48",
+       "-q render " + scene + "/bundle OUT --frames 3 --width 96 --height 72 --force"},
+      {"eval", "-q eval " + scene + "/bundle --reference " + scene + "/test --pictures OUT",
+       "-q eval " + scene + "/bundle --reference " + scene + "/test --pictures OUT --mode diffuse --force"},
+      {"synth", "-q synth OUT --preset tiny --test-views 1", "-q synth OUT --preset tiny --test-views 2 --force"}};
+  const auto with_output = [](std::string args, const fs::path& out) {
+    return args.replace(args.find("OUT"), 3, out.string());
+  };
+  for (const Command& c : commands) {
+    const fs::path out = tmp / "disk" / c.name;
+    ASSERT_EQ(Ulr(with_output(c.first, out)).exit_code, 0) << c.name;
+    const std::map<fs::path, std::string> before = FilesUnder(out);
+    // What the replacement needs, written elsewhere: the disk is left a share of it.
+    const fs::path probe = tmp / (c.name + "-probe");
+    ASSERT_EQ(Ulr(with_output(c.second, probe)).exit_code, 0) << c.name;
+    size_t needed = 0;
+    for (const auto& [name, bytes] : FilesUnder(probe)) needed += bytes.size();
+    for (const double share : {0.0, 0.5}) {  // nothing free, and half of what it needs
+      const fs::path filler = tmp / "disk" / "filler";
+      const size_t free_bytes = static_cast<size_t>(share * static_cast<double>(needed));
+      disk.FillLeaving(filler, free_bytes);
+      const std::string where = c.name + " with " + std::to_string(free_bytes) + " of " + std::to_string(needed) +
+                                " bytes free";
+      const CommandResult replaced = Ulr(with_output(c.second, out));
+      EXPECT_EQ(replaced.exit_code, 1) << where << ": " << replaced.output;
+      EXPECT_NE(replaced.output.find("No space left on device"), std::string::npos) << where << ": " << replaced.output;
+      EXPECT_EQ(replaced.output.find(".partial"), std::string::npos) << "names the staging path: " << replaced.output;
+      EXPECT_TRUE(FilesUnder(out) == before) << where << ": the earlier output changed";
+      const fs::path fresh = tmp / "disk" / (c.name + "-new");
+      const CommandResult refused = Ulr(with_output(c.first, fresh));
+      EXPECT_EQ(refused.exit_code, 1) << where << ": " << refused.output;
+      ExpectNothingWritten(fresh);
+      fs::remove(filler);
+    }
+    fs::remove_all(out);
+    EXPECT_TRUE(fs::is_empty(tmp / "disk")) << c.name << " left something behind";
   }
 }
 
@@ -554,14 +615,14 @@ TEST(Cli, SigtermEndsReconstructAndTheColmapItRuns) {
                                  " --workspace " + (tmp / "ws").string(),
                              "ULR_COLMAP=" + colmap.string(), tmp / "log");
   for (int i = 0; i < 400 && !fs::exists(child); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  ASSERT_TRUE(fs::exists(child)) << "the stand-in colmap never ran: " << ReadAll(tmp / "log");
+  ASSERT_TRUE(fs::exists(child)) << "the stand-in colmap never ran: " << ReadText(tmp / "log");
   std::ifstream in(child);
   pid_t colmap_pid = 0;
   in >> colmap_pid;
   ASSERT_GT(colmap_pid, 0);
   ::kill(ulr, SIGTERM);
-  EXPECT_EQ(WaitFor(ulr, 20), 128 + SIGTERM) << ReadAll(tmp / "log");
-  EXPECT_NE(ReadAll(tmp / "log").find("interrupted by SIGTERM"), std::string::npos) << ReadAll(tmp / "log");
+  EXPECT_EQ(WaitFor(ulr, 20), 128 + SIGTERM) << ReadText(tmp / "log");
+  EXPECT_NE(ReadText(tmp / "log").find("interrupted by SIGTERM"), std::string::npos) << ReadText(tmp / "log");
   EXPECT_NE(::kill(colmap_pid, 0), 0) << "colmap outlived ulr";
   ExpectNothingWritten(tmp / "out");
 }
@@ -582,9 +643,9 @@ TEST(Cli, SigtermDuringARenderLeavesNoPartialOutput) {
     return false;
   };
   for (int i = 0; i < 600 && !staging_has_frames(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  ASSERT_TRUE(staging_has_frames()) << ReadAll(tmp / "log");
+  ASSERT_TRUE(staging_has_frames()) << ReadText(tmp / "log");
   ::kill(ulr, SIGTERM);
-  EXPECT_EQ(WaitFor(ulr, 20), 128 + SIGTERM) << ReadAll(tmp / "log");
+  EXPECT_EQ(WaitFor(ulr, 20), 128 + SIGTERM) << ReadText(tmp / "log");
   ExpectNothingWritten(tmp / "frames");
 }
 

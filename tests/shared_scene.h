@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 
 #include "io/core/atomic_file.h"
@@ -45,28 +46,44 @@ inline std::string TestBinaryIdentity() {
                 info.st_mtim.tv_sec, ".", info.st_mtim.tv_nsec);
 }
 
-// The scene `name` synthesized with `options` (its output and force are set here),
-// under ULR_TEST_SCENE_DIR. Made again when a different build of the test binary made
-// it; test processes running at once wait for the first to make it. Tests only read
-// it: anything they write goes to a TempDir.
-inline std::filesystem::path SharedScene(const std::string& name, SynthOptions options) {
+// The folder `name` under ULR_TEST_SCENE_DIR, made by `make(folder)` once per build of
+// the test binary: made again when another build made it (what it holds may differ);
+// test processes running at once wait for the first to make it. Tests only read it:
+// anything they write goes to a TempDir.
+inline std::filesystem::path SharedFolder(const std::string& name,
+                                          const std::function<void(const std::filesystem::path&)>& make) {
   namespace fs = std::filesystem;
   const fs::path root = ULR_TEST_SCENE_DIR;
   fs::create_directories(root);
   const fs::path dir = root / name;
   const fs::path stamp = root / (name + ".made-by");
   const std::string identity = TestBinaryIdentity();
-  Progress::SetQuiet(true);
   FileLock lock(root / (name + ".lock"));
   std::error_code ec;
   if (fs::exists(stamp, ec) && ReadWholeFile(stamp) == identity && fs::is_directory(dir, ec)) return dir;
   fs::remove(stamp, ec);
   fs::remove_all(dir, ec);  // the harness's own cache (an older build's may predate output manifests)
-  options.output = dir;
-  options.force = false;
-  RunSynth(options);
+  make(dir);
   WriteFileAtomically(stamp, identity);
   return dir;
+}
+
+// Hands a folder a test made for itself to the later users of SharedFolder(name): copied
+// in, unless this build's copy is there already.
+inline void ShareFolder(const std::string& name, const std::filesystem::path& made) {
+  SharedFolder(name, [&](const std::filesystem::path& dir) {
+    std::filesystem::copy(made, dir, std::filesystem::copy_options::recursive);
+  });
+}
+
+// The scene `name` synthesized with `options` (its output and force are set here).
+inline std::filesystem::path SharedScene(const std::string& name, SynthOptions options) {
+  Progress::SetQuiet(true);
+  return SharedFolder(name, [&](const std::filesystem::path& dir) {
+    options.output = dir;
+    options.force = false;
+    RunSynth(options);
+  });
 }
 
 }  // namespace ulr::testkit

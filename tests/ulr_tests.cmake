@@ -8,10 +8,14 @@
 # A test is `unit` unless a pattern below claims it; a pattern is a GoogleTest filter.
 set(ULR_TESTS_GL
   "LumigraphTest.*" "BlendWeights.*OnTheGpu" "HeadlessContext.*" "Projection.*" "SynthTest.*"
-  "ImportColmapTest.*" "ImportPszTest.*" "ImportPszRealData.C4040z*" "EvalTest.*" "Cli.*")
+  "ImportColmapTest.*" "ImportPszTest.*" "ImportPszRealData.C4040z*" "EvalTest.*" "Cli.*" "BadInput.*")
 set(ULR_TESTS_COLMAP "ColmapCli.*" "CameraModelSelection.*" "DenseStereo.*"
   "Reconstruct.*" "Cli.Reconstruct*" "ImportPszRealData.C4040z*" "PoissonMeshing.*")
-set(ULR_TESTS_SLOW "Reconstruct.SyntheticCaptureThroughALens" "Reconstruct.MiddleburyTempleRingAgainstItsMeasuredCameras")
+set(ULR_TESTS_SLOW "Reconstruct.LensCapture*" "Reconstruct.MiddleburyTempleRingAgainstItsMeasuredCameras")
+# Slow tests that start from what another one made (CTest fixtures: ctest runs the first
+# before the others, which it then runs side by side): "FIXTURE SETUP USER...".
+set(ULR_TESTS_SLOW_FIXTURES
+  "lens_workspace Reconstruct.LensCaptureCamerasProxyAndHeldOutViews Reconstruct.LensCaptureWithMasksAsPeopleDrawThem Reconstruct.LensCaptureWithoutMasks")
 
 set(ULR_TIMEOUT_UNIT 60)
 set(ULR_TIMEOUT_GL 300)
@@ -33,8 +37,9 @@ function(ulr_add_gtests target)
   ulr_join_filter(colmap ${ULR_TESTS_COLMAP})
   ulr_join_filter(gl ${ULR_TESTS_GL})
   set(common DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
-  gtest_discover_tests(${target} ${common} TEST_FILTER "${slow}"
-                       PROPERTIES LABELS "slow;colmap;gl" TIMEOUT ${ULR_TIMEOUT_SLOW})
+  # The slow tests first (a high COST): with the rest of the suite beside them, not after.
+  gtest_discover_tests(${target} ${common} TEST_FILTER "${slow}" TEST_LIST ${target}_slow_tests
+                       PROPERTIES LABELS "slow;colmap;gl" TIMEOUT ${ULR_TIMEOUT_SLOW} COST 1000)
   gtest_discover_tests(${target} ${common} TEST_FILTER "${colmap}-${slow}"
                        PROPERTIES LABELS "colmap" TIMEOUT ${ULR_TIMEOUT_COLMAP})
   gtest_discover_tests(${target} ${common} TEST_FILTER "${gl}-${slow}:${colmap}"
@@ -51,4 +56,21 @@ function(ulr_add_gtests target)
   file(WRITE ${loader} "if(EXISTS [=[${suites}]=])\n  include([=[${suites}]=])\nelse()\n"
                        "  add_test(${target}_NOT_BUILT ${target}_NOT_BUILT)\nendif()\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${loader})
+
+  # Read by ctest after the discovery above has listed the slow tests.
+  set(fixtures ${CMAKE_CURRENT_BINARY_DIR}/${target}_fixtures.cmake)
+  file(WRITE ${fixtures} "")
+  foreach(entry ${ULR_TESTS_SLOW_FIXTURES})
+    string(REPLACE " " ";" words "${entry}")
+    list(POP_FRONT words fixture setup)
+    # list(FIND), not IN_LIST: ctest reads this file without the project's policies.
+    file(APPEND ${fixtures} "list(FIND ${target}_slow_tests [=[${setup}]=] ulr_setup_index)\n"
+                            "if(NOT ulr_setup_index EQUAL -1)\n"
+                            "  set_tests_properties([=[${setup}]=] PROPERTIES FIXTURES_SETUP ${fixture})\n")
+    foreach(user ${words})
+      file(APPEND ${fixtures} "  set_tests_properties([=[${user}]=] PROPERTIES FIXTURES_REQUIRED ${fixture})\n")
+    endforeach()
+    file(APPEND ${fixtures} "endif()\n")
+  endforeach()
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${fixtures})
 endfunction()

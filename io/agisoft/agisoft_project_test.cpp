@@ -2,8 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include <zip.h>
-
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +11,7 @@
 #include "io/core/error.h"
 #include "io/core/zip_archive.h"
 #include "tests/temp_dir.h"
+#include "tests/zip_writer.h"
 
 namespace ulr {
 namespace {
@@ -160,26 +159,9 @@ TEST(AgisoftProject, BadXmlIsNamed) {
                     "</chunk></document>").find("camera 7's <transform> needs 16 numbers"), std::string::npos);
 }
 
-// A zip written here, with the members given.
-std::string ZipBytes(const testkit::TempDir& tmp, const std::vector<std::pair<std::string, std::string>>& members) {
-  const fs::path file = tmp / "archive.zip";
-  int error = 0;
-  zip_t* z = zip_open(file.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &error);
-  std::vector<std::string> keep;
-  keep.reserve(members.size());
-  for (const auto& [name, bytes] : members) {
-    keep.push_back(bytes);
-    zip_source_t* s = zip_source_buffer(z, keep.back().data(), keep.back().size(), 0);
-    zip_file_add(z, name.c_str(), s, ZIP_FL_OVERWRITE);
-  }
-  zip_close(z);
-  std::ifstream in(file, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), {});
-}
-
 TEST(ZipArchive, ReadsMembersAndRefusesUnsafeOnes) {
   testkit::TempDir tmp;
-  const std::string bytes = ZipBytes(tmp, {{"doc.xml", kProject}, {"../evil.txt", "x"}, {"big.bin", std::string(5000, 'a')}});
+  const std::string bytes = testkit::ZipBytes(tmp / "archive.zip", {{"doc.xml", kProject}, {"../evil.txt", "x"}, {"big.bin", std::string(5000, 'a')}});
   ZipArchive zip = ZipArchive::FromBytes(bytes, "p.psz");
   EXPECT_TRUE(zip.Has("doc.xml"));
   EXPECT_EQ(zip.Read("doc.xml"), kProject);
@@ -209,8 +191,8 @@ TEST(ZipArchive, ReadsMembersAndRefusesUnsafeOnes) {
 // archives included) more than the archive may inflate.
 TEST(ZipArchive, NestedArchivesShareOneInflateBudget) {
   testkit::TempDir tmp;
-  const std::string inner = ZipBytes(tmp, {{"b.bin", std::string(3000, 'b')}});
-  const std::string bytes = ZipBytes(tmp, {{"a.bin", std::string(3000, 'a')}, {"inner.zip", inner}});
+  const std::string inner = testkit::ZipBytes(tmp / "archive.zip", {{"b.bin", std::string(3000, 'b')}});
+  const std::string bytes = testkit::ZipBytes(tmp / "archive.zip", {{"a.bin", std::string(3000, 'a')}, {"inner.zip", inner}});
   ZipArchive outer = ZipArchive::FromBytes(bytes, "p.psz");
   EXPECT_GE(ZipArchive::DefaultBudgetBytes(), uint64_t{256} << 20);
   EXPECT_EQ(outer.BudgetLeft(), ZipArchive::DefaultBudgetBytes());

@@ -153,15 +153,7 @@ Bundle ReadBundle(const fs::path& directory) {
   const fs::path file = directory / kBundleFileName;
   std::error_code ec;
   if (!fs::is_directory(directory, ec)) ThrowIn(directory, "not a bundle directory (missing)");
-  if (fs::exists(file, ec) && !fs::is_regular_file(file, ec)) ThrowIn(file, "is not a file");
-  std::ifstream stream(file);
-  if (!stream) ThrowIn(file, "cannot open (is this a lumigraph bundle?)");
-  json root;
-  try {
-    root = json::parse(stream);
-  } catch (const json::exception& e) {  // parse errors, and numbers past double's range (1e999)
-    ThrowIn(file, StrCat("malformed JSON: ", e.what()));
-  }
+  const json root = ParseJsonFile(file, "cannot open (is this a lumigraph bundle?)");
   const JsonReader in(file);
   if (!root.is_object()) ThrowIn(file, "top level must be a JSON object");
   if (in.String(root, "format", "") != kFormatName) {

@@ -16,16 +16,7 @@ constexpr int kVersion = 1;
 }  // namespace
 
 std::vector<CameraPathFrame> ReadCameraPath(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (std::filesystem::exists(file, ec) && !std::filesystem::is_regular_file(file, ec)) ThrowIn(file, "is not a file");
-  std::ifstream stream(file);
-  if (!stream) ThrowIn(file, "cannot open camera path");
-  nlohmann::json root;
-  try {
-    root = nlohmann::json::parse(stream);
-  } catch (const nlohmann::json::exception& e) {  // parse errors, and numbers past double's range (1e999)
-    ThrowIn(file, StrCat("malformed JSON: ", e.what()));
-  }
+  const nlohmann::json root = ParseJsonFile(file, "cannot open camera path");
   const JsonReader in(file);
   if (in.String(root, "format", "") != kFormat) ThrowIn(file, "format", StrCat("expected \"", kFormat, "\""));
   if (in.Integer(root, "version", "") != kVersion) ThrowIn(file, "version", "unknown camera path version");

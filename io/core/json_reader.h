@@ -5,7 +5,10 @@
 #include <cstdint>
 #include <limits>
 #include <filesystem>
+#include <fstream>
 #include <string>
+#include <string_view>
+#include <system_error>
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
@@ -13,6 +16,32 @@
 #include "io/core/error.h"
 
 namespace ulr {
+
+// nlohmann's message without its "[json.exception.parse_error.101] " tag: the user
+// needs the line and column, not the library's error number.
+inline std::string JsonErrorText(const nlohmann::json::exception& e) {
+  std::string text = e.what();
+  if (text.rfind("[json.exception.", 0) == 0) {
+    if (const size_t end = text.find("] "); end != std::string::npos) text.erase(0, end + 2);
+  }
+  if (e.id == 406) text += " (past the range of a double)";  // out_of_range.406: 1e999
+  return text;
+}
+
+// Parses a whole JSON file. Throws ulr::Error naming the file when it is a folder,
+// cannot be opened (`cannot_open` says what the file should have been) or is malformed
+// (numbers past double's range included).
+inline nlohmann::json ParseJsonFile(const std::filesystem::path& file, std::string_view cannot_open) {
+  std::error_code ec;
+  if (std::filesystem::exists(file, ec) && !std::filesystem::is_regular_file(file, ec)) ThrowIn(file, "is not a file");
+  std::ifstream stream(file);
+  if (!stream) ThrowIn(file, cannot_open);
+  try {
+    return nlohmann::json::parse(stream);
+  } catch (const nlohmann::json::exception& e) {
+    ThrowIn(file, StrCat("malformed JSON: ", JsonErrorText(e)));
+  }
+}
 
 // Reading: every accessor names the file and the field it failed on.
 class JsonReader {

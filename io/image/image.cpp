@@ -6,11 +6,13 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cctype>
 #include <cmath>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <vector>
 
@@ -18,25 +20,103 @@
 #include "io/core/error.h"
 #include "io/core/format.h"
 #include "io/core/memory.h"
+#include "io/image/exr_header.h"
+#include "io/image/png_chunks.h"
 
 namespace ulr {
 namespace {
 
 std::atomic<uint64_t> pixel_limit{0};  // 0: the default
 
-std::unique_ptr<OIIO::ImageInput> OpenInput(const std::filesystem::path& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) ThrowIn(path, "image file does not exist");
-  auto input = OIIO::ImageInput::open(path.string());
-  if (!input) ThrowIn(path, StrCat("cannot read image: ", OIIO::geterror()));
-  const OIIO::ImageSpec& spec = input->spec();
+// The image formats ulr reads, by file extension, and OpenImageIO's name for each.
+struct Reader {
+  const char* extension;
+  const char* format;
+  const char* description;
+};
+constexpr std::array<Reader, 7> kReaders = {{{".png", "png", "PNG"},
+                                             {".jpg", "jpeg", "JPEG"},
+                                             {".jpeg", "jpeg", "JPEG"},
+                                             {".tif", "tiff", "TIFF"},
+                                             {".tiff", "tiff", "TIFF"},
+                                             {".bmp", "bmp", "BMP"},
+                                             {".exr", "openexr", "OpenEXR"}}};
+
+// OpenImageIO's error text on one line: codecs add a line per layer ("PNG read error:
+// ...", "PNG library error"), which would break the one-line "FILE: what" message.
+std::string LibraryError(const std::string& text) {
+  std::vector<std::string> lines;
+  for (size_t start = 0; start < text.size();) {
+    size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(start, end - start);
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    if (!line.empty()) lines.push_back(std::move(line));
+    start = end + 1;
+  }
+  std::string joined;
+  for (size_t i = 0; i < lines.size(); ++i) {
+    // A layer that repeats a line another layer says more fully adds nothing.
+    const bool repeated = std::any_of(lines.begin(), lines.end(), [&](const std::string& other) {
+      return &other != &lines[i] && other.size() > lines[i].size() && other.find(lines[i]) != std::string::npos;
+    });
+    if (!repeated) joined += (joined.empty() ? "" : "; ") + lines[i];
+  }
+  return joined.empty() ? "no reason given" : joined;
+}
+
+void CheckDeclaredPixels(const std::filesystem::path& path, int64_t width, int64_t height) {
   // In 64 bits: the header's numbers are the file's, not ours.
-  const uint64_t pixels = static_cast<uint64_t>(std::max(spec.width, 0)) * static_cast<uint64_t>(std::max(spec.height, 0));
+  const uint64_t pixels = static_cast<uint64_t>(std::max<int64_t>(width, 0)) * static_cast<uint64_t>(std::max<int64_t>(height, 0));
   if (pixels > ImagePixelLimit()) {
-    ThrowIn(path, StrCat("declares ", spec.width, "x", spec.height, " pixels (", Fixed(static_cast<double>(pixels) / 1e6, 1),
+    ThrowIn(path, StrCat("declares ", width, "x", height, " pixels (", Fixed(static_cast<double>(pixels) / 1e6, 1),
                          " MP), more than the limit of ", Fixed(static_cast<double>(ImagePixelLimit()) / 1e6, 1),
                          " MP for this machine's memory; if the file is genuine, raise it with --max-image-megapixels"));
   }
+}
+
+// The reader for a file: its extension's, or another of ours where the content says so
+// (a PNG saved as .jpg still reads). Never OpenImageIO's own fallback, which tries every
+// reader it has (DICOM, camera raw, HEIF, FITS...) on a file its extension's refuses,
+// each one more parser of a hostile header that ulr has no use for.
+std::unique_ptr<OIIO::ImageInput> CreateReader(const std::filesystem::path& path, const char*& format) {
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
+  const auto named = std::find_if(kReaders.begin(), kReaders.end(), [&](const Reader& r) { return extension == r.extension; });
+  if (named == kReaders.end()) {
+    ThrowIn(path, "is not an image ulr reads (by its extension: .png, .jpg, .jpeg, .tif, .tiff, .bmp or .exr)");
+  }
+  std::vector<const char*> formats = {named->format};
+  for (const Reader& r : kReaders) {
+    if (std::find_if(formats.begin(), formats.end(), [&](const char* f) { return std::string_view(f) == r.format; }) == formats.end()) {
+      formats.push_back(r.format);
+    }
+  }
+  for (const char* candidate : formats) {
+    auto input = OIIO::ImageInput::create(candidate);
+    if (input && input->valid_file(path.string())) {
+      format = candidate;
+      return input;
+    }
+  }
+  ThrowIn(path, StrCat("is not a ", named->description, " file (nor any other image format ulr reads)"));
+}
+
+std::unique_ptr<OIIO::ImageInput> OpenInput(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) ThrowIn(path, "image file does not exist");
+  const char* format = nullptr;
+  auto input = CreateReader(path, format);
+  // The formats whose libraries allocate what a header declares before we see it.
+  if (std::string_view(format) == "openexr") {
+    const ExrHeaderFacts exr = ScanExrHeader(path);
+    CheckDeclaredPixels(path, exr.width, exr.height);
+  } else if (std::string_view(format) == "png") {
+    ScanPngChunks(path);
+  }
+  OIIO::ImageSpec spec;
+  if (!input->open(path.string(), spec)) ThrowIn(path, StrCat("cannot read image: ", LibraryError(input->geterror())));
+  CheckDeclaredPixels(path, spec.width, spec.height);
   if (spec.nchannels > 64) ThrowIn(path, StrCat("declares ", spec.nchannels, " channels"));
   return input;
 }
@@ -126,7 +206,7 @@ void CheckImageDecodes(const std::filesystem::path& path) {
     const int end = std::min(y + kBand, spec.y + spec.height);
     if (!input->read_scanlines(0, 0, y, end, 0, 0, spec.nchannels, spec.format, band.data()) ||
         input->has_error()) {
-      ThrowIn(path, StrCat("cannot decode image (corrupt or truncated?): ", input->geterror()));
+      ThrowIn(path, StrCat("cannot decode image (corrupt or truncated?): ", LibraryError(input->geterror())));
     }
   }
   input->close();
@@ -141,7 +221,7 @@ Image ReadImage(const std::filesystem::path& path) {
   Image image(spec.width, spec.height, spec.nchannels);
   if (!input->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.data.data()) ||
       input->has_error()) {
-    ThrowIn(path, StrCat("cannot decode image: ", input->geterror()));
+    ThrowIn(path, StrCat("cannot decode image: ", LibraryError(input->geterror())));
   }
   input->close();
   return image;
@@ -154,7 +234,7 @@ void WriteImage(const std::filesystem::path& path, const Image& image, PixelDept
   }
   AtomicFile file(path);
   auto output = OIIO::ImageOutput::create(path.string());
-  if (!output) ThrowIn(path, StrCat("no image writer for this extension: ", OIIO::geterror()));
+  if (!output) ThrowIn(path, StrCat("no image writer for this extension: ", LibraryError(OIIO::geterror())));
 
   OIIO::TypeDesc type = OIIO::TypeDesc::UINT8;
   std::vector<uint8_t> bytes8;
@@ -188,7 +268,7 @@ void WriteImage(const std::filesystem::path& path, const Image& image, PixelDept
   if (in_memory) output->set_ioproxy(&memory);
   if (!output->open(in_memory ? path.string() : file.staging_path().string(), spec) ||
       !output->write_image(type, pixels) || !output->close()) {
-    ThrowIn(path, StrCat("cannot write image: ", output->geterror()));
+    ThrowIn(path, StrCat("cannot write image: ", LibraryError(output->geterror())));
   }
   if (in_memory) {
     const std::vector<unsigned char>& bytes = memory.buffer();
@@ -204,7 +284,7 @@ Image ResizeImage(const Image& image, int width, int height) {
   const OIIO::ImageBuf source(spec, const_cast<float*>(image.data.data()));
   const OIIO::ImageBuf resized =
       OIIO::ImageBufAlgo::resize(source, "", 0.0f, OIIO::ROI(0, width, 0, height, 0, 1, 0, image.channels));
-  if (resized.has_error()) throw Error(StrCat("cannot resize image: ", resized.geterror()));
+  if (resized.has_error()) throw Error(StrCat("cannot resize image: ", LibraryError(resized.geterror())));
   Image out(width, height, image.channels);
   resized.get_pixels(OIIO::ROI(0, width, 0, height, 0, 1, 0, image.channels), OIIO::TypeDesc::FLOAT,
                      out.data.data());

@@ -2,17 +2,21 @@
 
 #include <gtest/gtest.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 
 #include "io/core/error.h"
 #include "tests/file_size_limit.h"
+#include "tests/png_header.h"
 #include "tests/temp_dir.h"
+#include "tests/text_files.h"
 
 namespace ulr {
 namespace {
@@ -49,36 +53,13 @@ size_t EntriesIn(const fs::path& dir) {
   return static_cast<size_t>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
 }
 
-// A PNG that is only a header declaring `width` x `height` (and a token IDAT): what a
-// decompression bomb shows a reader before its first pixel.
-void WritePngHeaderOnly(const fs::path& file, uint32_t width, uint32_t height) {
-  const auto crc32 = [](const std::string& bytes) {
-    uint32_t crc = 0xffffffffu;
-    for (const unsigned char b : bytes) {
-      crc ^= b;
-      for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
-    }
-    return crc ^ 0xffffffffu;
-  };
-  const auto be32 = [](uint32_t v) {
-    return std::string{static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8),
-                       static_cast<char>(v)};
-  };
-  const auto chunk = [&](const std::string& type, const std::string& data) {
-    return be32(static_cast<uint32_t>(data.size())) + type + data + be32(crc32(type + data));
-  };
-  const std::string ihdr = be32(width) + be32(height) + std::string{8, 0, 0, 0, 0};  // 8-bit grey
-  std::ofstream(file, std::ios::binary) << std::string("\x89PNG\r\n\x1a\n", 8) << chunk("IHDR", ihdr)
-                                        << chunk("IDAT", std::string(8, '\0')) << chunk("IEND", "");
-}
-
 // Every reader checks the declared size against the pixel limit before decoding, and
 // names the file, the size and the way to raise the limit.
 TEST(Image, APixelLimitStopsDecompressionBombsBeforeDecoding) {
   testkit::TempDir tmp;
   EXPECT_GE(DefaultImagePixelLimit(), uint64_t{16} << 20);
   SetImagePixelLimit(100'000'000);
-  WritePngHeaderOnly(tmp / "bomb.png", 20000, 20000);
+  testkit::WritePngHeaderOnly(tmp / "bomb.png", 20000, 20000);
   const auto error_of = [](const auto& read) {
     try {
       read();
@@ -113,6 +94,101 @@ TEST(Image, PngAndExrRoundTripExactly) {
   WriteImage(tmp / "a.exr", linear, PixelDepth::kFloat32);
   EXPECT_EQ(MaxDifference(ReadImage(tmp / "a.exr"), linear), 0.0f);
   EXPECT_EQ(EntriesIn(tmp.path()), 2u);  // no staging files left
+}
+
+std::string ErrorOf(const std::function<void()>& read) {
+  try {
+    read();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Only the formats ulr uses are read, never OpenImageIO's fallback through every reader
+// it has; among ours the content decides, so a photo with the wrong extension reads.
+TEST(Image, OnlyUlrsFormatsAreReadAndTheContentPicksAmongThem) {
+  testkit::TempDir tmp;
+  WriteImage(tmp / "a.png", Gradient(37, 21, 3));
+  fs::copy_file(tmp / "a.png", tmp / "really_a_png.jpg");
+  fs::copy_file(tmp / "a.png", tmp / "LOUD.PNG");
+  EXPECT_EQ(ReadImage(tmp / "really_a_png.jpg").width, 37);
+  EXPECT_EQ(ReadImageInfo(tmp / "LOUD.PNG").height, 21);
+  // A netpbm file (a format OpenImageIO reads, ulr does not) under our extension and its own.
+  const std::string pgm = std::string("P5\n4 4\n255\n") + std::string(16, '\x80');
+  testkit::WriteText(tmp / "pnm.png", pgm);
+  testkit::WriteText(tmp / "pnm.pgm", pgm);
+  const std::string misnamed = ErrorOf([&] { ReadImage(tmp / "pnm.png"); });
+  EXPECT_NE(misnamed.find("pnm.png: is not a PNG file"), std::string::npos) << misnamed;
+  const std::string foreign = ErrorOf([&] { ReadImageInfo(tmp / "pnm.pgm"); });
+  EXPECT_NE(foreign.find("pnm.pgm: is not an image ulr reads"), std::string::npos) << foreign;
+}
+
+// The OpenEXR header is walked before OpenEXR reads it: an attribute that declares more
+// bytes than the file has, a data window past the pixel limit, a header cut short.
+TEST(Image, AnExrHeaderIsCheckedBeforeOpenExrAllocatesWhatItDeclares) {
+  testkit::TempDir tmp;
+  WriteImage(tmp / "good.exr", Gradient(16, 9, 4), PixelDepth::kFloat32);
+  const std::string good = testkit::ReadText(tmp / "good.exr");
+  const auto patched = [&](const std::string& attribute, size_t offset, const std::string& bytes) {
+    std::string file = good;
+    const size_t at = file.find(attribute);
+    EXPECT_NE(at, std::string::npos) << attribute;
+    file.replace(at + attribute.size() + offset, bytes.size(), bytes);
+    return file;
+  };
+  const auto le32 = [](uint32_t v) {
+    return std::string{static_cast<char>(v), static_cast<char>(v >> 8), static_cast<char>(v >> 16), static_cast<char>(v >> 24)};
+  };
+  testkit::WriteText(tmp / "huge_attribute.exr", patched(std::string("compression\0compression\0", 24), 0, le32(0x7fffffff)));
+  const std::string huge = ErrorOf([&] { ReadImage(tmp / "huge_attribute.exr"); });
+  EXPECT_NE(huge.find("huge_attribute.exr: compression: OpenEXR attribute of type compression declares 2147483647 bytes"),
+            std::string::npos) << huge;
+
+  // A channel list declared 0 bytes long: OpenEXR reads it to its end regardless, and
+  // would then read the rest of the header out of step (found by fuzzing: gigabytes).
+  testkit::WriteText(tmp / "out_of_step.exr", patched(std::string("channels\0chlist\0", 16), 0, le32(0)));
+  const std::string out_of_step = ErrorOf([&] { ReadImage(tmp / "out_of_step.exr"); });
+  EXPECT_NE(out_of_step.find("out_of_step.exr: channels: OpenEXR attribute of type chlist: the channel list does not end"),
+            std::string::npos) << out_of_step;
+
+  SetImagePixelLimit(100'000'000);
+  // dataWindow is box2i: xMin yMin xMax yMax after its 4-byte size; (0,0)-(19999,19999).
+  testkit::WriteText(tmp / "bomb.exr", patched(std::string("dataWindow\0box2i\0", 17), 4 + 8, le32(19999) + le32(19999)));
+  const std::string bomb = ErrorOf([&] { ReadImageInfo(tmp / "bomb.exr"); });
+  EXPECT_NE(bomb.find("bomb.exr: declares 20000x20000 pixels"), std::string::npos) << bomb;
+  SetImagePixelLimit(0);
+
+  testkit::WriteText(tmp / "cut.exr", good.substr(0, 12));  // inside the first attribute's name
+  const std::string cut = ErrorOf([&] { ReadImageInfo(tmp / "cut.exr"); });
+  EXPECT_NE(cut.find("cut.exr: OpenEXR header ends inside"), std::string::npos) << cut;
+  EXPECT_EQ(ReadImage(tmp / "good.exr").width, 16);  // the walk accepts what OpenEXR writes
+}
+
+// libpng allocates a chunk at its declared length and inflates compressed text in
+// full: the chunk list is walked first (a 300-byte file asking for 2 GB of tEXt was
+// found by fuzzing).
+TEST(Image, APngChunkIsCheckedBeforeLibpngAllocatesWhatItDeclares) {
+  testkit::TempDir tmp;
+  testkit::WritePngHeaderOnly(tmp / "long_text.png", 8, 8, {{"tEXt", "Comment\0hello", 1936261210}});
+  const std::string long_text = ErrorOf([&] { ReadImageInfo(tmp / "long_text.png"); });
+  EXPECT_NE(long_text.find("long_text.png: PNG chunk 1 (tEXt) declares 1936261210 bytes, but"), std::string::npos)
+      << long_text;
+
+  // 64 MiB of zeros deflate to about 64 KiB: a caption no camera writes.
+  std::string zeros(64u << 20, '\0');
+  std::string deflated(compressBound(zeros.size()), '\0');
+  uLongf deflated_size = deflated.size();
+  ASSERT_EQ(compress(reinterpret_cast<Bytef*>(deflated.data()), &deflated_size, reinterpret_cast<const Bytef*>(zeros.data()),
+                     zeros.size()), Z_OK);
+  deflated.resize(deflated_size);
+  testkit::WritePngHeaderOnly(tmp / "text_bomb.png", 8, 8, {{"zTXt", std::string("Comment\0\0", 9) + deflated}});
+  const std::string bomb = ErrorOf([&] { ReadImage(tmp / "text_bomb.png"); });
+  EXPECT_NE(bomb.find("text_bomb.png: PNG chunk 1 (zTXt) inflates to more than 16 MiB"), std::string::npos) << bomb;
+
+  // A genuine caption passes, compressed or not.
+  testkit::WritePngHeaderOnly(tmp / "captioned.png", 8, 8, {{"tEXt", std::string("Comment\0a vase", 15)}});
+  EXPECT_EQ(ReadImageInfo(tmp / "captioned.png").width, 8);
 }
 
 TEST(Image, AFullDiskIsAnErrorNamingTheFileAndKeepsTheOldOne) {

@@ -5,8 +5,6 @@
 
 #include <gtest/gtest.h>
 
-#include <zip.h>
-
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -23,25 +21,14 @@
 #include "tests/have_colmap.h"
 #include "tests/lens_scene.h"
 #include "tests/temp_dir.h"
+#include "tests/zip_writer.h"
 
 namespace ulr {
 namespace {
 
 namespace fs = std::filesystem;
 using testkit::TempDir;
-
-void WriteZip(const fs::path& file, const std::vector<std::pair<std::string, std::string>>& members) {
-  int error = 0;
-  zip_t* z = zip_open(file.c_str(), ZIP_CREATE | ZIP_TRUNCATE, &error);
-  ASSERT_NE(z, nullptr);
-  for (const auto& [name, bytes] : members) {
-    void* copy = std::malloc(bytes.size() + 1);
-    std::memcpy(copy, bytes.data(), bytes.size());
-    zip_source_t* s = zip_source_buffer(z, copy, bytes.size(), 1);  // libzip frees it
-    zip_file_add(z, name.c_str(), s, ZIP_FL_OVERWRITE);
-  }
-  ASSERT_EQ(zip_close(z), 0);
-}
+using testkit::WriteZip;
 
 enum class Dialect { kCurrent, kLegacy };
 

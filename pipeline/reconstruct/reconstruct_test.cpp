@@ -32,28 +32,82 @@ using Eigen::Vector3d;
 
 using testkit::HaveColmap;
 
-TEST(Reconstruct, SyntheticCaptureThroughALens) {
-  if (!HaveColmap()) GTEST_SKIP() << "colmap is not installed (Debian package colmap)";
-  Progress::SetQuiet(true);
-  testkit::TempDir tmp;
+// The lens capture: the CI preset photographed through an OPENCV lens in a room, not
+// in a void (with a black surround the features sit in the middle of the frame only and
+// the lens, principal point and distortion, cannot be calibrated from them).
+SynthOptions LensCapture() {
   SynthOptions synth;
   synth.preset = "ci";
   synth.distortion = "opencv";
-  // Photos are taken in a room, not in a void: with a black surround the features sit
-  // in the middle of the frame only and the lens (principal point, distortion) cannot
-  // be calibrated from them.
   synth.background = "cluttered";
-  const fs::path scene = testkit::SharedScene("reconstruct-ci", synth);
+  return synth;
+}
 
+// How the lens tests reconstruct it: the planned route (auto's choice for 66 photos)
+// held to the bounds the exhaustive route met (docs/benchmarks.md: both side by side);
+// the exact masks, so that the proxy is of the object, not the room.
+ReconstructOptions LensCaptureReconstruction(const fs::path& scene, const fs::path& tmp) {
   ReconstructOptions options;
   options.photos = scene / "photos";
   options.output = tmp / "bundle";
-  options.workspace = tmp / "workspace";  // shared with the run on drawn masks below
-  options.masks = scene / "photo_masks";  // the proxy is of the object, not the room
-  // The planned route (auto's choice for 66 photos) held to the bounds the exhaustive
-  // route met (docs/benchmarks.md: both side by side).
+  options.workspace = tmp / "workspace";
+  options.masks = scene / "photo_masks";
   options.matcher = "plan";
+  return options;
+}
+
+// The held-out test views of `bundle`, carried into the truth's frame by the similarity
+// that aligns its cameras with the truth's; against those of the truth's bundle.
+struct HeldOutScores {
+  double truth_psnr = 0.0;
+  EvalReport report;
+};
+HeldOutScores ScoreAgainstTheTruth(const fs::path& scene, const fs::path& bundle, const std::string& label) {
+  EvalOptions eval;
+  eval.bundle = scene / "bundle";
+  eval.reference = scene / "test";
+  HeldOutScores scores;
+  scores.truth_psnr = RunEval(eval).mean_psnr_db;
+  eval.bundle = bundle;
+  eval.align_to = scene / "bundle";
+  scores.report = RunEval(eval);
+  std::cout << "held-out test views: ground-truth geometry " << scores.truth_psnr << " dB, " << label << " "
+            << scores.report.mean_psnr_db << " dB, mask covered >= " << scores.report.min_coverage << "\n";
+  return scores;
+}
+
+constexpr const char* kLensWorkspace = "reconstruct-ci-workspace";
+
+// The tests below vary only the masks, which enter the stages from the masks on: they
+// start from a copy of the workspace the first test made (CTest runs that one first: a
+// fixture, tests/ulr_tests.cmake), or make it themselves when run alone, and check that
+// nothing before the masks runs again.
+ReconstructSummary ReconstructFromTheLensWorkspace(ReconstructOptions options, const fs::path& scene) {
+  const fs::path shared = testkit::SharedFolder(kLensWorkspace, [&](const fs::path& dir) {
+    ReconstructOptions sfm = options;
+    sfm.masks = scene / "photo_masks";
+    sfm.workspace = dir;
+    sfm.output = options.output.parent_path() / "bundle-for-the-workspace";
+    RunReconstruct(sfm);
+  });
+  fs::copy(shared, options.workspace, fs::copy_options::recursive);
   const ReconstructSummary summary = RunReconstruct(options);
+  for (const StageTime& s : summary.stages) {
+    if (s.stage != "inputs" && s.stage != "masks" && s.stage != "proxy" && s.stage != "bundle") {
+      EXPECT_TRUE(s.reused) << s.stage;
+    }
+  }
+  return summary;
+}
+
+TEST(Reconstruct, LensCaptureCamerasProxyAndHeldOutViews) {
+  if (!HaveColmap()) GTEST_SKIP() << "colmap is not installed (Debian package colmap)";
+  Progress::SetQuiet(true);
+  testkit::TempDir tmp;
+  const fs::path scene = testkit::SharedScene("reconstruct-ci", LensCapture());
+  const ReconstructOptions options = LensCaptureReconstruction(scene, tmp.path());
+  const ReconstructSummary summary = RunReconstruct(options);
+  testkit::ShareFolder(kLensWorkspace, options.workspace);
   std::cout << "features: " << summary.features << "\nmatching: " << summary.matcher << "\n";
   EXPECT_EQ(summary.matcher.rfind("plan: ", 0), 0u) << summary.matcher;
   const size_t planned = std::stoul(summary.matcher.substr(6));
@@ -90,30 +144,26 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
   std::cout << "proxy: " << rec.mesh.faces.size() << " triangles\n";
   EXPECT_LE(geometry.proxy->Symmetric() / truth.scene.radius, 0.016);
 
-  // The test views scored on both bundles; on the reconstruction, carried into its frame
-  // by the similarity that aligns its cameras with the truth's.
-  EvalOptions eval;
-  eval.bundle = scene / "bundle";
-  eval.reference = scene / "test";
-  const double truth_psnr = RunEval(eval).mean_psnr_db;
-  eval.bundle = tmp / "bundle";
-  eval.align_to = scene / "bundle";
-  const EvalReport report = RunEval(eval);
-  const double rec_psnr = report.mean_psnr_db;
-  std::cout << "held-out test views: ground-truth geometry " << truth_psnr << " dB, reconstructed "
-            << rec_psnr << " dB, mask covered >= " << report.min_coverage << "\n";
+  const HeldOutScores scores = ScoreAgainstTheTruth(scene, tmp / "bundle", "reconstructed");
+  const EvalReport& report = scores.report;
   // Scored after the imperfect alignment, so the pose error shows here too, though the
   // gap is mostly the proxy's. The target: within 1 dB of the ground-truth geometry in
   // every run. Measured 0.71 dB in three runs with the tracks filtered; with the
   // mapper's tracks 0.8-1.6 dB (docs/benchmarks.md, "Issue 12, the tracks the last
   // adjustment trusts").
-  EXPECT_GT(rec_psnr, truth_psnr - 1.0);
+  EXPECT_GT(report.mean_psnr_db, scores.truth_psnr - 1.0);
   EXPECT_GE(report.min_coverage, 0.995) << "the proxy reaches the object's outline in every test view";
   for (const StageTime& s : summary.stages) std::cout << "  stage " << s.stage << ": " << s.seconds << " s\n";
+}
 
-  // The same photos with masks as people draw them: off by up to 2 px either way,
-  // wobbling, one in ten cut into the object. The workspace is reused: masks enter only
-  // the proxy, so nothing else runs again.
+// The same photos with masks as people draw them: off by up to 2 px either way,
+// wobbling, one in ten cut into the object.
+TEST(Reconstruct, LensCaptureWithMasksAsPeopleDrawThem) {
+  if (!HaveColmap()) GTEST_SKIP() << "colmap is not installed (Debian package colmap)";
+  Progress::SetQuiet(true);
+  testkit::TempDir tmp;
+  const SynthOptions synth = LensCapture();
+  const fs::path scene = testkit::SharedScene("reconstruct-ci", synth);
   fs::create_directories(tmp / "drawn_masks");
   std::vector<std::string> cut;
   for (const auto& entry : fs::directory_iterator(scene / "photo_masks")) {
@@ -123,55 +173,43 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
     WriteImage(tmp / "drawn_masks" / name, ApplyMaskError(ReadImage(scene / "photo_masks" / name), error));
     if (error.Cuts()) cut.push_back(name);
   }
-  ReconstructOptions drawn = options;
+  ReconstructOptions drawn = LensCaptureReconstruction(scene, tmp.path());
   drawn.masks = tmp / "drawn_masks";
-  drawn.output = tmp / "bundle-drawn";
-  const ReconstructSummary drawn_summary = RunReconstruct(drawn);
-  // Masks enter only the stages from the masks on: the SfM before them is reused.
-  const auto expect_sfm_reused = [](const ReconstructSummary& rerun) {
-    for (const StageTime& s : rerun.stages) {
-      if (s.stage != "inputs" && s.stage != "masks" && s.stage != "proxy" && s.stage != "bundle") {
-        EXPECT_TRUE(s.reused) << s.stage;
-      }
-    }
-  };
-  expect_sfm_reused(drawn_summary);
+  const ReconstructSummary drawn_summary = ReconstructFromTheLensWorkspace(drawn, scene);
   std::cout << "drawn masks: " << drawn_summary.proxy_route << "\n";
   // The hull names the masks that cut into the object (the others overruled them).
   size_t named = 0;
   for (const std::string& name : cut) named += drawn_summary.proxy_route.find(name) != std::string::npos;
   EXPECT_GE(named * 2, std::min<size_t>(cut.size(), 5)) << "most of the cut masks are named";
-  // The held-out views of another bundle from the same workspace, scored as above.
-  const auto score = [&](const fs::path& bundle, const std::string& label) {
-    eval.bundle = bundle;
-    const EvalReport scored = RunEval(eval);
-    std::cout << "held-out test views " << label << ": " << scored.mean_psnr_db << " dB, mask covered >= "
-              << scored.min_coverage << "\n";
-    return scored;
-  };
-  const EvalReport drawn_report = score(tmp / "bundle-drawn", "with drawn masks");
+  const HeldOutScores scores = ScoreAgainstTheTruth(scene, tmp / "bundle", "with drawn masks");
+  const EvalReport& drawn_report = scores.report;
   // Target 1.5 dB of the ground truth and 99.5% covered: measured 1.22-1.26 dB and
   // 99.48-99.63% in three runs, 1.41 dB in another SfM (the mapper's tracks: 1.3-2.0 dB,
   // 98.7-99.6%; masks as law: 6.0 dB, the lower left of the jug cut away, 87.6%); with
   // the margin widened for the masks' wobble 1.29 dB, 99.61% (the other SfM: 99.51%);
   // with the outlines read without their wobble's order statistic 1.26 dB, 99.98%.
-  EXPECT_GT(drawn_report.mean_psnr_db, truth_psnr - 1.7);
+  EXPECT_GT(drawn_report.mean_psnr_db, scores.truth_psnr - 1.7);
   EXPECT_GE(drawn_report.min_coverage, 0.995);
+}
 
-  // No masks at all: the object's masks are estimated from the photos (GrabCut seeded
-  // by the sparse points where the cameras look), again on the same workspace.
-  ReconstructOptions bare = options;
+// No masks at all: the object's masks are estimated from the photos (GrabCut seeded by
+// the sparse points where the cameras look).
+TEST(Reconstruct, LensCaptureWithoutMasks) {
+  if (!HaveColmap()) GTEST_SKIP() << "colmap is not installed (Debian package colmap)";
+  Progress::SetQuiet(true);
+  testkit::TempDir tmp;
+  const fs::path scene = testkit::SharedScene("reconstruct-ci", LensCapture());
+  ReconstructOptions bare = LensCaptureReconstruction(scene, tmp.path());
   bare.masks.clear();
-  bare.output = tmp / "bundle-bare";
-  const ReconstructSummary bare_summary = RunReconstruct(bare);
-  expect_sfm_reused(bare_summary);
+  const ReconstructSummary bare_summary = ReconstructFromTheLensWorkspace(bare, scene);
   EXPECT_EQ(bare_summary.masks.rfind("estimated by GrabCut", 0), 0u) << bare_summary.masks;
-  EXPECT_FALSE(ReadBundle(tmp / "bundle-bare").views.front().mask.empty()) << "the estimates gate the views";
-  const EvalReport bare_report = score(tmp / "bundle-bare", "without masks");
+  EXPECT_FALSE(ReadBundle(tmp / "bundle").views.front().mask.empty()) << "the estimates gate the views";
+  const HeldOutScores scores = ScoreAgainstTheTruth(scene, tmp / "bundle", "without masks");
+  const EvalReport& bare_report = scores.report;
   // Target 2.5 dB of the ground truth: measured 1.36-1.47 dB, covered 99.25-99.34%, in
   // three runs (the mapper's tracks: 1.6-2.2 dB; the sparse points where the cameras
   // look alone: 5.9 dB, the handle missing, covered 89%: docs/benchmarks.md).
-  EXPECT_GT(bare_report.mean_psnr_db, truth_psnr - 2.0);
+  EXPECT_GT(bare_report.mean_psnr_db, scores.truth_psnr - 2.0);
   EXPECT_GE(bare_report.min_coverage, 0.985);
 }
 
@@ -183,11 +221,7 @@ TEST(Reconstruct, SyntheticCaptureThroughALens) {
 TEST(Reconstruct, EachMatchingRouteAndAWorkingSizeOnEightPhotos) {
   if (!HaveColmap()) GTEST_SKIP() << "colmap is not installed (Debian package colmap)";
   Progress::SetQuiet(true);
-  SynthOptions synth;
-  synth.preset = "ci";
-  synth.distortion = "opencv";
-  synth.background = "cluttered";
-  const fs::path scene = testkit::SharedScene("reconstruct-ci", synth);
+  const fs::path scene = testkit::SharedScene("reconstruct-ci", LensCapture());
   testkit::TempDir tmp;
   fs::create_directories(tmp / "photos");
   fs::create_directories(tmp / "masks");

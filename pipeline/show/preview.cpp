@@ -11,6 +11,7 @@
 #include "io/core/atomic_directory.h"
 #include "io/core/atomic_file.h"
 #include "io/core/error.h"
+#include "io/core/paths.h"
 #include "io/geometry/orbit.h"
 #include "io/image/image.h"
 #include "pipeline/progress.h"
@@ -29,6 +30,7 @@ void PreviewOptions::Check() const {
 
 PreviewSummary RunPreview(const PreviewOptions& options) {
   options.Check();
+  ThrowIfMisplaced({{"the output", options.output}}, {{"the bundle", options.bundle}});
   const Bundle bundle = ReadBundle(options.bundle);
   AtomicDirectory out(options.output, {options.force, {"preview.json"}});
   HeadlessContext context;

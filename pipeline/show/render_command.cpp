@@ -11,6 +11,7 @@
 #include "io/core/atomic_directory.h"
 #include "io/core/atomic_file.h"
 #include "io/core/error.h"
+#include "io/core/paths.h"
 #include "pipeline/progress.h"
 #include "pipeline/show/view_cameras.h"
 #include "render/context/headless_context.h"
@@ -70,6 +71,9 @@ void RenderOptions::Check() const {
 
 RenderSummary RunRender(const RenderOptions& options) {
   options.Check();
+  const bool cameras_from_file = options.cameras != "views" && options.cameras != "heldout" && options.cameras != "orbit";
+  ThrowIfMisplaced({{"the output", options.output}},
+                   {{"the bundle", options.bundle}, {"--cameras", cameras_from_file ? options.cameras : ""}});
   const Bundle bundle = ReadBundle(options.bundle);
   const std::vector<NamedCamera> cameras = SelectCameras(
       bundle, options.cameras, options.frames, options.width, options.height, options.elevation_deg);

@@ -11,7 +11,7 @@ namespace ulr {
 struct RenderOptions {
   std::filesystem::path bundle;   // bundle directory
   std::filesystem::path output;   // directory of frames to create
-  std::string cameras = "orbit";  // views, heldout, orbit, or a COLMAP model directory
+  std::string cameras = "orbit";  // views, heldout, orbit, a camera path (.json), or a COLMAP model directory
   int frames = 36;                // orbit: frames per turn
   int width = 480;                // orbit: frame size
   int height = 360;

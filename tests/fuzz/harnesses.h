@@ -19,6 +19,7 @@ int ColmapText(const uint8_t* data, size_t size);    // cameras.txt, images.txt,
 int ColmapBinary(const uint8_t* data, size_t size);  // the same as .bin
 int BundleJson(const uint8_t* data, size_t size);    // bundle.json in a bundle directory
 int CameraPath(const uint8_t* data, size_t size);    // a camera path file
+int ImageFile(const uint8_t* data, size_t size);     // photos and masks: headers, EXIF, pixels (byte 0: extension)
 
 struct Harness {
   const char* name;  // its corpus: tests/fuzz/corpus/NAME/
@@ -33,7 +34,8 @@ inline std::vector<Harness> Harnesses() {
           {"colmap_text", ColmapText},
           {"colmap_binary", ColmapBinary},
           {"bundle_json", BundleJson},
-          {"camera_path", CameraPath}};
+          {"camera_path", CameraPath},
+          {"image", ImageFile}};
 }
 
 }  // namespace ulr::fuzz
