@@ -79,25 +79,27 @@ void CheckDeclaredPixels(const std::filesystem::path& path, int64_t width, int64
 // (a PNG saved as .jpg still reads). Never OpenImageIO's own fallback, which tries every
 // reader it has (DICOM, camera raw, HEIF, FITS...) on a file its extension's refuses,
 // each one more parser of a hostile header that ulr has no use for.
-std::unique_ptr<OIIO::ImageInput> CreateReader(const std::filesystem::path& path, const char*& format) {
+struct ChosenReader {
+  std::unique_ptr<OIIO::ImageInput> input;  // not yet opened
+  std::string_view format;                  // OpenImageIO's name for it: "png", "openexr"...
+};
+
+ChosenReader ChooseReader(const std::filesystem::path& path) {
   std::string extension = path.extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
   const auto named = std::find_if(kReaders.begin(), kReaders.end(), [&](const Reader& r) { return extension == r.extension; });
   if (named == kReaders.end()) {
     ThrowIn(path, "is not an image ulr reads (by its extension: .png, .jpg, .jpeg, .tif, .tiff, .bmp or .exr)");
   }
-  std::vector<const char*> formats = {named->format};
-  for (const Reader& r : kReaders) {
-    if (std::find_if(formats.begin(), formats.end(), [&](const char* f) { return std::string_view(f) == r.format; }) == formats.end()) {
-      formats.push_back(r.format);
-    }
+  // The extension's reader first, then the others, each once.
+  static constexpr std::array<std::string_view, 5> kFormats = {"png", "jpeg", "tiff", "bmp", "openexr"};
+  std::vector<std::string_view> formats = {named->format};
+  for (std::string_view f : kFormats) {
+    if (f != named->format) formats.push_back(f);
   }
-  for (const char* candidate : formats) {
+  for (std::string_view candidate : formats) {
     auto input = OIIO::ImageInput::create(candidate);
-    if (input && input->valid_file(path.string())) {
-      format = candidate;
-      return input;
-    }
+    if (input && input->valid_file(path.string())) return {std::move(input), candidate};
   }
   ThrowIn(path, StrCat("is not a ", named->description, " file (nor any other image format ulr reads)"));
 }
@@ -105,13 +107,13 @@ std::unique_ptr<OIIO::ImageInput> CreateReader(const std::filesystem::path& path
 std::unique_ptr<OIIO::ImageInput> OpenInput(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) ThrowIn(path, "image file does not exist");
-  const char* format = nullptr;
-  auto input = CreateReader(path, format);
+  ChosenReader chosen = ChooseReader(path);
+  std::unique_ptr<OIIO::ImageInput> input = std::move(chosen.input);
   // The formats whose libraries allocate what a header declares before we see it.
-  if (std::string_view(format) == "openexr") {
+  if (chosen.format == "openexr") {
     const ExrHeaderFacts exr = ScanExrHeader(path);
     CheckDeclaredPixels(path, exr.width, exr.height);
-  } else if (std::string_view(format) == "png") {
+  } else if (chosen.format == "png") {
     ScanPngChunks(path);
   }
   OIIO::ImageSpec spec;
