@@ -111,9 +111,13 @@ void CheckValue(const std::filesystem::path& path, const std::string& name, cons
   if (type == "stringvector" && !StringVectorFits(v)) refuse("a string runs past the attribute's size");
   if (type == "preview") {
     // Width and height, then 4 bytes a pixel: OpenEXR allocates what they declare.
-    const int64_t pixels = size >= 8 ? int64_t{static_cast<uint32_t>(LittleEndian32(v, 0))} *
-                                           int64_t{static_cast<uint32_t>(LittleEndian32(v, 4))} : -1;
-    if (pixels < 0 || 8 + 4 * pixels != size) refuse("the preview's size does not match its width and height");
+    // Unsigned 64 bits: two uint32 multiply to at most 2^64 - 2^33 + 1 (found by fuzzing
+    // in signed 64 bits, where it overflowed).
+    const uint64_t pixels = size >= 8 ? uint64_t{static_cast<uint32_t>(LittleEndian32(v, 0))} *
+                                            uint64_t{static_cast<uint32_t>(LittleEndian32(v, 4))} : 0;
+    if (size < 8 || (size - 8) % 4 != 0 || pixels != static_cast<uint64_t>(size - 8) / 4) {
+      refuse("the preview's size does not match its width and height");
+    }
   }
 }
 

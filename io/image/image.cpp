@@ -43,25 +43,35 @@ constexpr std::array<Reader, 7> kReaders = {{{".png", "png", "PNG"},
                                              {".exr", "openexr", "OpenEXR"}}};
 
 // OpenImageIO's error text on one line: codecs add a line per layer ("PNG read error:
-// ...", "PNG library error"), which would break the one-line "FILE: what" message.
+// ...", "PNG library error"), and libtiff one per bad strip (a 242-byte file made
+// thousands, found by fuzzing), which would break the one-line "FILE: what" message.
+// The first few distinct lines are kept, in linear time, and the rest counted.
 std::string LibraryError(const std::string& text) {
-  std::vector<std::string> lines;
+  constexpr size_t kKeptLines = 4;
+  std::vector<std::string> kept;
+  size_t left_out = 0;
   for (size_t start = 0; start < text.size();) {
     size_t end = text.find('\n', start);
     if (end == std::string::npos) end = text.size();
     std::string line = text.substr(start, end - start);
-    while (!line.empty() && line.back() == ' ') line.pop_back();
-    if (!line.empty()) lines.push_back(std::move(line));
     start = end + 1;
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    if (line.empty() || std::find(kept.begin(), kept.end(), line) != kept.end()) continue;
+    if (kept.size() == kKeptLines) {
+      ++left_out;
+      continue;
+    }
+    kept.push_back(std::move(line));
   }
   std::string joined;
-  for (size_t i = 0; i < lines.size(); ++i) {
+  for (const std::string& line : kept) {
     // A layer that repeats a line another layer says more fully adds nothing.
-    const bool repeated = std::any_of(lines.begin(), lines.end(), [&](const std::string& other) {
-      return &other != &lines[i] && other.size() > lines[i].size() && other.find(lines[i]) != std::string::npos;
+    const bool repeated = std::any_of(kept.begin(), kept.end(), [&](const std::string& other) {
+      return other.size() > line.size() && other.find(line) != std::string::npos;
     });
-    if (!repeated) joined += (joined.empty() ? "" : "; ") + lines[i];
+    if (!repeated) joined += (joined.empty() ? "" : "; ") + line;
   }
+  if (left_out > 0) joined += StrCat(" (and ", left_out, " more lines)");
   return joined.empty() ? "no reason given" : joined;
 }
 

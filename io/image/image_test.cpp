@@ -152,6 +152,14 @@ TEST(Image, AnExrHeaderIsCheckedBeforeOpenExrAllocatesWhatItDeclares) {
   EXPECT_NE(out_of_step.find("out_of_step.exr: channels: OpenEXR attribute of type chlist: the channel list does not end"),
             std::string::npos) << out_of_step;
 
+  // A preview declaring 2^32-1 x 2^32-1 pixels in 8 bytes (OpenEXR would allocate them).
+  std::string preview = good;
+  preview.insert(8, std::string("preview\0preview\0", 16) + le32(8) + le32(0xffffffffu) + le32(0xffffffffu));
+  testkit::WriteText(tmp / "preview.exr", preview);
+  const std::string huge_preview = ErrorOf([&] { ReadImageInfo(tmp / "preview.exr"); });
+  EXPECT_NE(huge_preview.find("preview.exr: preview: OpenEXR attribute of type preview: the preview's size does not match"),
+            std::string::npos) << huge_preview;
+
   SetImagePixelLimit(100'000'000);
   // dataWindow is box2i: xMin yMin xMax yMax after its 4-byte size; (0,0)-(19999,19999).
   testkit::WriteText(tmp / "bomb.exr", patched(std::string("dataWindow\0box2i\0", 17), 4 + 8, le32(19999) + le32(19999)));
