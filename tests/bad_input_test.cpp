@@ -30,16 +30,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace ulr::testkit;
 
-// Every entry under `root` (folders too) and each file's bytes.
-std::map<std::string, std::string> TreeOf(const fs::path& root) {
-  std::map<std::string, std::string> tree;
-  for (const auto& entry : fs::recursive_directory_iterator(root)) {
-    const std::string name = fs::relative(entry.path(), root).string();
-    tree[name] = entry.is_regular_file() ? ReadText(entry.path()) : "<folder>";
-  }
-  return tree;
-}
-
 // Replaces the first match of `pattern` in `file`.
 void Edit(const fs::path& file, const std::string& pattern, const std::string& replacement) {
   const std::string text = ReadText(file);
@@ -177,7 +167,7 @@ TEST(BadInput, EveryCaseIsNamedAndChangesNothing) {
     fs::create_directories(root);
     fs::copy(good, scene, fs::copy_options::recursive);
     c.spoil(scene);
-    const auto before = TreeOf(root);
+    const auto before = TreeUnder(root);
     const CommandResult r = Ulr(Substitute(c.command, scene, out));
     EXPECT_EQ(r.exit_code, 1) << r.output;
     for (const std::string& expected : c.expected) {
@@ -187,7 +177,7 @@ TEST(BadInput, EveryCaseIsNamedAndChangesNothing) {
     for (const char* raw : {"terminate called", "what():", "std::", "[json.exception", "basic_filebuf", ".partial"}) {
       EXPECT_EQ(r.output.find(raw), std::string::npos) << "library text or staging path passes through: " << r.output;
     }
-    EXPECT_TRUE(TreeOf(root) == before) << "the disk changed";
+    EXPECT_TRUE(TreeUnder(root) == before) << "the disk changed";
     fs::remove_all(root);
   }
 }

@@ -29,7 +29,7 @@ namespace {
 namespace fs = std::filesystem;
 using ulr::testkit::CommandResult;
 using ulr::testkit::ExpectNothingWritten;
-using ulr::testkit::FilesUnder;
+using ulr::testkit::TreeUnder;
 using ulr::testkit::ReadText;
 using ulr::testkit::TempDir;
 using ulr::testkit::Ulr;
@@ -490,12 +490,14 @@ TEST(Cli, AFullTmpfsKeepsTheEarlierOutputAndLeavesNoPartialOne) {
   for (const Command& c : commands) {
     const fs::path out = tmp / "disk" / c.name;
     ASSERT_EQ(Ulr(with_output(c.first, out)).exit_code, 0) << c.name;
-    const std::map<fs::path, std::string> before = FilesUnder(out);
+    const std::map<fs::path, std::string> before = TreeUnder(out);
     // What the replacement needs, written elsewhere: the disk is left a share of it.
     const fs::path probe = tmp / (c.name + "-probe");
     ASSERT_EQ(Ulr(with_output(c.second, probe)).exit_code, 0) << c.name;
     size_t needed = 0;
-    for (const auto& [name, bytes] : FilesUnder(probe)) needed += bytes.size();
+    for (const auto& entry : fs::recursive_directory_iterator(probe)) {
+      if (entry.is_regular_file()) needed += static_cast<size_t>(entry.file_size());
+    }
     for (const double share : {0.0, 0.5}) {  // nothing free, and half of what it needs
       const fs::path filler = tmp / "disk" / "filler";
       const size_t free_bytes = static_cast<size_t>(share * static_cast<double>(needed));
@@ -506,7 +508,7 @@ TEST(Cli, AFullTmpfsKeepsTheEarlierOutputAndLeavesNoPartialOne) {
       EXPECT_EQ(replaced.exit_code, 1) << where << ": " << replaced.output;
       EXPECT_NE(replaced.output.find("No space left on device"), std::string::npos) << where << ": " << replaced.output;
       EXPECT_EQ(replaced.output.find(".partial"), std::string::npos) << "names the staging path: " << replaced.output;
-      EXPECT_TRUE(FilesUnder(out) == before) << where << ": the earlier output changed";
+      EXPECT_TRUE(TreeUnder(out) == before) << where << ": the earlier output changed";
       const fs::path fresh = tmp / "disk" / (c.name + "-new");
       const CommandResult refused = Ulr(with_output(c.first, fresh));
       EXPECT_EQ(refused.exit_code, 1) << where << ": " << refused.output;

@@ -35,13 +35,14 @@ inline CommandResult Ulr(const std::string& args, const std::string& env = "", c
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
 }
 
-// Every file under `folder` and its bytes: a tree to compare before and after.
-inline std::map<std::filesystem::path, std::string> FilesUnder(const std::filesystem::path& folder) {
-  std::map<std::filesystem::path, std::string> files;
+// Every entry under `folder`, each file with its bytes and each sub-folder as
+// "<folder>": a tree to compare before and after (an empty folder left behind counts).
+inline std::map<std::filesystem::path, std::string> TreeUnder(const std::filesystem::path& folder) {
+  std::map<std::filesystem::path, std::string> tree;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(folder)) {
-    if (entry.is_regular_file()) files[std::filesystem::relative(entry.path(), folder)] = ReadText(entry.path());
+    tree[std::filesystem::relative(entry.path(), folder)] = entry.is_regular_file() ? ReadText(entry.path()) : "<folder>";
   }
-  return files;
+  return tree;
 }
 
 // A failed command leaves neither its output nor a half-made one (a staging folder) behind.

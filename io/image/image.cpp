@@ -102,10 +102,9 @@ ChosenReader ChooseReader(const std::filesystem::path& path) {
     ThrowIn(path, "is not an image ulr reads (by its extension: .png, .jpg, .jpeg, .tif, .tiff, .bmp or .exr)");
   }
   // The extension's reader first, then the others, each once.
-  static constexpr std::array<std::string_view, 5> kFormats = {"png", "jpeg", "tiff", "bmp", "openexr"};
   std::vector<std::string_view> formats = {named->format};
-  for (std::string_view f : kFormats) {
-    if (f != named->format) formats.push_back(f);
+  for (const Reader& r : kReaders) {
+    if (std::find(formats.begin(), formats.end(), r.format) == formats.end()) formats.push_back(r.format);
   }
   for (std::string_view candidate : formats) {
     auto input = OIIO::ImageInput::create(candidate);
