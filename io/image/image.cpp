@@ -28,6 +28,13 @@ namespace {
 
 std::atomic<uint64_t> pixel_limit{0};  // 0: the default
 
+// ".JPG" and ".jpg" alike: readers and writers both choose by extension.
+std::string LowercaseExtension(const std::filesystem::path& path) {
+  std::string extension = path.extension().string();
+  for (char& ch : extension) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return extension;
+}
+
 // The image formats ulr reads, by file extension, and OpenImageIO's name for each.
 struct Reader {
   const char* extension;
@@ -95,8 +102,7 @@ struct ChosenReader {
 };
 
 ChosenReader ChooseReader(const std::filesystem::path& path) {
-  std::string extension = path.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
+  const std::string extension = LowercaseExtension(path);
   const auto named = std::find_if(kReaders.begin(), kReaders.end(), [&](const Reader& r) { return extension == r.extension; });
   if (named == kReaders.end()) {
     ThrowIn(path, "is not an image ulr reads (by its extension: .png, .jpg, .jpeg, .tif, .tiff, .bmp or .exr)");
@@ -268,8 +274,7 @@ void WriteImage(const std::filesystem::path& path, const Image& image, PixelDept
   }
 
   OIIO::ImageSpec spec(image.width, image.height, image.channels, type);
-  std::string extension = path.extension().string();
-  for (char& ch : extension) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  const std::string extension = LowercaseExtension(path);
   if (extension == ".jpg" || extension == ".jpeg") spec.attribute("Compression", "jpeg:95");
   // Encoded into memory where the writer allows it (PNG, JPEG, EXR, TIFF do), so the
   // bytes reach the disk through AtomicFile, whose write errors are checked: OpenImageIO's
