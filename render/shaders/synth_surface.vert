@@ -7,6 +7,8 @@ uniform mat4 u_clip_from_object;
 
 out vec3 v_position;  // object frame
 out vec3 v_normal;    // object frame
+// Both programs (depth pre-pass, shading) must compute the same depth for LEQUAL to pass.
+invariant gl_Position;
 
 void main() {
   v_position = a_position;

@@ -46,6 +46,7 @@ GLint Uniform(const gl::Program& program, const char* name) {
 
 struct SyntheticSceneRenderer::Gpu {
   gl::Program program;
+  gl::Program depth_program;  // the same vertices, no colour: the depth pre-pass
   GpuMesh object;
   GpuMesh backdrop;
   std::optional<GpuMesh> support;
@@ -61,6 +62,8 @@ SyntheticSceneRenderer::SyntheticSceneRenderer(const TriangleMesh& object, const
       gl::LinkProgram({{GL_VERTEX_SHADER, "synth_surface.vert", ShaderSource("synth_surface.vert")},
                        {GL_FRAGMENT_SHADER, "synth_surface.frag",
                         ShaderSource("synth_surface.frag")}}),
+      gl::LinkProgram({{GL_VERTEX_SHADER, "synth_surface.vert", ShaderSource("synth_surface.vert")},
+                       {GL_FRAGMENT_SHADER, "synth_depth.frag", ShaderSource("synth_depth.frag")}}),
       GpuMesh(object), GpuMesh(MakeBackdropSphere(backdrop_radius)), std::nullopt, {}});
   if (!support.faces.empty()) gpu_->support.emplace(support);
 }
@@ -83,11 +86,23 @@ Image SyntheticSceneRenderer::Render(const SyntheticShot& shot) {
   glDisable(GL_CULL_FACE);  // two-sided: open concavities show their insides
   glDisable(GL_BLEND);
 
-  const gl::Program& program = gpu_->program;
-  glUseProgram(program.id());
   const Eigen::Matrix4d clip_from_object =
       ClipFromCamera(shot.camera, shot.near, shot.far) * shot.cam_from_object.Matrix();
   const Eigen::Matrix4f m = ToFloat(clip_from_object);
+  // Depth first, so that the costly procedural shading below runs once per pixel, not
+  // once per surface layer drawn before the nearest (the jug's far wall, its inside).
+  glUseProgram(gpu_->depth_program.id());
+  glUniformMatrix4fv(Uniform(gpu_->depth_program, "u_clip_from_object"), 1, GL_FALSE, m.data());
+  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  gpu_->object.Draw();
+  if (gpu_->support) gpu_->support->Draw();
+  if (shot.cluttered_backdrop) gpu_->backdrop.Draw();
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_FALSE);
+
+  const gl::Program& program = gpu_->program;
+  glUseProgram(program.id());
   glUniformMatrix4fv(Uniform(program, "u_clip_from_object"), 1, GL_FALSE, m.data());
   const Eigen::Vector3f eye = CameraCenter(shot.cam_from_object).cast<float>();
   glUniform3fv(Uniform(program, "u_eye"), 1, eye.data());
@@ -135,6 +150,8 @@ Image SyntheticSceneRenderer::Render(const SyntheticShot& shot) {
     gpu_->backdrop.Draw();
   }
   glUseProgram(0);
+  glDepthMask(GL_TRUE);
+  glDepthFunc(GL_LESS);
   gl::CheckErrors("rendering a synthetic shot");
   return target.ReadRgba();
 }
