@@ -66,6 +66,8 @@ pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)  # COLMAP's database (its view graph)  # its CMake config wants the zipcmp tool too
 find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)
+# Proxy-sized meshes from a project's million-face model (io/geometry/mesh_simplification)
+find_package(meshoptimizer REQUIRED)
 
 if(ULR_BUILD_TESTS)
   enable_testing()

@@ -8,7 +8,7 @@ target_include_directories(ulr_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(ulr_io
   PUBLIC Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO pugixml::pugixml PkgConfig::LIBZIP
-          PkgConfig::SQLITE3 ZLIB::ZLIB)
+          PkgConfig::SQLITE3 ZLIB::ZLIB meshoptimizer::meshoptimizer)
 target_compile_definitions(ulr_io PUBLIC ULR_VERSION="${PROJECT_VERSION}")
 ulr_precompile_headers(ulr_io <nlohmann/json.hpp>)
 

@@ -229,12 +229,20 @@ void AddImportPszCommand(CLI::App& app, ulr::ImportPszOptions& o) {
   CLI::App* cmd = app.add_subcommand(
       "import-psz", "Make a lumigraph bundle from an Agisoft PhotoScan/Metashape project (.psz, .psx, or a "
                     "cameras.xml export): photos undistorted with Agisoft's exact lens model, poses in the chunk's "
-                    "frame, a proxy from its tie points or --mesh.");
+                    "frame, masks from its masks.zip. The proxy, in this order: --mesh, the project's own model "
+                    "(model.zip, the active one, simplified to --max-faces), its tie points (meshed by Poisson, "
+                    "inside the masks where it has them); the summary says which was used and why not the others.");
   cmd->add_option("project", o.project, "The .psz, .psx or cameras .xml")->required();
   cmd->add_option("output", o.output, "Bundle directory to create (must not exist, unless --force)")->required();
   cmd->add_option("--chunk", o.chunk, "Chunk id (-1, the default: the active chunk)");
   cmd->add_option("--photos", o.photos, "Also look for photos by file name in this folder");
-  cmd->add_option("--mesh", o.mesh, "Proxy mesh (PLY) in chunk coordinates (default: from the tie points)");
+  cmd->add_option("--mesh", o.mesh, "Proxy mesh (PLY) in chunk coordinates (default: the project's model, else "
+                                    "its tie points)");
+  cmd->add_option("--max-faces", o.max_faces, "The project's model is simplified to at most this many faces, and "
+                                              "the error it made reported (0: keep it whole)")
+      ->capture_default_str();
+  cmd->add_option("--workspace", o.workspace, "Intermediate files (default: OUTPUT.workspace, removed at the end; "
+                                              "a folder named here is kept)");
   cmd->add_flag("--allow-missing-photos", o.allow_missing_photos,
                 "Import the cameras whose photos are found (else missing photos are an error)");
   cmd->add_option("--holdout-every", o.holdout_every, "Hold out every Nth camera for `ulr eval` (0: none)")
@@ -385,6 +393,9 @@ int main(int argc, char** argv) {
                 << " cameras (" << s.heldout << " held out; skipped " << s.not_aligned << " not aligned, " << s.disabled
                 << " disabled, " << s.missing_photos.size() << " without photos) in " << s.seconds << " s; proxy: "
                 << s.proxy_route << "\n";
+      for (const std::string& p : s.proxy_passed_over) std::cout << "  not used: " << p << "\n";
+      if (!s.masks.empty()) std::cout << "  masks: " << s.masks << "\n";
+      for (const std::string& n : s.notes) std::cout << "  note: " << n << "\n";
     } else if (app.got_subcommand("import-colmap")) {
       const ulr::ImportSummary s = ulr::RunImportColmap(import_colmap);
       std::cout << "wrote " << s.output.string() << ": " << s.views << " views, " << s.heldout

@@ -2,6 +2,7 @@
 
 #include <pugixml.hpp>
 
+#include <cmath>
 #include <cstring>
 #include <sstream>
 
@@ -115,6 +116,39 @@ Rigid3 ParseCameraTransform(const pugi::xml_node& transform, const std::string& 
   return pose;
 }
 
+// <point_cloud> (inline in a flat frame, or the root of point_cloud.zip's doc.xml).
+AgisoftTiePointTables TablesOf(const pugi::xml_node& cloud) {
+  AgisoftTiePointTables tables;
+  tables.points = cloud.child("points").attribute("path").as_string();
+  tables.tracks = cloud.child("tracks").attribute("path").as_string();
+  for (const pugi::xml_node p : cloud.children("projections")) {
+    tables.projections[p.attribute("camera_id").as_int(-1)] = p.attribute("path").as_string();
+  }
+  return tables;
+}
+
+AgisoftFrame FrameOf(const pugi::xml_node& frame) {
+  AgisoftFrame out;
+  for (const pugi::xml_node c : frame.child("cameras").children("camera")) {
+    out.photos[c.attribute("camera_id").as_int(-1)] = c.child("photo").attribute("path").as_string();
+  }
+  if (const pugi::xml_node cloud = frame.child("point_cloud")) {
+    if (const pugi::xml_attribute path = cloud.attribute("path")) {
+      out.products.point_cloud = path.as_string();
+    } else {
+      out.tie_points = TablesOf(cloud);
+    }
+  }
+  out.products.masks = frame.child("masks").attribute("path").as_string();
+  for (const pugi::xml_node model : frame.children("model")) {
+    // <model id path="model.1/model.zip"/>, or (older) the mesh inline: <model><mesh path>.
+    std::string path = model.attribute("path").as_string();
+    if (path.empty()) path = model.child("mesh").attribute("path").as_string();
+    if (!path.empty()) out.products.models[model.attribute("id").as_int(-1)] = path;
+  }
+  return out;
+}
+
 AgisoftChunk ParseChunkNode(const pugi::xml_node& chunk, const std::string& source) {
   AgisoftChunk out;
   out.id = chunk.attribute("id").as_int(0);
@@ -146,21 +180,21 @@ AgisoftChunk ParseChunkNode(const pugi::xml_node& chunk, const std::string& sour
     camera.orientation = c.child("orientation").text().as_int(1);
     out.cameras.push_back(camera);
   }
+  out.active_model_id = chunk.child("models").attribute("active_id").as_int(-1);
+  bool first_frame = true;
   for (const pugi::xml_node frame : chunk.child("frames").children("frame")) {
     if (const pugi::xml_attribute path = frame.attribute("path")) {
       out.frame_paths[frame.attribute("id").as_string("0")] = path.as_string();
       continue;
     }
-    for (const pugi::xml_node c : frame.child("cameras").children("camera")) {
-      const int id = c.attribute("camera_id").as_int(-1);
-      for (AgisoftCamera& camera : out.cameras) {
-        if (camera.id == id) camera.photo_path = c.child("photo").attribute("path").as_string();
+    // A flat project's frame, inline. More than one is a 4D capture: the first is kept.
+    if (!first_frame) continue;
+    first_frame = false;
+    out.frame = FrameOf(frame);
+    for (AgisoftCamera& camera : out.cameras) {
+      if (const auto photo = out.frame.photos.find(camera.id); photo != out.frame.photos.end()) {
+        camera.photo_path = photo->second;
       }
-    }
-    const pugi::xml_node cloud = frame.child("point_cloud");
-    out.tie_points_path = cloud.child("points").attribute("path").as_string();
-    for (const pugi::xml_node p : cloud.children("projections")) {
-      out.projections_paths[p.attribute("camera_id").as_int(-1)] = p.attribute("path").as_string();
     }
   }
   return out;
@@ -175,20 +209,34 @@ pugi::xml_document ParseXml(const std::string& xml, const std::string& source) {
   return doc;
 }
 
-// Binary little-endian PLY with one vertex element of scalar properties -> rows of doubles.
-std::vector<std::vector<double>> VertexTable(const std::string& ply, const std::string& source,
-                                             const std::vector<std::string>& wanted) {
+// Binary little-endian PLY with one vertex element of scalar properties: its layout,
+// the row count checked against the bytes there are.
+struct PlyProperty {
+  std::string name;
+  std::string type;
+};
+struct VertexLayout {
+  size_t count = 0;
+  size_t body = 0;       // offset of the first row
+  size_t row_bytes = 0;
+  std::vector<PlyProperty> properties;
+};
+
+size_t ScalarBytes(const std::string& t, const std::string& source) {
+  if (t == "float" || t == "float32" || t == "int" || t == "int32" || t == "uint" || t == "uint32") return 4;
+  if (t == "double" || t == "float64") return 8;
+  if (t == "uchar" || t == "uint8" || t == "char" || t == "int8") return 1;
+  if (t == "short" || t == "int16" || t == "ushort" || t == "uint16") return 2;
+  throw Error(StrCat(source, ": unsupported PLY property type '", t, "'"));
+}
+
+VertexLayout ReadVertexLayout(const std::string& ply, const std::string& source) {
   const size_t end = ply.find("end_header\n");
   if (ply.rfind("ply\n", 0) != 0 || end == std::string::npos) throw Error(StrCat(source, ": not a PLY file"));
   std::stringstream header(ply.substr(0, end));
   std::string line;
-  size_t count = 0;
+  VertexLayout layout;
   bool little_endian = false;
-  struct Property {
-    std::string name;
-    std::string type;
-  };
-  std::vector<Property> properties;
   while (std::getline(header, line)) {
     std::stringstream words(line);
     std::string word;
@@ -198,28 +246,31 @@ std::vector<std::vector<double>> VertexTable(const std::string& ply, const std::
       little_endian = word == "binary_little_endian";
     } else if (word == "element") {
       std::string name;
-      words >> name >> count;
+      words >> name >> layout.count;
       if (name != "vertex") throw Error(StrCat(source, ": unexpected PLY element '", name, "'"));
     } else if (word == "property") {
-      Property p;
+      PlyProperty p;
       words >> p.type >> p.name;
-      properties.push_back(p);
+      layout.properties.push_back(p);
     }
   }
   if (!little_endian) throw Error(StrCat(source, ": expected binary_little_endian PLY"));
-  const auto size_of = [&](const std::string& t) -> size_t {
-    if (t == "float" || t == "float32" || t == "int" || t == "int32" || t == "uint" || t == "uint32") return 4;
-    if (t == "double" || t == "float64") return 8;
-    if (t == "uchar" || t == "uint8" || t == "char" || t == "int8") return 1;
-    if (t == "short" || t == "int16" || t == "ushort" || t == "uint16") return 2;
-    throw Error(StrCat(source, ": unsupported PLY property type '", t, "'"));
-  };
-  size_t row_bytes = 0;
-  for (const Property& p : properties) row_bytes += size_of(p.type);
-  const size_t body = end + std::strlen("end_header\n");
-  if (row_bytes == 0 || (ply.size() - body) / row_bytes < count) {
-    throw Error(StrCat(source, ": PLY says ", count, " rows but holds ", (ply.size() - body) / std::max<size_t>(row_bytes, 1)));
+  for (const PlyProperty& p : layout.properties) layout.row_bytes += ScalarBytes(p.type, source);
+  layout.body = end + std::strlen("end_header\n");
+  const size_t rows_there = (ply.size() - layout.body) / std::max<size_t>(layout.row_bytes, 1);
+  if (layout.row_bytes == 0 || rows_there < layout.count) {
+    throw Error(StrCat(source, ": PLY says ", layout.count, " rows but holds ", rows_there));
   }
+  return layout;
+}
+
+// The `wanted` properties of every row, as doubles.
+std::vector<std::vector<double>> VertexTable(const std::string& ply, const std::string& source,
+                                             const std::vector<std::string>& wanted) {
+  const VertexLayout layout = ReadVertexLayout(ply, source);
+  const std::vector<PlyProperty>& properties = layout.properties;
+  const size_t count = layout.count, body = layout.body, row_bytes = layout.row_bytes;
+  const auto size_of = [&](const std::string& t) { return ScalarBytes(t, source); };
   std::vector<int> column(wanted.size(), -1);
   std::vector<size_t> offset(properties.size(), 0);
   for (size_t i = 0, o = 0; i < properties.size(); o += size_of(properties[i].type), ++i) {
@@ -235,7 +286,7 @@ std::vector<std::vector<double>> VertexTable(const std::string& ply, const std::
   for (size_t r = 0; r < count; ++r) {
     const char* row = ply.data() + body + r * row_bytes;
     for (size_t w = 0; w < wanted.size(); ++w) {
-      const Property& p = properties[static_cast<size_t>(column[w])];
+      const PlyProperty& p = properties[static_cast<size_t>(column[w])];
       const char* at = row + offset[static_cast<size_t>(column[w])];
       double v = 0;
       if (p.type == "float" || p.type == "float32") { float f; std::memcpy(&f, at, 4); v = f; }
@@ -250,6 +301,15 @@ std::vector<std::vector<double>> VertexTable(const std::string& ply, const std::
     }
   }
   return rows;
+}
+
+// A table's track id: a whole number >= 0 (stored as int or uint; as float it must still
+// be whole).
+int64_t TrackId(double id, const std::string& source, const char* row_kind, size_t row) {
+  if (!(id >= 0.0) || id > 9.0e15 || id != std::floor(id)) {
+    throw Error(StrCat(source, ": ", row_kind, " ", row, " has track id ", id, " (must be a whole number >= 0)"));
+  }
+  return static_cast<int64_t>(id);
 }
 
 }  // namespace
@@ -299,15 +359,43 @@ AgisoftDocument ParseAgisoftDocument(const std::string& xml, const std::string& 
   return out;
 }
 
-std::map<int, std::string> ParseAgisoftFramePhotos(const std::string& xml, const std::string& source) {
+AgisoftFrame ParseAgisoftFrame(const std::string& xml, const std::string& source) {
   const pugi::xml_document doc = ParseXml(xml, source);
   const pugi::xml_node frame = doc.child("frame");
   if (!frame) throw Error(StrCat(source, ": no <frame> element"));
-  std::map<int, std::string> photos;
-  for (const pugi::xml_node c : frame.child("cameras").children("camera")) {
-    photos[c.attribute("camera_id").as_int(-1)] = c.child("photo").attribute("path").as_string();
+  return FrameOf(frame);
+}
+
+AgisoftTiePointTables ParseAgisoftPointCloudIndex(const std::string& xml, const std::string& source) {
+  const pugi::xml_document doc = ParseXml(xml, source);
+  const pugi::xml_node cloud = doc.child("point_cloud");
+  if (!cloud) throw Error(StrCat(source, ": no <point_cloud> element (not a tie point archive)"));
+  AgisoftTiePointTables tables = TablesOf(cloud);
+  if (tables.points.empty()) throw Error(StrCat(source, ": <point_cloud> names no <points path>"));
+  return tables;
+}
+
+std::map<int, std::string> ParseAgisoftMaskIndex(const std::string& xml, const std::string& source) {
+  const pugi::xml_document doc = ParseXml(xml, source);
+  const pugi::xml_node masks = doc.child("masks");
+  if (!masks) throw Error(StrCat(source, ": no <masks> element (not a mask archive)"));
+  std::map<int, std::string> members;
+  for (const pugi::xml_node m : masks.children("mask")) {
+    const int camera = m.attribute("camera_id").as_int(-1);
+    const std::string path = m.attribute("path").as_string();
+    if (camera < 0 || path.empty()) throw Error(StrCat(source, ": a <mask> needs camera_id and path"));
+    members[camera] = path;
   }
-  return photos;
+  return members;
+}
+
+std::string ParseAgisoftModelIndex(const std::string& xml, const std::string& source) {
+  const pugi::xml_document doc = ParseXml(xml, source);
+  const pugi::xml_node model = doc.child("model");
+  if (!model) throw Error(StrCat(source, ": no <model> element (not a model archive)"));
+  const std::string path = model.child("mesh").attribute("path").as_string();
+  if (path.empty()) throw Error(StrCat(source, ": <model> names no <mesh path>"));
+  return path;
 }
 
 std::string ParsePsxStub(const std::string& xml, const std::string& source, const std::string& project_name) {
@@ -321,18 +409,30 @@ std::string ParsePsxStub(const std::string& xml, const std::string& source, cons
 
 std::vector<AgisoftTiePoint> ParseAgisoftPoints(const std::string& ply, const std::string& source) {
   std::vector<AgisoftTiePoint> points;
-  for (const auto& row : VertexTable(ply, source, {"x", "y", "z", "id"})) {
-    points.push_back({Eigen::Vector3d(row[0], row[1], row[2]), static_cast<int64_t>(row[3])});
+  const std::vector<std::vector<double>> rows = VertexTable(ply, source, {"x", "y", "z", "id"});
+  points.reserve(rows.size());
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const Eigen::Vector3d xyz(rows[r][0], rows[r][1], rows[r][2]);
+    if (!xyz.allFinite()) throw Error(StrCat(source, ": point ", r, " is not finite"));
+    points.push_back({xyz, TrackId(rows[r][3], source, "point", r)});
   }
   return points;
 }
 
 std::vector<AgisoftProjection> ParseAgisoftProjections(const std::string& ply, const std::string& source) {
   std::vector<AgisoftProjection> projections;
-  for (const auto& row : VertexTable(ply, source, {"x", "y", "id"})) {
-    projections.push_back({Eigen::Vector2d(row[0], row[1]), static_cast<int64_t>(row[2])});
+  const std::vector<std::vector<double>> rows = VertexTable(ply, source, {"x", "y", "id"});
+  projections.reserve(rows.size());
+  for (size_t r = 0; r < rows.size(); ++r) {
+    const Eigen::Vector2d xy(rows[r][0], rows[r][1]);
+    if (!xy.allFinite()) throw Error(StrCat(source, ": projection ", r, " is not finite"));
+    projections.push_back({xy, TrackId(rows[r][2], source, "projection", r)});
   }
   return projections;
+}
+
+size_t CountAgisoftTracks(const std::string& ply, const std::string& source) {
+  return ReadVertexLayout(ply, source).count;
 }
 
 }  // namespace ulr

@@ -44,6 +44,30 @@ struct AgisoftCamera {
   int orientation = 1;            // EXIF-style orientation code
 };
 
+// A frame's tie point tables (binary PLY), named as stored: members of the document or
+// archive that lists them. PhotoScan's flat .psz: points0.ply, tracks0.ply,
+// projectionsN.ply; a nested point_cloud.zip: points.ply, tracks.ply, pK.ply.
+struct AgisoftTiePointTables {
+  std::string points;                      // x y z id: one row per point, chunk coordinates
+  std::string tracks;                      // one row per track (its colour): the ids' range
+  std::map<int, std::string> projections;  // camera id -> x y size id: one row per keypoint
+};
+
+// What a frame refers to besides its photos, paths as stored: relative to the frame
+// archive's folder (nested layout) or members of the .psz (flat layout). Any of them may
+// be missing from a copied project although the frame still names it.
+struct AgisoftFrameProducts {
+  std::string point_cloud;             // an archive of tie point tables (point_cloud.zip)
+  std::string masks;                   // an archive of masks (masks.zip)
+  std::map<int, std::string> models;   // model id (-1: none given) -> model.zip, or the mesh itself (.ply)
+};
+
+struct AgisoftFrame {
+  std::map<int, std::string> photos;   // camera id -> stored photo path
+  AgisoftTiePointTables tie_points;    // listed inline (flat layout)
+  AgisoftFrameProducts products;
+};
+
 struct AgisoftChunk {
   int id = 0;
   std::string label;
@@ -52,8 +76,8 @@ struct AgisoftChunk {
   std::map<int, Similarity3> components;    // world_from_component, only those with a transform
   std::optional<Similarity3> world_from_chunk;  // x_world = S(x_chunk)
   std::map<std::string, std::string> frame_paths;  // nested layout: "frame.zip" path per frame id
-  std::string tie_points_path;    // flat layout: points0.ply (chunk coordinates)
-  std::map<int, std::string> projections_paths;    // flat layout: camera id -> projectionsN.ply
+  AgisoftFrame frame;             // flat layout: the first frame, inline (photos also set on the cameras)
+  int active_model_id = -1;       // <models active_id>: which of a frame's models is current
 
   const AgisoftSensor* FindSensor(int id) const;
   // The transform for a camera's world coordinates (component, else chunk, else none).
@@ -76,16 +100,27 @@ struct AgisoftDocument {
 // ulr::Error naming `source` for malformed XML or missing required fields.
 AgisoftDocument ParseAgisoftDocument(const std::string& xml, const std::string& source);
 
-// A nested layout's frame.zip doc.xml (<frame><cameras><camera camera_id><photo path>):
-// photo paths by camera id, as stored (relative to the frame.zip's folder).
-std::map<int, std::string> ParseAgisoftFramePhotos(const std::string& xml, const std::string& source);
+// A nested layout's frame.zip doc.xml (<frame><cameras><camera camera_id><photo path>,
+// <point_cloud path>, <masks path>, <model id path>): paths as stored (relative to the
+// frame.zip's folder).
+AgisoftFrame ParseAgisoftFrame(const std::string& xml, const std::string& source);
+
+// The doc.xml of the archives a frame refers to: point_cloud.zip (<point_cloud> with
+// <points path>, <tracks path>, <projections camera_id path>), masks.zip (<masks> with
+// <mask camera_id path>: camera id -> member) and model.zip (<model><mesh path>: the
+// mesh's member). Throw ulr::Error naming `source` when the root or a path is missing.
+AgisoftTiePointTables ParseAgisoftPointCloudIndex(const std::string& xml, const std::string& source);
+std::map<int, std::string> ParseAgisoftMaskIndex(const std::string& xml, const std::string& source);
+std::string ParseAgisoftModelIndex(const std::string& xml, const std::string& source);
 
 // A .psx stub (<document path="{projectname}.files/project.zip"/>): the path, with
 // {projectname} replaced by `project_name`.
 std::string ParsePsxStub(const std::string& xml, const std::string& source, const std::string& project_name);
 
 // Agisoft's tie point tables (binary little-endian PLY): points (x, y, z, id) in chunk
-// coordinates and projections (x, y, size, id) per camera.
+// coordinates, projections (x, y, size, id) per camera, and the number of tracks (rows of
+// the tracks table), which bounds every id. Ids that are negative or not whole, and
+// coordinates that are not finite, are errors naming `source`.
 struct AgisoftTiePoint {
   Eigen::Vector3d xyz;  // chunk-internal
   int64_t id = 0;
@@ -96,5 +131,6 @@ struct AgisoftProjection {
 };
 std::vector<AgisoftTiePoint> ParseAgisoftPoints(const std::string& ply, const std::string& source);
 std::vector<AgisoftProjection> ParseAgisoftProjections(const std::string& ply, const std::string& source);
+size_t CountAgisoftTracks(const std::string& ply, const std::string& source);
 
 }  // namespace ulr

@@ -136,8 +136,8 @@ TEST(AgisoftProject, ReadsBothDialectsCamerasGroupsAndTransforms) {
   EXPECT_DOUBLE_EQ(chunk.WorldFromChunkFor(chunk.cameras[0]).scale, 2.0);
   EXPECT_DOUBLE_EQ(chunk.WorldFromChunkFor(chunk.cameras[1]).scale, 1.5);
   EXPECT_DOUBLE_EQ(chunk.WorldFromChunkFor(chunk.cameras[1]).translation.x(), -3.9e6);
-  EXPECT_EQ(chunk.tie_points_path, "points0.ply");
-  EXPECT_EQ(chunk.projections_paths.at(0), "projections0.ply");
+  EXPECT_EQ(chunk.frame.tie_points.points, "points0.ply");
+  EXPECT_EQ(chunk.frame.tie_points.projections.at(0), "projections0.ply");
 }
 
 TEST(AgisoftProject, BadXmlIsNamed) {
@@ -218,15 +218,15 @@ std::vector<double> TiePointErrors(const fs::path& psz, bool swap_p = false) {
   const AgisoftDocument doc = ParseAgisoftDocument(zip.Read("doc.xml"), psz.string());
   const AgisoftChunk& chunk = doc.chunks.at(0);
   std::map<int64_t, Eigen::Vector3d> points;
-  for (const AgisoftTiePoint& p : ParseAgisoftPoints(zip.Read(chunk.tie_points_path), chunk.tie_points_path)) {
+  for (const AgisoftTiePoint& p : ParseAgisoftPoints(zip.Read(chunk.frame.tie_points.points), chunk.frame.tie_points.points)) {
     points[p.id] = p.xyz;
   }
   std::vector<double> errors;
   for (const AgisoftCamera& camera : chunk.cameras) {
-    if (!camera.chunk_from_camera || !chunk.projections_paths.count(camera.id)) continue;
+    if (!camera.chunk_from_camera || !chunk.frame.tie_points.projections.count(camera.id)) continue;
     AgisoftCalibration c = chunk.FindSensor(camera.sensor_id)->calibration;
     if (swap_p) std::swap(c.p1, c.p2);
-    const std::string path = chunk.projections_paths.at(camera.id);
+    const std::string path = chunk.frame.tie_points.projections.at(camera.id);
     const Rigid3& pose = *camera.chunk_from_camera;
     for (const AgisoftProjection& p : ParseAgisoftProjections(zip.Read(path), path)) {
       const auto point = points.find(p.id);

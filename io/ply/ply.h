@@ -10,6 +10,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 #include "io/geometry/mesh.h"
 
@@ -34,6 +35,10 @@ struct PlyReadOptions {
 // vertices drop_non_finite left out.
 TriangleMesh ReadPly(const std::filesystem::path& path, const PlyReadOptions& options = {},
                      size_t* dropped = nullptr);
+
+// The same from bytes held in memory (an archive's member); `source` names them in
+// errors ("model.zip:mesh.ply").
+TriangleMesh ReadPlyBytes(std::string bytes, const std::string& source, const PlyReadOptions& options = {});
 
 // Writes positions (and normals, if any) as double, colours (if any) as uchar
 // red/green/blue, faces as `list uchar uint vertex_indices`, so ReadPly gives back the

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <limits>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -192,6 +193,13 @@ class ByteReader {
     if (error) ThrowIn(path, StrCat("cannot open: ", error.message()));
     file_.open(path, std::ios::binary);
     if (!file_) ThrowIn(path, "cannot open for reading");
+    in_ = &file_;
+    buffer_.resize(static_cast<size_t>(std::clamp<uint64_t>(size_, 1, 1 << 20)));
+  }
+
+  // A PLY held in memory (a member of an archive).
+  explicit ByteReader(std::string bytes) : size_(bytes.size()), memory_(std::move(bytes)) {
+    in_ = &memory_;
     buffer_.resize(static_cast<size_t>(std::clamp<uint64_t>(size_, 1, 1 << 20)));
   }
 
@@ -234,23 +242,28 @@ class ByteReader {
 
  private:
   bool Fill() {
-    file_.read(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+    in_->read(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
     pos_ = 0;
-    end_ = static_cast<size_t>(file_.gcount());
+    end_ = static_cast<size_t>(in_->gcount());
     return end_ > 0;
   }
 
+  uint64_t size_ = 0;
   std::ifstream file_;
+  std::istringstream memory_;
+  std::istream* in_ = nullptr;
   std::vector<char> buffer_;
   size_t pos_ = 0;
   size_t end_ = 0;
-  uint64_t size_ = 0;
   uint64_t consumed_ = 0;
 };
 
 class PlyParser {
  public:
   PlyParser(const fs::path& path, const PlyReadOptions& options) : path_(path), reader_(path), options_(options) {}
+  // `source` names the bytes in errors ("model.zip:mesh.ply").
+  PlyParser(std::string bytes, const std::string& source, const PlyReadOptions& options)
+      : path_(source), reader_(std::move(bytes)), options_(options) {}
 
   TriangleMesh Parse() {
     const PlyHeader header = ReadHeader();
@@ -751,6 +764,11 @@ TriangleMesh ReadPly(const std::filesystem::path& path, const PlyReadOptions& op
   TriangleMesh mesh = parser.Parse();
   if (dropped != nullptr) *dropped = parser.dropped();
   return mesh;
+}
+
+TriangleMesh ReadPlyBytes(std::string bytes, const std::string& source, const PlyReadOptions& options) {
+  PlyParser parser(std::move(bytes), source, options);
+  return parser.Parse();
 }
 
 }  // namespace ulr

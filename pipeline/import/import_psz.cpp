@@ -16,6 +16,11 @@
 #include "pipeline/colmap/colmap_cli.h"
 #include "pipeline/colmap/poisson_proxy.h"
 #include "pipeline/colmap/workspace.h"
+#include "io/core/atomic_file.h"
+#include "io/core/format.h"
+#include "io/geometry/mesh_simplification.h"
+#include "io/geometry/surface_distance.h"
+#include "io/image/mask.h"
 #include "pipeline/import/photo_bundle.h"
 
 namespace ulr {
@@ -79,16 +84,22 @@ AgisoftCalibration ScaledTo(const AgisoftCalibration& c, int width, int height, 
 }
 
 // Tie points seen by 3 or more imported cameras, within 2 px of where those cameras put
-// them, with normals towards the cameras (as reconstruct does with COLMAP's points).
+// them (`calibrations`: as the projections were measured, at the sensor's size), with
+// normals towards the cameras (as reconstruct does with COLMAP's points). Where cameras
+// have masks, a point must fall inside the masks of most of those that see it (the
+// room, the turntable and the stand are not the object).
 TriangleMesh OrientedTiePoints(const AgisoftProject& p, const std::map<int, AgisoftCalibration>& calibrations,
-                               const std::map<int, Rigid3>& chunk_from_camera) {
+                               const std::map<int, Rigid3>& chunk_from_camera, const std::map<int, Image>& masks,
+                               size_t* outside_masks) {
   std::map<int64_t, Eigen::Vector3d> xyz;
   for (const AgisoftTiePoint& t : p.tie_points) xyz[t.id] = t.xyz;
   std::map<int64_t, SeenPoint> seen;
+  std::map<int64_t, std::pair<int, int>> votes;  // id -> (inside a mask, in a camera with one)
   for (const auto& [camera_id, observations] : p.projections) {
     const auto pose = chunk_from_camera.find(camera_id);
     if (pose == chunk_from_camera.end()) continue;
     const AgisoftCalibration& c = calibrations.at(camera_id);
+    const auto mask = masks.find(camera_id);
     for (const AgisoftProjection& o : observations) {
       const auto point = xyz.find(o.id);
       if (point == xyz.end()) continue;
@@ -97,30 +108,73 @@ TriangleMesh OrientedTiePoints(const AgisoftProject& p, const std::map<int, Agis
       SeenPoint& s = seen[o.id];
       s.xyz = point->second;
       s.seen_from.push_back(pose->second.translation);
+      if (mask != masks.end()) {
+        const Image& m = mask->second;
+        const double scale = static_cast<double>(m.width) / c.width;  // a mask of a resized photo
+        const int u = std::clamp(static_cast<int>(o.xy.x() * scale), 0, m.width - 1);
+        const int v = std::clamp(static_cast<int>(o.xy.y() * scale), 0, m.height - 1);
+        auto& [inside, counted] = votes[o.id];
+        inside += m.at(u, v, 0) > 0.5f;
+        ++counted;
+      }
     }
   }
   std::vector<SeenPoint> points;
-  for (auto& [id, s] : seen) points.push_back(std::move(s));
+  *outside_masks = 0;
+  for (auto& [id, s] : seen) {
+    if (const auto vote = votes.find(id); vote != votes.end() && 2 * vote->second.first <= vote->second.second) {
+      ++*outside_masks;
+      continue;
+    }
+    points.push_back(std::move(s));
+  }
   return OrientTowardsCameras(points);
 }
+
+// The import's scratch folder, made when first needed; the default one (OUTPUT.workspace)
+// goes when the import ends, whichever way, a folder the user named stays.
+class ImportWorkspace {
+ public:
+  ImportWorkspace(const fs::path& output, const fs::path& requested) : output_(output), requested_(requested) {}
+  ~ImportWorkspace() {
+    if (!path_.empty() && requested_.empty()) {
+      std::error_code ignored;
+      fs::remove_all(path_, ignored);
+    }
+  }
+  ImportWorkspace(const ImportWorkspace&) = delete;
+  ImportWorkspace& operator=(const ImportWorkspace&) = delete;
+  const fs::path& Path() {
+    if (path_.empty()) path_ = PrepareWorkspace(output_, requested_);
+    return path_;
+  }
+
+ private:
+  fs::path output_, requested_, path_;
+};
+
+std::string Plural(size_t n, const char* one, const char* many) { return StrCat(n, " ", n == 1 ? one : many); }
 
 }  // namespace
 
 ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   options.Check();
-  ThrowIfMisplaced({{"the output", options.output}},
+  ThrowIfMisplaced({{"the output", options.output}, {"--workspace", options.workspace}},
                    {{"the project", options.project}, {"--photos", options.photos}, {"--mesh", options.mesh}});
   const AgisoftProject project = LoadAgisoftProject(options.project, options.chunk);
   { AtomicDirectory probe(options.output, {options.force, {kBundleFileName}}); }  // refuse early
+  ImportWorkspace workspace(options.output, options.workspace);
   ImportPszSummary summary;
   summary.layout = project.layout;
+  summary.notes = project.notes;
   summary.cameras = static_cast<int>(project.chunk.cameras.size());
 
   std::vector<DistortedPhoto> photos;
   std::map<int, AgisoftCalibration> calibrations;
   std::map<int, Rigid3> chunk_from_camera;
   std::vector<std::string> missing;
+  std::vector<int> camera_of_photo;  // per photo: its camera's id
   for (size_t i = 0; i < project.chunk.cameras.size(); ++i) {
     const AgisoftCamera& camera = project.chunk.cameras[i];
     if (!camera.enabled) {
@@ -152,8 +206,14 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
     p.lens_key = StrCat(sensor->id, "@", info.width, "x", info.height);
     const Rigid3& pose = *camera.chunk_from_camera;
     p.cam_from_world = {pose.rotation.transpose(), -(pose.rotation.transpose() * pose.translation)};
-    calibrations[camera.id] = calibration;
+    calibrations[camera.id] = sensor->calibration;  // the size the tie points were measured at
     chunk_from_camera[camera.id] = pose;
+    if (const auto mask = project.masks.find(camera.id); mask != project.masks.end()) {
+      p.mask = workspace.Path() / "masks" / (p.name + fs::path(mask->second.member).extension().string());
+      fs::create_directories(p.mask.parent_path());
+      WriteFileAtomically(p.mask, mask->second.bytes);
+    }
+    camera_of_photo.push_back(camera.id);
     photos.push_back(std::move(p));
   }
   if (!missing.empty()) {
@@ -187,31 +247,67 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
       ThrowIn(options.project, "its components have different transforms, so cameras are imported in world "
                                "coordinates; pass --mesh FILE in world coordinates");
     }
-    size_t i = 0;
-    for (const AgisoftCamera& camera : project.chunk.cameras) {
-      if (!chunk_from_camera.count(camera.id) || i >= photos.size()) continue;
-      const Similarity3 s = project.chunk.WorldFromChunkFor(camera);
-      photos[i].cam_from_world = s.CamFromReference(Inverse(chunk_from_camera.at(camera.id)));
-      ++i;
+    for (size_t i = 0; i < photos.size(); ++i) {
+      const int id = camera_of_photo[i];
+      const auto camera = std::find_if(project.chunk.cameras.begin(), project.chunk.cameras.end(),
+                                       [&](const AgisoftCamera& c) { return c.id == id; });
+      photos[i].cam_from_world = project.chunk.WorldFromChunkFor(*camera).CamFromReference(Inverse(chunk_from_camera.at(id)));
     }
   }
 
-  // Proxy: the user's mesh (chunk coordinates), else the project's tie points.
+  size_t with_masks = 0;
+  std::map<int, Image> masks;  // camera id -> its mask as the project has it (photo pixels)
+  for (size_t i = 0; i < photos.size(); ++i) with_masks += !photos[i].mask.empty();
+  if (with_masks > 0) {
+    summary.masks = StrCat(project.masks_source, ": ", with_masks, " of ", photos.size(), " cameras");
+  }
+
+  // Proxy: --mesh, else the project's model, else its tie points; whatever is passed
+  // over is said, with why.
   TriangleMesh mesh;
+  const size_t tie_points = project.tie_points.size();
+  const auto passed_over = [&](const std::string& what) { summary.proxy_passed_over.push_back(what); };
   if (!options.mesh.empty()) {
     mesh = ReadPly(options.mesh);
     summary.proxy_route = "--mesh " + options.mesh.string();
-  } else {
-    const TriangleMesh cloud = OrientedTiePoints(project, calibrations, chunk_from_camera);
-    if (cloud.vertices.size() < 100) {
-      ThrowIn(options.project, StrCat("has ", cloud.vertices.size(), " usable tie points (seen by 3 cameras within "
-                                      "2 px): too few for a proxy mesh; pass --mesh FILE (chunk coordinates)"));
+    if (project.model) passed_over(StrCat("the project's model (", project.model_source, "): --mesh comes first"));
+    if (tie_points > 0) passed_over(StrCat("the project's ", tie_points, " tie points: --mesh comes first"));
+  } else if (project.model) {
+    const SimplifiedMesh simplified =
+        SimplifyMesh(*project.model, options.max_faces > 0 ? options.max_faces : project.model->faces.size());
+    mesh = simplified.mesh;
+    summary.proxy_route = StrCat("the project's model (", project.model_source, ", ",
+                                 Plural(simplified.faces_before, "face", "faces"));
+    if (simplified.simplified) {
+      const double radius = 0.5 * (BoundingBox(mesh).max - BoundingBox(mesh).min).norm();
+      const ChamferDistance d = MeasureChamfer(mesh, *project.model, 20000);
+      summary.proxy_route += StrCat(", simplified to ", mesh.faces.size(), " (--max-faces ", options.max_faces,
+                                    "): error at most ", Fixed(100.0 * simplified.error / radius, 3),
+                                    "% of its radius, mean distance ", Fixed(100.0 * d.Symmetric() / radius, 4),
+                                    "%");
     }
-    const fs::path workspace = PrepareWorkspace(options.output);
+    summary.proxy_route += ")";
+    if (tie_points > 0) passed_over(StrCat("the project's ", tie_points, " tie points: its model comes first"));
+  } else {
+    for (size_t i = 0; i < photos.size(); ++i) {
+      if (!photos[i].mask.empty()) masks.emplace(camera_of_photo[i], ReadMask(photos[i].mask));
+    }
+    size_t outside = 0;
+    const TriangleMesh cloud = OrientedTiePoints(project, calibrations, chunk_from_camera, masks, &outside);
+    if (cloud.vertices.size() < 100) {
+      std::string tried = tie_points == 0 ? "no tie points" : StrCat(tie_points, " tie points, ", cloud.vertices.size(),
+                                                                      " of them seen by 3 cameras within 2 px");
+      if (outside > 0) tried += StrCat(" and inside the masks (", outside, " outside)");
+      ThrowIn(options.project, StrCat("has no model and ", tried, ": too few for a proxy mesh",
+                                      project.notes.empty() ? "" : StrCat(" (", project.notes.front(), ")"),
+                                      "; pass --mesh FILE (chunk coordinates)"));
+    }
     const std::string threads = std::to_string(WorkerThreads(options.threads));
-    const PoissonProxy poisson = MeshWithPoisson(FindColmap(), cloud, cloud, {}, workspace, threads, false);
+    const PoissonProxy poisson = MeshWithPoisson(FindColmap(), cloud, cloud, {}, workspace.Path(), threads, false);
     mesh = poisson.mesh;
-    summary.proxy_route = StrCat("the project's tie points (", cloud.vertices.size(), " seen by 3+ cameras) + ",
+    summary.proxy_route = StrCat("the project's tie points (", project.tie_points_source, ": ", cloud.vertices.size(),
+                                 " of ", tie_points, " seen by 3+ cameras",
+                                 masks.empty() ? "" : StrCat(", ", outside, " outside the masks left out"), ") + ",
                                  poisson.route);
   }
 

@@ -6,6 +6,11 @@
 // Inputs: a PhotoScan .psz (a zip with a flat doc.xml), a Metashape .psx with its
 // NAME.files/ tree of nested zips (project.zip -> N/chunk.zip -> N/0/frame.zip), a
 // .psz holding such a tree, or a cameras.xml export (with --photos and --mesh).
+//
+// The proxy, in this order: --mesh; the project's own model (model.zip, the active one;
+// simplified to max_faces); its tie points (flat tables or point_cloud.zip, seen by 3+
+// cameras within 2 px, inside the masks where the project has them) meshed by Poisson.
+// The project's masks (masks.zip) go into the bundle through the same undistortion.
 #pragma once
 
 #include <filesystem>
@@ -21,7 +26,17 @@ struct ImportPszOptions {
   std::filesystem::path output;     // bundle directory to create
   int chunk = -1;                   // chunk id; -1: the active chunk (else the first)
   std::filesystem::path photos;     // where to look for photos by file name (besides the project's folder)
-  std::filesystem::path mesh;       // proxy mesh (PLY, chunk coordinates); default: from the tie points
+  std::filesystem::path mesh;       // proxy mesh (PLY, chunk coordinates); default: the project's model, else its tie points
+  // The project's model is simplified to at most this many faces (0: kept whole). The
+  // renderer draws the proxy once per view for the depth maps that decide occlusion and
+  // once per frame, and only its depth matters: a photogrammetry model of millions of
+  // faces costs that many times over and changes no pixel's choice of photos. The error
+  // the simplification made is reported (docs/user-guide.md, "import-psz").
+  size_t max_faces = 300000;
+  // Intermediate files (the Poisson mesher's input and output, the project's masks as
+  // files); default: OUTPUT.workspace beside the output, removed when the import succeeds.
+  // A folder given here is kept.
+  std::filesystem::path workspace;
   bool allow_missing_photos = false;  // import the cameras whose photos exist (else an error listing them)
   int holdout_every = 0;            // every Nth camera held out for `ulr eval` (0: none)
   int max_size = 0;                 // longest side of undistorted images (0: keep)
@@ -39,7 +54,10 @@ struct ImportPszSummary {
   int not_aligned = 0;             // no transform: skipped
   int disabled = 0;                // skipped
   std::vector<std::string> missing_photos;  // skipped with --allow-missing-photos
-  std::string proxy_route;
+  std::string proxy_route;                  // what the proxy was made from
+  std::vector<std::string> proxy_passed_over;  // the project's other sources, and why not used
+  std::string masks;                        // "masks.zip: 66 of 66 cameras", or empty
+  std::vector<std::string> notes;           // what the project names but lacks, which model was chosen
   double seconds = 0.0;
 };
 

@@ -12,7 +12,11 @@
 #include "io/bundle/bundle.h"
 #include "io/colmap/colmap_model.h"
 #include "io/core/error.h"
+#include "io/geometry/camera_model.h"
+#include "io/geometry/surface_distance.h"
 #include "io/image/image.h"
+#include "io/image/mask.h"
+#include "io/ply/ply.h"
 #include "pipeline/eval/eval.h"
 #include "pipeline/eval/pose_comparison.h"
 #include "pipeline/progress.h"
@@ -21,6 +25,7 @@
 #include "tests/have_colmap.h"
 #include "tests/lens_scene.h"
 #include "tests/temp_dir.h"
+#include "tests/uv_sphere.h"
 #include "tests/zip_writer.h"
 
 namespace ulr {
@@ -307,6 +312,330 @@ TEST_F(ImportPszTest, BadInputIsAClearErrorAndWritesNothing) {
   const ImportPszSummary s = RunImportPsz(o);
   EXPECT_EQ(s.imported, 3);
   EXPECT_EQ(s.missing_photos.size(), model_->images.size() - 3);
+}
+
+// ---------------------------------------------------------------------------------
+// What a Metashape frame holds besides its photos: model.zip, point_cloud.zip, masks.zip.
+
+// A binary little-endian PLY table of one vertex element, as Agisoft writes its tie
+// points: `properties` as "type name", rows packed by `write_row`.
+template <typename WriteRow>
+std::string PlyTable(const std::vector<std::string>& properties, size_t rows, WriteRow write_row) {
+  std::string out = "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(rows) + "\n";
+  for (const std::string& p : properties) out += "property " + p + "\n";
+  out += "end_header\n";
+  for (size_t r = 0; r < rows; ++r) write_row(r, out);
+  return out;
+}
+template <typename T>
+void Put(std::string& out, T value) {
+  out.append(reinterpret_cast<const char*>(&value), sizeof(T));
+}
+
+// Tie points as Agisoft would have them for the scene: points on the true surface, each
+// observed (where the camera's photo shows its side, inside the frame) at its exact
+// projection through the scene's lens. `room`: that many more on a floor below the
+// object, seen by every camera: what masks must keep out of the proxy.
+struct SceneTiePoints {
+  std::vector<Eigen::Vector3d> points;
+  std::map<uint32_t, std::vector<std::pair<Eigen::Vector2d, uint32_t>>> seen;  // image id -> (xy, track)
+};
+SceneTiePoints TiePointsOf(const fs::path& scene, const ColmapModel& model, size_t count, size_t room) {
+  const TriangleMesh truth = ReadPly(scene / "mesh_gt.ply");
+  const std::vector<Eigen::Vector3d> samples = SurfaceSamples(truth, count, 7);
+  const Aabb box = BoundingBox(truth);
+  SceneTiePoints t;
+  const CameraIntrinsics& lens = model.cameras.begin()->second.intrinsics;
+  for (size_t i = 0; i < samples.size() + room; ++i) {
+    const bool on_floor = i >= samples.size();
+    const double a = 2.399963 * static_cast<double>(i);  // golden-angle spiral on the floor
+    const Eigen::Vector3d x =
+        on_floor ? Eigen::Vector3d(0.5 * (box.min.x() + box.max.x()) + 2.0 * (box.max.x() - box.min.x()) *
+                                                                          std::sqrt((i - samples.size() + 0.5) / room) * std::cos(a),
+                                   0.5 * (box.min.y() + box.max.y()) + 2.0 * (box.max.y() - box.min.y()) *
+                                                                          std::sqrt((i - samples.size() + 0.5) / room) * std::sin(a),
+                                   box.min.z() - 0.1 * (box.max.z() - box.min.z()))
+                 : samples[i];
+    const uint32_t track = static_cast<uint32_t>(t.points.size());
+    int views = 0;
+    for (const auto& [id, image] : model.images) {
+      const Rigid3 cam = image.CamFromWorld();
+      const Eigen::Vector3d xc = cam.rotation * x + cam.translation;
+      if (!(xc.z() > 0)) continue;
+      // The near side only (a crude visibility: the sample's outward side faces the camera).
+      if (!on_floor) {
+        const Eigen::Vector3d centre = 0.5 * (box.min + box.max);
+        if ((x - centre).dot(CameraCenter(cam) - x) <= 0) continue;
+      }
+      const Eigen::Vector2d xy = ImageFromCamera(lens, xc);
+      if (xy.x() < 0 || xy.y() < 0 || xy.x() >= lens.width || xy.y() >= lens.height) continue;
+      t.seen[id].push_back({xy, track});
+      ++views;
+    }
+    t.points.push_back(x);
+  }
+  return t;
+}
+
+// point_cloud.zip as Metashape 1.x writes it (doc.xml; points.ply, tracks.ply, pK.ply),
+// or (`old_names`) without a doc.xml, in PhotoScan's names (points0.ply, tracks0.ply,
+// projectionsK.ply).
+testkit::ZipMembers PointCloudZip(const SceneTiePoints& t, bool old_names) {
+  const std::string points_name = old_names ? "points0.ply" : "points.ply";
+  const std::string tracks_name = old_names ? "tracks0.ply" : "tracks.ply";
+  testkit::ZipMembers entries;
+  entries.push_back({points_name, PlyTable({"float x", "float y", "float z", "uint id"}, t.points.size(),
+                                           [&](size_t r, std::string& out) {
+                                             for (int k = 0; k < 3; ++k) Put(out, static_cast<float>(t.points[r][k]));
+                                             Put(out, static_cast<uint32_t>(r));
+                                           })});
+  entries.push_back({tracks_name, PlyTable({"uchar red", "uchar green", "uchar blue"}, t.points.size(),
+                                           [](size_t, std::string& out) { out.append(3, '\x80'); })});
+  std::string doc = "<?xml version=\"1.0\"?><point_cloud version=\"1.2.0\"><points path=\"" + points_name +
+                    "\"/><tracks path=\"" + tracks_name + "\"/>";
+  for (const auto& [id, observations] : t.seen) {
+    const std::string name = (old_names ? "projections" : "p") + std::to_string(id) + ".ply";
+    entries.push_back({name, PlyTable({"float x", "float y", "float size", "int id"}, observations.size(),
+                                      [&](size_t r, std::string& out) {
+                                        Put(out, static_cast<float>(observations[r].first.x()));
+                                        Put(out, static_cast<float>(observations[r].first.y()));
+                                        Put(out, 2.0f);
+                                        Put(out, static_cast<int32_t>(observations[r].second));
+                                      })});
+    doc += "<projections camera_id=\"" + std::to_string(id) + "\" path=\"" + name + "\"/>";
+  }
+  if (!old_names) entries.push_back({"doc.xml", doc + "</point_cloud>"});
+  return entries;
+}
+
+// A Metashape .psx (NAME.files/project.zip -> 3/chunk.zip -> 3/0/frame.zip) of the scene,
+// its frame naming `products` (XML elements, paths relative to the frame's folder), with
+// `archives` written at those paths (relative to NAME.files/3/0/). `models` goes into the
+// chunk's doc.xml (e.g. <models active_id="1">...</models>).
+fs::path WriteNestedProject(const fs::path& dir, const ColmapModel& model, const fs::path& scene,
+                            const std::string& products,
+                            const std::vector<std::pair<std::string, testkit::ZipMembers>>& archives,
+                            const std::string& models = "") {
+  std::string chunk = ChunkXml(model, Dialect::kCurrent, "", false);
+  chunk.insert(chunk.rfind("</chunk>"), models + "<frames next_id=\"1\"><frame id=\"0\" path=\"0/frame.zip\"/></frames>");
+  const fs::path files = dir / "scan.files";
+  fs::create_directories(files / "3/0");
+  std::ofstream(dir / "scan.psx") << "<?xml version=\"1.0\"?><document version=\"1.2.0\" "
+                                     "path=\"{projectname}.files/project.zip\"/>";
+  WriteZip(files / "project.zip", {{"doc.xml", "<?xml version=\"1.0\"?><document version=\"1.2.0\"><chunks "
+                                               "next_id=\"4\" active_id=\"3\"><chunk id=\"3\" path=\"3/chunk.zip\"/>"
+                                               "</chunks></document>"}});
+  WriteZip(files / "3/chunk.zip", {{"doc.xml", "<?xml version=\"1.0\"?>" + chunk}});
+  const std::string prefix = fs::relative(scene / "photos", files / "3/0").generic_string() + "/";
+  std::string frame = "<?xml version=\"1.0\"?><frame version=\"1.2.0\"><cameras>";
+  for (const auto& [id, image] : model.images) {
+    frame += "<camera camera_id=\"" + std::to_string(id) + "\"><photo path=\"" + prefix + image.name + "\"/></camera>";
+  }
+  WriteZip(files / "3/0/frame.zip", {{"doc.xml", frame + "</cameras>" + products + "</frame>"}});
+  for (const auto& [path, entries] : archives) {
+    fs::create_directories((files / "3/0" / path).parent_path());
+    WriteZip(files / "3/0" / path, entries);
+  }
+  return dir / "scan.psx";
+}
+
+// model.zip: <model><mesh path>, the mesh in chunk coordinates.
+testkit::ZipMembers ModelZip(const TriangleMesh& mesh, const fs::path& scratch) {
+  WritePly(scratch, mesh);
+  return {{"doc.xml", "<?xml version=\"1.0\"?><model version=\"1.2.0\"><mesh path=\"mesh.ply\"/></model>"},
+          {"mesh.ply", testkit::ReadText(scratch)}};
+}
+
+TEST_F(ImportPszTest, TheProjectsOwnModelIsTheProxyTheActiveOneAndSimplified) {
+  TempDir out;
+  const TriangleMesh truth = ReadPly(Scene() / "mesh_gt.ply");
+  // Two models; the chunk marks model 1 active (model 0 is a ball that would fail the views).
+  const Aabb box = BoundingBox(truth);
+  const TriangleMesh ball = testkit::UvSphere(0.5 * (box.min + box.max), 0.3 * (box.max - box.min).norm(), 8, 16);
+  const fs::path psx = WriteNestedProject(
+      out / "p", *model_, Scene(),
+      "<model id=\"0\" path=\"model/model.zip\"/><model id=\"1\" path=\"model.1/model.zip\"/>",
+      {{"model/model.zip", ModelZip(ball, out / "ball.ply")}, {"model.1/model.zip", ModelZip(truth, out / "truth.ply")}},
+      "<models next_id=\"2\" active_id=\"1\"><model id=\"0\"/><model id=\"1\"/></models>");
+  ImportPszOptions o;
+  o.project = psx;
+  o.output = out / "bundle";
+  const ImportPszSummary s = RunImportPsz(o);
+  std::cout << "proxy: " << s.proxy_route << "\n";
+  EXPECT_NE(s.proxy_route.find("model.1/model.zip:mesh.ply"), std::string::npos) << s.proxy_route;
+  EXPECT_EQ(s.proxy_route.find("simplified"), std::string::npos) << s.proxy_route;
+  EXPECT_EQ(ReadBundle(out / "bundle").mesh.faces.size(), truth.faces.size());
+  ExpectGroundTruth(out / "bundle");
+  EXPECT_FALSE(fs::exists(out / "bundle.workspace")) << "the default workspace goes at the end";
+
+  // Simplified to a quarter of its faces: the error said, the views the same.
+  o.max_faces = truth.faces.size() / 4;
+  o.output = out / "quarter";
+  const ImportPszSummary q = RunImportPsz(o);
+  std::cout << "proxy: " << q.proxy_route << "\n";
+  EXPECT_NE(q.proxy_route.find("simplified to"), std::string::npos) << q.proxy_route;
+  EXPECT_LE(ReadBundle(out / "quarter").mesh.faces.size(), o.max_faces);
+  ExpectGroundTruth(out / "quarter");
+
+  // --mesh comes first, and the summary says what it passed over.
+  o.mesh = Scene() / "mesh_gt.ply";
+  o.output = out / "given";
+  const ImportPszSummary g = RunImportPsz(o);
+  ASSERT_EQ(g.proxy_passed_over.size(), 1u);
+  EXPECT_NE(g.proxy_passed_over[0].find("--mesh comes first"), std::string::npos);
+}
+
+// The tie-point route is Poisson on the points alone (no visual hull yet: that is
+// reconstruct's route, for masks, and a later step here): on this one-ring scene 1.86 dB
+// below the truth's views (the model route: +0.04 dB).
+TEST_F(ImportPszTest, TiePointsInPointCloudZipInBothStylesMakeTheProxy) {
+  const SceneTiePoints tie = TiePointsOf(Scene(), *model_, 6000, 0);
+  for (const bool old_names : {false, true}) {
+    TempDir out;
+    const fs::path psx = WriteNestedProject(out / "p", *model_, Scene(), "<point_cloud path=\"point_cloud/point_cloud.zip\"/>",
+                                            {{"point_cloud/point_cloud.zip", PointCloudZip(tie, old_names)}});
+    ImportPszOptions o;
+    o.project = psx;
+    o.output = out / "bundle";
+    const ImportPszSummary s = RunImportPsz(o);
+    std::cout << (old_names ? "points0.ply style: " : "points.ply style: ") << s.proxy_route << "\n";
+    EXPECT_NE(s.proxy_route.find("tie points"), std::string::npos) << s.proxy_route;
+    EXPECT_NE(s.proxy_route.find(old_names ? "points0.ply" : "point_cloud.zip:points.ply"), std::string::npos);
+    testkit::ExpectSameCameras(ReadBundle(out / "bundle"), ReadBundle(Scene() / "bundle"), 1e-9, 1e-9);
+    testkit::ExpectHeldOutViewsLikeTheTruth(out / "bundle", Scene(), 2.0);
+  }
+}
+
+// masks.zip: into the bundle (through the lens's undistortion), and keeping the floor's
+// tie points out of the proxy.
+TEST_F(ImportPszTest, MasksZipGoesIntoTheBundleAndKeepsTheRoomOutOfTheProxy) {
+  TempDir out;
+  const SceneTiePoints tie = TiePointsOf(Scene(), *model_, 6000, 1500);
+  testkit::ZipMembers masks;
+  std::string doc = "<?xml version=\"1.0\"?><masks version=\"1.2.0\">";
+  for (const auto& [id, image] : model_->images) {
+    const std::string name = "c" + std::to_string(id) + ".png";
+    masks.push_back({name, testkit::ReadText(Scene() / "photo_masks" / (fs::path(image.name).stem().string() + ".png"))});
+    doc += "<mask camera_id=\"" + std::to_string(id) + "\" path=\"" + name + "\"/>";
+  }
+  masks.push_back({"doc.xml", doc + "</masks>"});
+  const fs::path psx = WriteNestedProject(
+      out / "p", *model_, Scene(), "<point_cloud path=\"point_cloud/point_cloud.zip\"/><masks path=\"masks/masks.zip\"/>",
+      {{"point_cloud/point_cloud.zip", PointCloudZip(tie, false)}, {"masks/masks.zip", masks}});
+  ImportPszOptions o;
+  o.project = psx;
+  o.output = out / "bundle";
+  const ImportPszSummary s = RunImportPsz(o);
+  std::cout << "proxy: " << s.proxy_route << "\nmasks: " << s.masks << "\n";
+  EXPECT_NE(s.masks.find(StrCat(model_->images.size(), " of ", model_->images.size(), " cameras")), std::string::npos);
+  // The floor's 1500 points, but for those no 3 cameras see and a few under the jug that
+  // project inside its outline (measured: 1484).
+  const size_t at = s.proxy_route.find(" outside the masks");
+  ASSERT_NE(at, std::string::npos) << s.proxy_route;
+  const size_t outside = std::stoul(s.proxy_route.substr(s.proxy_route.rfind(", ", at) + 2));
+  EXPECT_GE(outside, 1400u);
+  EXPECT_LE(outside, 1500u);
+  const Bundle imported = ReadBundle(out / "bundle");
+  const Bundle truth = ReadBundle(Scene() / "bundle");
+  ASSERT_EQ(imported.views.size(), truth.views.size());
+  for (size_t i = 0; i < imported.views.size(); ++i) {
+    ASSERT_FALSE(imported.views[i].mask.empty());
+    // The undistorted mask against the truth's (rendered through an ideal lens): equal
+    // but for the outline's pixels.
+    const Image a = ReadMask(out / "bundle" / imported.views[i].mask);
+    const Image b = ReadMask(Scene() / "bundle" / truth.views[i].mask);
+    ASSERT_EQ(a.width, b.width);
+    size_t differ = 0, object = 0;
+    for (size_t k = 0; k < a.data.size(); ++k) {
+      differ += (a.data[k] > 0.5f) != (b.data[k] > 0.5f);
+      object += b.data[k] > 0.5f;
+    }
+    EXPECT_LT(differ, object / 20) << imported.views[i].name;
+  }
+  // Measured 1.24 dB below the truth's views (the points alone, as above).
+  testkit::ExpectSameCameras(imported, truth, 1e-9, 1e-9);
+  testkit::ExpectHeldOutViewsLikeTheTruth(out / "bundle", Scene(), 2.0);
+
+  // Without the masks the floor's points would be meshed too: the proxy reaches out.
+  const fs::path bare = WriteNestedProject(out / "q", *model_, Scene(), "<point_cloud path=\"point_cloud/point_cloud.zip\"/>",
+                                           {{"point_cloud/point_cloud.zip", PointCloudZip(tie, false)}});
+  o.project = bare;
+  o.output = out / "bare";
+  RunImportPsz(o);
+  const double extent = (BoundingBox(ReadBundle(out / "bare").mesh).max - BoundingBox(ReadBundle(out / "bare").mesh).min).norm();
+  const double masked = (BoundingBox(imported.mesh).max - BoundingBox(imported.mesh).min).norm();
+  EXPECT_GT(extent, 1.5 * masked);
+}
+
+// A copied project: the frame names archives that are gone. Said, and the next source used.
+TEST_F(ImportPszTest, ProductsTheFrameNamesButLacksAreNotedAndTheNextSourceServes) {
+  TempDir out;
+  const SceneTiePoints tie = TiePointsOf(Scene(), *model_, 6000, 0);
+  const fs::path psx = WriteNestedProject(out / "p", *model_, Scene(),
+                                          "<model path=\"model/model.zip\"/><masks path=\"masks/masks.zip\"/>"
+                                          "<point_cloud path=\"point_cloud/point_cloud.zip\"/>",
+                                          {{"point_cloud/point_cloud.zip", PointCloudZip(tie, false)}});
+  ImportPszOptions o;
+  o.project = psx;
+  o.output = out / "bundle";
+  const ImportPszSummary s = RunImportPsz(o);
+  ASSERT_EQ(s.notes.size(), 2u);
+  EXPECT_NE(s.notes[0].find("model.zip, which is missing"), std::string::npos) << s.notes[0];
+  EXPECT_NE(s.notes[1].find("masks.zip, which are missing"), std::string::npos) << s.notes[1];
+  EXPECT_NE(s.proxy_route.find("tie points"), std::string::npos);
+
+  // Nothing at all: a clear error that says what was looked for.
+  const fs::path none = WriteNestedProject(out / "n", *model_, Scene(), "", {});
+  o.project = none;
+  o.output = out / "none";
+  EXPECT_NE(ErrorOf(o).find("has no model and no tie points"), std::string::npos) << ErrorOf(o);
+  EXPECT_FALSE(fs::exists(out / "none"));
+  EXPECT_FALSE(fs::exists(out / "none.workspace"));
+}
+
+TEST_F(ImportPszTest, BrokenProductsAreClearErrorsNamingArchiveAndMember) {
+  TempDir out;
+  const SceneTiePoints tie = TiePointsOf(Scene(), *model_, 2000, 0);
+  const auto expect = [&](const std::string& products,
+                          const std::vector<std::pair<std::string, testkit::ZipMembers>>& archives,
+                          const std::vector<std::string>& words, const std::string& raw_file = "",
+                          const std::string& raw_bytes = "") {
+    const fs::path dir = out / ("case" + std::to_string(std::rand()));
+    const fs::path psx = WriteNestedProject(dir, *model_, Scene(), products, archives);
+    if (!raw_file.empty()) {
+      fs::create_directories((dir / "scan.files/3/0" / raw_file).parent_path());
+      std::ofstream(dir / "scan.files/3/0" / raw_file, std::ios::binary) << raw_bytes;
+    }
+    ImportPszOptions o;
+    o.project = psx;
+    o.output = out / "bundle";
+    const std::string e = ErrorOf(o);
+    for (const std::string& w : words) EXPECT_NE(e.find(w), std::string::npos) << "wanted '" << w << "' in: " << e;
+    EXPECT_FALSE(fs::exists(out / "bundle"));
+    EXPECT_FALSE(fs::exists(out / "bundle.workspace"));
+  };
+  const std::string model = "<model path=\"model/model.zip\"/>";
+  const std::string cloud = "<point_cloud path=\"point_cloud/point_cloud.zip\"/>";
+  expect(model, {}, {"model/model.zip", "not a readable zip archive"}, "model/model.zip", "not a zip");
+  expect(model, {{"model/model.zip", {{"texture.jpg", "jpeg"}}}}, {"model/model.zip", "holds no PLY mesh"});
+  TriangleMesh bad = testkit::UvSphere(Eigen::Vector3d::Zero(), 1.0, 4, 8);
+  testkit::ZipMembers bad_model = ModelZip(bad, out / "bad.ply");
+  std::string& ply = bad_model[1].second;
+  ply.replace(ply.size() - 4, 4, std::string("\xff\xff\x00\x00", 4));  // the last face's last index
+  expect(model, {{"model/model.zip", bad_model}}, {"model/model.zip:mesh.ply", "out of range"});
+  expect(cloud, {}, {"point_cloud/point_cloud.zip", "not a readable zip archive"}, "point_cloud/point_cloud.zip", "x");
+  expect(cloud, {{"point_cloud/point_cloud.zip", {{"readme.txt", "x"}}}}, {"point_cloud.zip", "no points PLY"});
+  // Projections of a camera the chunk does not have.
+  testkit::ZipMembers unknown = PointCloudZip(tie, false);
+  unknown.back().second.insert(unknown.back().second.rfind("</point_cloud>"),
+                              "<projections camera_id=\"777\" path=\"p777.ply\"/>");
+  unknown.push_back({"p777.ply", unknown[2].second});
+  expect(cloud, {{"point_cloud/point_cloud.zip", unknown}}, {"point_cloud.zip:p777.ply", "camera 777"});
+  // A track id past the tracks table.
+  SceneTiePoints short_tracks = tie;
+  testkit::ZipMembers past = PointCloudZip(short_tracks, false);
+  past[1].second = PlyTable({"uchar red", "uchar green", "uchar blue"}, 10, [](size_t, std::string& o) { o.append(3, 'x'); });
+  expect(cloud, {{"point_cloud/point_cloud.zip", past}}, {"point_cloud.zip:points.ply", "past the 10 tracks"});
 }
 
 const fs::path kAgisoft = fs::path(ULR_SOURCE_DIR) / "../shared/data/agisoft";

@@ -11,7 +11,10 @@ int AgisoftXml(const uint8_t* data, size_t size) {
   const std::string xml(reinterpret_cast<const char*>(data), size);
   Answer([&] { ParseAgisoftDocument(xml, "doc.xml"); });
   Answer([&] { ParseAgisoftChunk(xml, "chunk.zip:doc.xml"); });
-  Answer([&] { ParseAgisoftFramePhotos(xml, "frame.zip:doc.xml"); });
+  Answer([&] { ParseAgisoftFrame(xml, "frame.zip:doc.xml"); });
+  Answer([&] { ParseAgisoftPointCloudIndex(xml, "point_cloud.zip:doc.xml"); });
+  Answer([&] { ParseAgisoftMaskIndex(xml, "masks.zip:doc.xml"); });
+  Answer([&] { ParseAgisoftModelIndex(xml, "model.zip:doc.xml"); });
   Answer([&] { ParsePsxStub(xml, "project.psx", "project"); });
   return 0;
 }
