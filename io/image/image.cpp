@@ -293,6 +293,32 @@ void WriteImage(const std::filesystem::path& path, const Image& image, PixelDept
   file.Commit();
 }
 
+Image StoredFromDisplayed(const Image& displayed, int orientation) {
+  if (orientation < 1 || orientation > 8) throw Error(StrCat("EXIF orientation ", orientation, " is not 1-8"));
+  const bool transposed = orientation >= 5;  // the display swapped width and height
+  const int w = transposed ? displayed.height : displayed.width;  // the stored grid
+  const int h = transposed ? displayed.width : displayed.height;
+  Image stored(w, h, displayed.channels);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      // Where the display put stored pixel (x, y).
+      int u = x, v = y;
+      switch (orientation) {
+        case 2: u = w - 1 - x; break;
+        case 3: u = w - 1 - x; v = h - 1 - y; break;
+        case 4: v = h - 1 - y; break;
+        case 5: u = y; v = x; break;
+        case 6: u = h - 1 - y; v = x; break;
+        case 7: u = h - 1 - y; v = w - 1 - x; break;
+        case 8: u = y; v = w - 1 - x; break;
+        default: break;
+      }
+      for (int c = 0; c < displayed.channels; ++c) stored.at(x, y, c) = displayed.at(u, v, c);
+    }
+  }
+  return stored;
+}
+
 Image ResizeImage(const Image& image, int width, int height) {
   if (width <= 0 || height <= 0) throw Error("ResizeImage: target size must be positive");
   if (width == image.width && height == image.height) return image;

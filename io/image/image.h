@@ -80,6 +80,12 @@ enum class PixelDepth { kUint8, kUint16, kFloat32 };
 void WriteImage(const std::filesystem::path& path, const Image& image,
                 PixelDepth depth = PixelDepth::kUint8);
 
+// The camera's own pixel grid back from an image another program turned for display by
+// its EXIF orientation `orientation` (1-8: 6 = shown turned 90 degrees clockwise, 8 =
+// counter-clockwise, 3 = half a turn, 2/4/5/7 mirrored). Exact (pixels move, none are
+// resampled). Throws ulr::Error for a code outside 1-8.
+Image StoredFromDisplayed(const Image& displayed, int orientation);
+
 // Resamples to width x height with OpenImageIO's default filter for the scale
 // (a wide windowed filter when shrinking: no aliasing). Channels are kept.
 Image ResizeImage(const Image& image, int width, int height);

@@ -4,6 +4,9 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -217,6 +220,47 @@ TEST(Image, AFullDiskIsAnErrorNamingTheFileAndKeepsTheOldOne) {
   EXPECT_LT(MaxDifference(ReadImage(tmp / "frame.png"), Gradient(8, 8, 3)), 1e-6f);
   EXPECT_FALSE(fs::exists(tmp / "frame.exr"));
   EXPECT_EQ(EntriesIn(tmp.path()), 1u);
+}
+
+// OpenImageIO's reorient (what a viewer or an "auto-rotate" export does with the EXIF
+// orientation) undone: the stored pixels back, exactly. Codes 5 and 7 (mirrored; no
+// camera writes them) by their definition instead (TIFF 6.0: 5 LeftTop, the stored 0th
+// row is the visual left side and the 0th column the visual top: a transpose; 7
+// RightBottom: the transverse), which is what jpegtran and ImageMagick do; OpenImageIO
+// 2.4's reorient gives each the other.
+TEST(Image, StoredFromDisplayedUndoesWhatAViewerDidForEveryOrientation) {
+  Image stored(5, 3, 2);
+  for (size_t i = 0; i < stored.data.size(); ++i) stored.data[i] = static_cast<float>(i);
+  for (int orientation = 1; orientation <= 8; ++orientation) {
+    Image displayed;
+    if (orientation == 5 || orientation == 7) {
+      displayed = Image(stored.height, stored.width, stored.channels);
+      for (int y = 0; y < stored.height; ++y) {
+        for (int x = 0; x < stored.width; ++x) {
+          const int u = orientation == 5 ? y : stored.height - 1 - y;
+          const int v = orientation == 5 ? x : stored.width - 1 - x;
+          for (int c = 0; c < stored.channels; ++c) displayed.at(u, v, c) = stored.at(x, y, c);
+        }
+      }
+    } else {
+      OIIO::ImageSpec spec(stored.width, stored.height, stored.channels, OIIO::TypeDesc::FLOAT);
+      spec.attribute("Orientation", orientation);
+      OIIO::ImageBuf buffer(spec);
+      buffer.set_pixels(OIIO::ROI(0, stored.width, 0, stored.height, 0, 1, 0, stored.channels), OIIO::TypeDesc::FLOAT,
+                        stored.data.data());
+      const OIIO::ImageBuf shown = OIIO::ImageBufAlgo::reorient(buffer);
+      const OIIO::ROI roi = shown.roi();
+      displayed = Image(roi.width(), roi.height(), stored.channels);
+      shown.get_pixels(OIIO::ROI(roi.xbegin, roi.xend, roi.ybegin, roi.yend, 0, 1, 0, stored.channels),
+                       OIIO::TypeDesc::FLOAT, displayed.data.data());
+    }
+    EXPECT_EQ(displayed.width, orientation >= 5 ? 3 : 5) << orientation;
+    const Image back = StoredFromDisplayed(displayed, orientation);
+    EXPECT_EQ(back.width, stored.width) << orientation;
+    EXPECT_EQ(back.data, stored.data) << orientation;
+  }
+  EXPECT_THROW(StoredFromDisplayed(stored, 0), Error);
+  EXPECT_THROW(StoredFromDisplayed(stored, 9), Error);
 }
 
 }  // namespace

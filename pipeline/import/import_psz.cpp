@@ -83,6 +83,36 @@ AgisoftCalibration ScaledTo(const AgisoftCalibration& c, int width, int height, 
   return out;
 }
 
+// A photo as Agisoft used it. Agisoft calibrates the pixels as the camera stored them and
+// keeps the EXIF orientation only to show them (the <orientation> it records), so a
+// photo whose size matches its sensor is used as stored whatever its EXIF says. A photo
+// whose width and height are swapped against its sensor was turned by another program
+// (an "auto-rotate" export): turned back by the orientation the project records, else by
+// its own EXIF tag; with neither, a clear error.
+struct PhotoOnDisk {
+  int width = 0;            // the size once turned back
+  int height = 0;
+  int turned = 1;           // the orientation to undo (1: none)
+  int exif_orientation = 1;
+};
+PhotoOnDisk AsAgisoftSawIt(const fs::path& photo, const AgisoftCamera& camera, const AgisoftCalibration& sensor) {
+  const PhotoMetadata m = ReadPhotoMetadata(photo);
+  PhotoOnDisk out{m.width, m.height, 1, m.orientation};
+  const bool sensor_landscape = sensor.width > sensor.height, photo_landscape = m.width > m.height;
+  if (sensor.width == sensor.height || m.width == m.height || sensor_landscape == photo_landscape) return out;
+  const auto quarter_turn = [](int code) { return code >= 5 && code <= 8; };
+  const int code = quarter_turn(camera.orientation) ? camera.orientation : m.orientation;
+  if (!quarter_turn(code)) {
+    ThrowIn(photo, StrCat("is ", m.width, "x", m.height, " but its camera was calibrated at ", sensor.width, "x",
+                          sensor.height, ": turned a quarter, and neither the project (orientation ", camera.orientation,
+                          ") nor the photo's EXIF (orientation ", m.orientation,
+                          ") says which way; use the photo as the camera wrote it"));
+  }
+  out.turned = code;
+  std::swap(out.width, out.height);
+  return out;
+}
+
 // Tie points seen by 3 or more imported cameras, within 2 px of where those cameras put
 // them (`calibrations`: as the projections were measured, at the sensor's size), with
 // normals towards the cameras (as reconstruct does with COLMAP's points). Where cameras
@@ -175,6 +205,7 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
   std::map<int, Rigid3> chunk_from_camera;
   std::vector<std::string> missing;
   std::vector<int> camera_of_photo;  // per photo: its camera's id
+  size_t turned_back = 0, exif_ignored = 0;
   for (size_t i = 0; i < project.chunk.cameras.size(); ++i) {
     const AgisoftCamera& camera = project.chunk.cameras[i];
     if (!camera.enabled) {
@@ -197,13 +228,16 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
       missing.push_back(camera.photo_path.empty() ? camera.label : camera.photo_path);
       continue;
     }
-    const ImageInfo info = ReadImageInfo(photo);
-    const AgisoftCalibration calibration = ScaledTo(sensor->calibration, info.width, info.height, photo);
+    const PhotoOnDisk on_disk = AsAgisoftSawIt(photo, camera, sensor->calibration);
+    const AgisoftCalibration calibration = ScaledTo(sensor->calibration, on_disk.width, on_disk.height, photo);
+    if (on_disk.turned != 1) ++turned_back;
+    if (on_disk.exif_orientation != 1 && on_disk.turned == 1) ++exif_ignored;
     DistortedPhoto p;
+    p.turned = on_disk.turned;
     p.name = fs::path(AgisoftStoredFileName(camera.label)).replace_extension().string();
     p.photo = photo;
     p.lens = LensOf(calibration);
-    p.lens_key = StrCat(sensor->id, "@", info.width, "x", info.height);
+    p.lens_key = StrCat(sensor->id, "@", on_disk.width, "x", on_disk.height);
     const Rigid3& pose = *camera.chunk_from_camera;
     p.cam_from_world = {pose.rotation.transpose(), -(pose.rotation.transpose() * pose.translation)};
     calibrations[camera.id] = sensor->calibration;  // the size the tie points were measured at
@@ -229,6 +263,15 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
     summary.missing_photos = missing;
   }
   if (photos.empty()) ThrowIn(options.project, "has no aligned, enabled camera to import");
+  if (turned_back > 0) {
+    summary.notes.push_back(StrCat(Plural(turned_back, "photo", "photos"), " turned for display by another program "
+                                   "(width and height swapped against the sensor): turned back by the orientation the "
+                                   "project records, to the grid Agisoft calibrated"));
+  }
+  if (exif_ignored > 0) {
+    summary.notes.push_back(StrCat(Plural(exif_ignored, "photo", "photos"), " with an EXIF orientation other than 1: "
+                                   "used as stored, as Agisoft calibrated them"));
+  }
 
   // Cameras of components with different transforms live in different internal frames:
   // then everything goes to world coordinates (re-centred in double when packed).

@@ -5,6 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+#include <OpenImageIO/imageio.h>
+
+#include <cstring>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -636,6 +641,87 @@ TEST_F(ImportPszTest, BrokenProductsAreClearErrorsNamingArchiveAndMember) {
   testkit::ZipMembers past = PointCloudZip(short_tracks, false);
   past[1].second = PlyTable({"uchar red", "uchar green", "uchar blue"}, 10, [](size_t, std::string& o) { o.append(3, 'x'); });
   expect(cloud, {{"point_cloud/point_cloud.zip", past}}, {"point_cloud.zip:points.ply", "past the 10 tracks"});
+}
+
+// EXIF orientation. Agisoft calibrates the pixels as the camera stored them and records
+// the EXIF orientation (<orientation>) only to show them. (1) Every photo turned for
+// display by another program (OpenImageIO's reorient, as an "auto-rotate" export does):
+// turned back by the orientation the project records, the ground truth again. (2) A photo
+// as the camera wrote it with an EXIF orientation tag: used as stored. (3) A turned photo
+// the project does not say how to turn back: a clear error.
+TEST_F(ImportPszTest, PhotosTurnedForDisplayAreTurnedBackAsAgisoftSawThem) {
+  TempDir out;
+  fs::create_directories(out / "turned");
+  for (const auto& [id, image] : model_->images) {
+    const Image photo = ReadImage(Scene() / "photos" / image.name);
+    OIIO::ImageSpec spec(photo.width, photo.height, photo.channels, OIIO::TypeDesc::FLOAT);
+    spec.attribute("Orientation", 6);
+    OIIO::ImageBuf buffer(spec);
+    buffer.set_pixels(OIIO::ROI(0, photo.width, 0, photo.height, 0, 1, 0, photo.channels), OIIO::TypeDesc::FLOAT,
+                      photo.data.data());
+    const OIIO::ImageBuf shown = OIIO::ImageBufAlgo::reorient(buffer);
+    Image turned(shown.spec().width, shown.spec().height, photo.channels);
+    shown.get_pixels(shown.roi(), OIIO::TypeDesc::FLOAT, turned.data.data());
+    ASSERT_EQ(turned.width, photo.height);
+    WriteImage(out / "turned" / image.name, turned);
+  }
+  std::string chunk = ChunkXml(*model_, Dialect::kCurrent, "", true);
+  std::string oriented = chunk;
+  for (size_t at = oriented.find("</transform></camera>"); at != std::string::npos;
+       at = oriented.find("</transform></camera>", at + 1)) {
+    oriented.insert(at + std::strlen("</transform>"), "<orientation>6</orientation>");
+  }
+  WriteZip(out / "scan.psz", {{"doc.xml", FlatDocument(oriented)}});
+  ImportPszOptions o;
+  o.project = out / "scan.psz";
+  o.output = out / "bundle";
+  o.photos = out / "turned";
+  o.mesh = Scene() / "mesh_gt.ply";
+  const ImportPszSummary s = RunImportPsz(o);
+  ASSERT_FALSE(s.notes.empty());
+  EXPECT_NE(s.notes[0].find(StrCat(model_->images.size(), " photos turned for display")), std::string::npos) << s.notes[0];
+  ExpectGroundTruth(out / "bundle");
+
+  // (2) The first photo as the camera wrote it, with EXIF orientation 6 (a JPEG, its
+  // stored path pointing there): used as stored.
+  fs::create_directories(out / "exif");
+  const ColmapImage& first = model_->images.begin()->second;
+  const std::string jpeg = fs::path(first.name).replace_extension(".jpg").string();
+  {
+    const Image photo = ReadImage(Scene() / "photos" / first.name);
+    OIIO::ImageSpec spec(photo.width, photo.height, photo.channels, OIIO::TypeDesc::FLOAT);
+    spec.attribute("Orientation", 6);
+    spec.attribute("CompressionQuality", 100);
+    auto writer = OIIO::ImageOutput::create((out / "exif" / jpeg).string());
+    ASSERT_TRUE(writer && writer->open((out / "exif" / jpeg).string(), spec));
+    ASSERT_TRUE(writer->write_image(OIIO::TypeDesc::FLOAT, photo.data.data()));
+    writer->close();
+  }
+  for (const auto& [id, image] : model_->images) {
+    if (image.name != first.name) fs::copy_file(Scene() / "photos" / image.name, out / "exif" / image.name);
+  }
+  std::string stored = ChunkXml(*model_, Dialect::kCurrent, "../exif/", true);
+  stored.replace(stored.find("../exif/" + first.name), ("../exif/" + first.name).size(), "../exif/" + jpeg);
+  fs::create_directories(out / "p2");
+  WriteZip(out / "p2/scan.psz", {{"doc.xml", FlatDocument(stored)}});
+  o.project = out / "p2/scan.psz";
+  o.photos.clear();
+  o.output = out / "exif_bundle";
+  const ImportPszSummary e = RunImportPsz(o);
+  ASSERT_EQ(e.notes.size(), 1u);
+  EXPECT_NE(e.notes[0].find("1 photo with an EXIF orientation other than 1: used as stored"), std::string::npos)
+      << e.notes[0];
+  testkit::ExpectSameCameras(ReadBundle(out / "exif_bundle"), ReadBundle(Scene() / "bundle"), 1e-9, 1e-9);
+
+  // (3) Turned, and the project records orientation 1: refused, naming the photo.
+  WriteZip(out / "plain.psz", {{"doc.xml", FlatDocument(chunk)}});
+  o.project = out / "plain.psz";
+  o.photos = out / "turned";
+  o.output = out / "refused";
+  const std::string error = ErrorOf(o);
+  EXPECT_NE(error.find(first.name), std::string::npos) << error;
+  EXPECT_NE(error.find("turned a quarter"), std::string::npos) << error;
+  EXPECT_FALSE(fs::exists(out / "refused"));
 }
 
 const fs::path kAgisoft = fs::path(ULR_SOURCE_DIR) / "../shared/data/agisoft";

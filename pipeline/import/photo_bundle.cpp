@@ -46,7 +46,7 @@ Bundle WriteBundleFromPhotos(const std::vector<DistortedPhoto>& photos, const Tr
     std::unique_ptr<Undistorter>& undistorter = undistorters[p.lens_key];
     if (!undistorter) undistorter = std::make_unique<Undistorter>(p.lens, pinhole);
     if (!fs::exists(p.photo)) ThrowIn(p.photo, "photo is missing");
-    const Image photo = ReadImage(p.photo);
+    const Image photo = p.turned == 1 ? ReadImage(p.photo) : StoredFromDisplayed(ReadImage(p.photo), p.turned);
     if (photo.width != p.lens.ideal.width || photo.height != p.lens.ideal.height) {
       ThrowIn(p.photo, StrCat("is ", photo.width, "x", photo.height, " but its camera is ", p.lens.ideal.width, "x",
                               p.lens.ideal.height));

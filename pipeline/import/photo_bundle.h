@@ -28,6 +28,9 @@ struct DistortedPhoto {
   std::string name;                  // the view's name (unique, no extension)
   std::filesystem::path photo;       // the photo as taken
   std::filesystem::path mask;        // its object mask, or empty
+  // The EXIF orientation another program turned the photo's pixels by (1: none), undone
+  // after reading so the pixels are on the grid the camera was calibrated on.
+  int turned = 1;
   Lens lens;
   std::string lens_key;              // photos with the same key share one lens (and maps)
   Rigid3 cam_from_world;
