@@ -55,6 +55,16 @@ ImagePairIds ImagePairFromId(uint64_t pair_id) {
   return {static_cast<uint32_t>(pair_id / kPairIdBase), static_cast<uint32_t>(pair_id % kPairIdBase)};
 }
 
+std::map<std::string, ColmapDatabaseImage> ReadColmapDatabaseImages(const fs::path& file) {
+  const Database db = Open(file);
+  std::map<std::string, ColmapDatabaseImage> images;
+  ForEachRow(db.get(), file, "SELECT image_id, camera_id, name FROM images", [&](sqlite3_stmt* s) {
+    images[Text(s, 2)] = {static_cast<uint32_t>(sqlite3_column_int64(s, 0)),
+                          static_cast<uint32_t>(sqlite3_column_int64(s, 1))};
+  });
+  return images;
+}
+
 ColmapViewGraph ReadColmapViewGraph(const fs::path& file) {
   const Database db = Open(file);
   std::map<int64_t, std::string> names;

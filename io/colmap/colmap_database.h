@@ -30,6 +30,14 @@ struct ImagePairIds {
 };
 ImagePairIds ImagePairFromId(uint64_t pair_id);
 
+// The ids COLMAP gave each image (by name) and its camera: a model written for
+// point_triangulator must use the database's ids.
+struct ColmapDatabaseImage {
+  uint32_t image_id = 0;
+  uint32_t camera_id = 0;
+};
+std::map<std::string, ColmapDatabaseImage> ReadColmapDatabaseImages(const std::filesystem::path& database);
+
 // Throws ulr::Error naming the file when it is not a COLMAP database.
 ColmapViewGraph ReadColmapViewGraph(const std::filesystem::path& database);
 

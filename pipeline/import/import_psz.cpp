@@ -21,6 +21,7 @@
 #include "io/geometry/mesh_simplification.h"
 #include "io/geometry/surface_distance.h"
 #include "io/image/mask.h"
+#include "pipeline/import/known_pose_points.h"
 #include "pipeline/import/photo_bundle.h"
 
 namespace ulr {
@@ -286,10 +287,6 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
     }
   }
   if (world_frame) {
-    if (options.mesh.empty()) {
-      ThrowIn(options.project, "its components have different transforms, so cameras are imported in world "
-                               "coordinates; pass --mesh FILE in world coordinates");
-    }
     for (size_t i = 0; i < photos.size(); ++i) {
       const int id = camera_of_photo[i];
       const auto camera = std::find_if(project.chunk.cameras.begin(), project.chunk.cameras.end(),
@@ -299,22 +296,33 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
   }
 
   size_t with_masks = 0;
-  std::map<int, Image> masks;  // camera id -> its mask as the project has it (photo pixels)
   for (size_t i = 0; i < photos.size(); ++i) with_masks += !photos[i].mask.empty();
   if (with_masks > 0) {
     summary.masks = StrCat(project.masks_source, ": ", with_masks, " of ", photos.size(), " cameras");
   }
 
-  // Proxy: --mesh, else the project's model, else its tie points; whatever is passed
-  // over is said, with why.
+  // The photos undistorted into the bundle first: triangulation works on them.
+  AtomicDirectory out(options.output, {options.force, {kBundleFileName}});
+  const UndistortedPhotos undistorted = UndistortPhotos(photos, {options.holdout_every, options.max_size}, out.staging());
+
+  // Proxy: --mesh, else the project's model, else its tie points, else points
+  // triangulated from the photos; whatever is passed over is said, with why.
   TriangleMesh mesh;
   const size_t tie_points = project.tie_points.size();
   const auto passed_over = [&](const std::string& what) { summary.proxy_passed_over.push_back(what); };
+  const std::string threads = std::to_string(WorkerThreads(options.threads));
+  bool triangulate = false;
   if (!options.mesh.empty()) {
     mesh = ReadPly(options.mesh);
     summary.proxy_route = "--mesh " + options.mesh.string();
     if (project.model) passed_over(StrCat("the project's model (", project.model_source, "): --mesh comes first"));
     if (tie_points > 0) passed_over(StrCat("the project's ", tie_points, " tie points: --mesh comes first"));
+  } else if (world_frame) {
+    // The model and the tie points are in the chunk's frame, the cameras of its
+    // components each in their own: only points made in the world frame fit them all.
+    if (project.model) passed_over("the project's model: its components have different transforms (world frame)");
+    if (tie_points > 0) passed_over("the project's tie points: its components have different transforms (world frame)");
+    triangulate = true;
   } else if (project.model) {
     const SimplifiedMesh simplified =
         SimplifyMesh(*project.model, options.max_faces > 0 ? options.max_faces : project.model->faces.size());
@@ -332,26 +340,42 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
     summary.proxy_route += ")";
     if (tie_points > 0) passed_over(StrCat("the project's ", tie_points, " tie points: its model comes first"));
   } else {
+    std::map<int, Image> masks;  // camera id -> its mask as the project has it (photo pixels)
     for (size_t i = 0; i < photos.size(); ++i) {
       if (!photos[i].mask.empty()) masks.emplace(camera_of_photo[i], ReadMask(photos[i].mask));
     }
     size_t outside = 0;
     const TriangleMesh cloud = OrientedTiePoints(project, calibrations, chunk_from_camera, masks, &outside);
-    if (cloud.vertices.size() < 100) {
-      std::string tried = tie_points == 0 ? "no tie points" : StrCat(tie_points, " tie points, ", cloud.vertices.size(),
-                                                                      " of them seen by 3 cameras within 2 px");
-      if (outside > 0) tried += StrCat(" and inside the masks (", outside, " outside)");
-      ThrowIn(options.project, StrCat("has no model and ", tried, ": too few for a proxy mesh",
-                                      project.notes.empty() ? "" : StrCat(" (", project.notes.front(), ")"),
-                                      "; pass --mesh FILE (chunk coordinates)"));
+    if (cloud.vertices.size() >= 100) {
+      const PoissonProxy poisson = MeshWithPoisson(FindColmap(), cloud, cloud, {}, workspace.Path(), threads, false);
+      mesh = poisson.mesh;
+      summary.proxy_route = StrCat("the project's tie points (", project.tie_points_source, ": ", cloud.vertices.size(),
+                                   " of ", tie_points, " seen by 3+ cameras",
+                                   masks.empty() ? "" : StrCat(", ", outside, " outside the masks left out"), ") + ",
+                                   poisson.route);
+    } else {
+      passed_over(tie_points == 0 ? "no model and no tie points in the project"
+                                  : StrCat("no model; the project's ", tie_points, " tie points: ", cloud.vertices.size(),
+                                           " seen by 3 cameras within 2 px", outside > 0 ? " and inside the masks" : "",
+                                           ", too few"));
+      triangulate = true;
     }
-    const std::string threads = std::to_string(WorkerThreads(options.threads));
-    const PoissonProxy poisson = MeshWithPoisson(FindColmap(), cloud, cloud, {}, workspace.Path(), threads, false);
+  }
+  if (triangulate) {
+    const ColmapInstallation colmap = FindColmap();
+    KnownPoseOptions known;
+    known.threads = threads;
+    const KnownPosePoints points =
+        TriangulateWithKnownPoses(colmap, undistorted.views, out.staging(), workspace.Path() / "triangulation", known);
+    const TriangleMesh cloud = OrientTowardsCameras(points.points);
+    if (cloud.vertices.size() < 100) {
+      ThrowIn(options.project, StrCat("has no model or tie points to make a proxy from, and triangulating its photos "
+                                      "gave ", cloud.vertices.size(), " points seen by 3 cameras: too few; pass --mesh "
+                                      "FILE (chunk coordinates)"));
+    }
+    const PoissonProxy poisson = MeshWithPoisson(colmap, cloud, cloud, {}, workspace.Path(), threads, false);
     mesh = poisson.mesh;
-    summary.proxy_route = StrCat("the project's tie points (", project.tie_points_source, ": ", cloud.vertices.size(),
-                                 " of ", tie_points, " seen by 3+ cameras",
-                                 masks.empty() ? "" : StrCat(", ", outside, " outside the masks left out"), ") + ",
-                                 poisson.route);
+    summary.proxy_route = points.Describe() + " + " + poisson.route;
   }
 
   Provenance provenance;
@@ -377,9 +401,7 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
                                            {"disabled", summary.disabled},
                                            {"missing_photos", summary.missing_photos.size()}}
                                 .dump();
-  AtomicDirectory out(options.output, {options.force, {kBundleFileName}});
-  const Bundle bundle = WriteBundleFromPhotos(photos, mesh, {options.holdout_every, options.max_size}, out.staging(),
-                                              provenance);
+  const Bundle bundle = FinishBundle(undistorted, mesh, out.staging(), provenance);
   out.Commit();
   summary.output = out.destination();
   summary.imported = static_cast<int>(bundle.views.size() + bundle.heldout_views.size());

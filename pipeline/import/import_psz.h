@@ -9,7 +9,9 @@
 //
 // The proxy, in this order: --mesh; the project's own model (model.zip, the active one;
 // simplified to max_faces); its tie points (flat tables or point_cloud.zip, seen by 3+
-// cameras within 2 px, inside the masks where the project has them) meshed by Poisson.
+// cameras within 2 px, inside the masks where the project has them) meshed by Poisson;
+// else points triangulated from the undistorted photos with the imported cameras held
+// fixed (known_pose_points.h), meshed the same way.
 // The project's masks (masks.zip) go into the bundle through the same undistortion.
 #pragma once
 

@@ -589,13 +589,34 @@ TEST_F(ImportPszTest, ProductsTheFrameNamesButLacksAreNotedAndTheNextSourceServe
   EXPECT_NE(s.notes[1].find("masks.zip, which are missing"), std::string::npos) << s.notes[1];
   EXPECT_NE(s.proxy_route.find("tie points"), std::string::npos);
 
-  // Nothing at all: a clear error that says what was looked for.
-  const fs::path none = WriteNestedProject(out / "n", *model_, Scene(), "", {});
+}
+
+// Neither a model nor tie points (a project copied without its point cloud): the proxy
+// triangulated from the photos with the imported cameras held fixed, the cameras exact.
+// The views: measured 4.07 dB below the truth's (1011 points, Poisson alone: the visual
+// hull from masks that reconstruct adds is not in this route yet; the aim is 2
+// dB), held here to 4.5 dB. The scene: the CI capture pattern (66 photos in 5
+// rings) at 256 px through an OPENCV lens, as a museum's turntable session would give;
+// the 12-photo ring the other tests use leaves too few points seen by 3 photos.
+TEST(ImportPszTriangulation, WithoutModelOrTiePointsTheProxyIsTriangulatedFromThePhotos) {
+  if (!testkit::HaveColmap()) GTEST_SKIP() << "colmap is not installed";
+  Progress::SetQuiet(true);
+  const fs::path scene = testkit::LensScene("triangulation", "ci");
+  const ColmapModel model = ReadColmapModel(scene / "colmap_gt");
+  TempDir out;
+  const fs::path none = WriteNestedProject(out / "n", model, scene, "", {});
+  ImportPszOptions o;
   o.project = none;
-  o.output = out / "none";
-  EXPECT_NE(ErrorOf(o).find("has no model and no tie points"), std::string::npos) << ErrorOf(o);
-  EXPECT_FALSE(fs::exists(out / "none"));
-  EXPECT_FALSE(fs::exists(out / "none.workspace"));
+  o.output = out / "bundle";
+  o.threads = 2;
+  const ImportPszSummary s = RunImportPsz(o);
+  std::cout << "proxy: " << s.proxy_route << "\n";
+  ASSERT_EQ(s.proxy_passed_over.size(), 1u);
+  EXPECT_NE(s.proxy_passed_over[0].find("no model and no tie points"), std::string::npos) << s.proxy_passed_over[0];
+  EXPECT_NE(s.proxy_route.find("triangulated from the photos with the cameras held fixed"), std::string::npos);
+  testkit::ExpectSameCameras(ReadBundle(out / "bundle"), ReadBundle(scene / "bundle"), 1e-9, 1e-9);
+  testkit::ExpectHeldOutViewsLikeTheTruth(out / "bundle", scene, 4.5);
+  EXPECT_FALSE(fs::exists(out / "bundle.workspace"));
 }
 
 TEST_F(ImportPszTest, BrokenProductsAreClearErrorsNamingArchiveAndMember) {

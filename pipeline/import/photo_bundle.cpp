@@ -13,28 +13,15 @@
 namespace ulr {
 namespace fs = std::filesystem;
 
-Bundle WriteBundleFromPhotos(const std::vector<DistortedPhoto>& photos, const TriangleMesh& mesh,
-                             const PhotoBundleOptions& options, const fs::path& directory,
-                             const Provenance& provenance) {
+UndistortedPhotos UndistortPhotos(const std::vector<DistortedPhoto>& photos, const PhotoBundleOptions& options,
+                                  const fs::path& directory) {
   if (photos.empty()) throw Error("no registered photos to make a bundle of");
-  if (mesh.faces.empty()) throw Error("the proxy mesh has no faces");
-
-  // Everything re-centred on the mesh, in double, before anything becomes float.
-  const Aabb box = BoundingBox(mesh);
-  const Eigen::Vector3d origin = 0.5 * (box.min + box.max);
-  Bundle bundle;
-  bundle.origin = origin;
-  bundle.mesh = mesh;
-  for (Eigen::Vector3d& v : bundle.mesh.vertices) v -= origin;
-  bundle.scene.center = Eigen::Vector3d::Zero();
-  bundle.scene.radius = 0.0;
-  for (const Eigen::Vector3d& v : bundle.mesh.vertices) bundle.scene.radius = std::max(bundle.scene.radius, v.norm());
+  UndistortedPhotos out;
   // A photographer holds the camera upright on average: the scene's up is the mean of
   // the cameras' up directions (-y in the camera frame).
   Eigen::Vector3d up = Eigen::Vector3d::Zero();
   for (const DistortedPhoto& p : photos) up -= p.cam_from_world.rotation.row(1).transpose();
-  bundle.scene.up = up.norm() > 1e-9 ? up.normalized() : Eigen::Vector3d::UnitZ();
-  bundle.provenance = provenance;
+  out.up = up.norm() > 1e-9 ? up.normalized() : Eigen::Vector3d::UnitZ();
 
   fs::create_directories(directory / "images");
   fs::create_directories(directory / "masks");
@@ -55,7 +42,7 @@ Bundle WriteBundleFromPhotos(const std::vector<DistortedPhoto>& photos, const Tr
     view.name = p.name;
     view.image = fs::path("images") / (p.name + ".png");
     view.camera = pinhole;
-    view.cam_from_local = CamFromLocal(p.cam_from_world, origin);
+    view.cam_from_local = p.cam_from_world;
     WriteImage(directory / view.image, undistorter->UndistortPhoto(photo));
 
     // Masks: the user's, through the same maps; else only the lens's valid region,
@@ -78,12 +65,43 @@ Bundle WriteBundleFromPhotos(const std::vector<DistortedPhoto>& photos, const Tr
     const bool heldout = options.holdout_every >= 2 &&
                          index % static_cast<size_t>(options.holdout_every) ==
                              static_cast<size_t>(options.holdout_every - 1);
-    (heldout ? bundle.heldout_views : bundle.views).push_back(view);
+    (heldout ? out.heldout : out.views).push_back(view);
     ++index;
     progress.Advance();
   }
+  return out;
+}
+
+Bundle FinishBundle(const UndistortedPhotos& photos, const TriangleMesh& mesh, const fs::path& directory,
+                    const Provenance& provenance) {
+  if (mesh.faces.empty()) throw Error("the proxy mesh has no faces");
+  // Everything re-centred on the mesh, in double, before anything becomes float.
+  const Aabb box = BoundingBox(mesh);
+  const Eigen::Vector3d origin = 0.5 * (box.min + box.max);
+  Bundle bundle;
+  bundle.origin = origin;
+  bundle.mesh = mesh;
+  for (Eigen::Vector3d& v : bundle.mesh.vertices) v -= origin;
+  bundle.scene.center = Eigen::Vector3d::Zero();
+  bundle.scene.radius = 0.0;
+  for (const Eigen::Vector3d& v : bundle.mesh.vertices) bundle.scene.radius = std::max(bundle.scene.radius, v.norm());
+  bundle.scene.up = photos.up;
+  bundle.provenance = provenance;
+  const auto recentred = [&](std::vector<BundleView> views) {
+    for (BundleView& v : views) v.cam_from_local = CamFromLocal(v.cam_from_local, origin);
+    return views;
+  };
+  bundle.views = recentred(photos.views);
+  bundle.heldout_views = recentred(photos.heldout);
   WriteBundle(bundle, directory);
   return bundle;
+}
+
+Bundle WriteBundleFromPhotos(const std::vector<DistortedPhoto>& photos, const TriangleMesh& mesh,
+                             const PhotoBundleOptions& options, const fs::path& directory,
+                             const Provenance& provenance) {
+  if (mesh.faces.empty()) throw Error("the proxy mesh has no faces");
+  return FinishBundle(UndistortPhotos(photos, options, directory), mesh, directory, provenance);
 }
 
 Bundle WriteBundleFromColmap(const ColmapBundleInputs& in, const fs::path& directory,

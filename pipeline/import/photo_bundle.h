@@ -41,9 +41,25 @@ struct PhotoBundleOptions {
   int max_size = 0;       // longest side of undistorted images (0: keep)
 };
 
-// Undistorts every photo (and mask) into `directory`, re-centres poses and mesh (in
-// double) on the mesh, and writes the bundle there. Throws ulr::Error naming a missing or
-// mis-sized photo.
+// The photos undistorted into a bundle folder (images/, masks/), before the proxy: views
+// posed in the photos' own frame (cam_from_local is cam_from_world; FinishBundle
+// re-centres them), split into the blend set and the held-out ones.
+struct UndistortedPhotos {
+  std::vector<BundleView> views;
+  std::vector<BundleView> heldout;
+  Eigen::Vector3d up = Eigen::Vector3d::UnitZ();  // the mean of the cameras' up directions
+};
+UndistortedPhotos UndistortPhotos(const std::vector<DistortedPhoto>& photos, const PhotoBundleOptions& options,
+                                  const std::filesystem::path& directory);
+
+// Re-centres the undistorted views and the mesh (in double) on the mesh and writes
+// bundle.json and the mesh into `directory` (where UndistortPhotos wrote the images).
+Bundle FinishBundle(const UndistortedPhotos& photos, const TriangleMesh& mesh, const std::filesystem::path& directory,
+                    const Provenance& provenance);
+
+// Both: undistorts every photo (and mask) into `directory`, re-centres poses and mesh
+// (in double) on the mesh, and writes the bundle there. Throws ulr::Error naming a
+// missing or mis-sized photo.
 Bundle WriteBundleFromPhotos(const std::vector<DistortedPhoto>& photos, const TriangleMesh& mesh,
                              const PhotoBundleOptions& options, const std::filesystem::path& directory,
                              const Provenance& provenance);
