@@ -118,8 +118,8 @@ AgisoftTiePointTables TablesInArchive(const ZipArchive& zip) {
     };
     if (stem.rfind("points", 0) == 0) tables.points = member;
     else if (stem.rfind("tracks", 0) == 0) tables.tracks = member;
-    else if (const int k = camera_after("projections"); k >= 0) tables.projections[k] = member;
-    else if (const int k = camera_after("p"); k >= 0) tables.projections[k] = member;
+    else if (const int camera = camera_after("projections"); camera >= 0) tables.projections[camera] = member;
+    else if (const int other = camera_after("p"); other >= 0) tables.projections[other] = member;
   }
   if (tables.points.empty()) ThrowIn(zip.name(), "holds no doc.xml and no points PLY: not a tie point archive");
   return tables;

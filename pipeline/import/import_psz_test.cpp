@@ -354,11 +354,10 @@ SceneTiePoints TiePointsOf(const fs::path& scene, const ColmapModel& model, size
   for (size_t i = 0; i < samples.size() + room; ++i) {
     const bool on_floor = i >= samples.size();
     const double a = 2.399963 * static_cast<double>(i);  // golden-angle spiral on the floor
+    const double r = on_floor ? std::sqrt((static_cast<double>(i - samples.size()) + 0.5) / static_cast<double>(room)) : 0.0;
     const Eigen::Vector3d x =
-        on_floor ? Eigen::Vector3d(0.5 * (box.min.x() + box.max.x()) + 2.0 * (box.max.x() - box.min.x()) *
-                                                                          std::sqrt((i - samples.size() + 0.5) / room) * std::cos(a),
-                                   0.5 * (box.min.y() + box.max.y()) + 2.0 * (box.max.y() - box.min.y()) *
-                                                                          std::sqrt((i - samples.size() + 0.5) / room) * std::sin(a),
+        on_floor ? Eigen::Vector3d(0.5 * (box.min.x() + box.max.x()) + 2.0 * (box.max.x() - box.min.x()) * r * std::cos(a),
+                                   0.5 * (box.min.y() + box.max.y()) + 2.0 * (box.max.y() - box.min.y()) * r * std::sin(a),
                                    box.min.z() - 0.1 * (box.max.z() - box.min.z()))
                  : samples[i];
     const uint32_t track = static_cast<uint32_t>(t.points.size());
