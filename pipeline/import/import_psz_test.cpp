@@ -501,6 +501,7 @@ TEST_F(ImportPszTest, TiePointsInPointCloudZipInBothStylesMakeTheProxy) {
     ImportPszOptions o;
     o.project = psx;
     o.output = out / "bundle";
+    o.threads = 1;  // poisson_mesher beside CTest's other tests: 18 s, not 35 s, with 2 cores busy
     const ImportPszSummary s = RunImportPsz(o);
     std::cout << (old_names ? "points0.ply style: " : "points.ply style: ") << s.proxy_route << "\n";
     EXPECT_NE(s.proxy_route.find("tie points"), std::string::npos) << s.proxy_route;
@@ -529,6 +530,7 @@ TEST_F(ImportPszTest, MasksZipGoesIntoTheBundleAndKeepsTheRoomOutOfTheProxy) {
   ImportPszOptions o;
   o.project = psx;
   o.output = out / "bundle";
+  o.threads = 1;  // poisson_mesher beside CTest's other tests: 18 s, not 35 s, with 2 cores busy
   const ImportPszSummary s = RunImportPsz(o);
   std::cout << "proxy: " << s.proxy_route << "\nmasks: " << s.masks << "\n";
   EXPECT_NE(s.masks.find(StrCat(model_->images.size(), " of ", model_->images.size(), " cameras")), std::string::npos);
@@ -582,6 +584,7 @@ TEST_F(ImportPszTest, ProductsTheFrameNamesButLacksAreNotedAndTheNextSourceServe
   ImportPszOptions o;
   o.project = psx;
   o.output = out / "bundle";
+  o.threads = 1;  // poisson_mesher beside CTest's other tests: 18 s, not 35 s, with 2 cores busy
   const ImportPszSummary s = RunImportPsz(o);
   ASSERT_EQ(s.notes.size(), 2u);
   EXPECT_NE(s.notes[0].find("model.zip, which is missing"), std::string::npos) << s.notes[0];
