@@ -82,9 +82,7 @@ void ReadTieTables(const ZipArchive& zip, const AgisoftTiePointTables& tables, A
   for (size_t r = 0; r < points.size(); ++r) check_id(points[r].id, tables.points, "point", r);
   std::map<int, std::vector<AgisoftProjection>> projections;
   for (const auto& [camera, member] : tables.projections) {
-    const bool known = std::any_of(p.chunk.cameras.begin(), p.chunk.cameras.end(),
-                                   [&](const AgisoftCamera& c) { return c.id == camera; });
-    if (!known) {
+    if (!p.chunk.FindCamera(camera)) {
       throw Error(StrCat(source(member), ": projections of camera ", camera, ", which chunk ", p.chunk.id,
                          " does not have"));
     }
@@ -181,9 +179,7 @@ void ReadMasks(const ProjectTree& tree, const std::string& base, const AgisoftFr
   const ZipArchive zip = tree.open(member);
   if (!zip.Has("doc.xml")) ThrowIn(zip.name(), "holds no doc.xml: not a mask archive");
   for (const auto& [camera, mask] : ParseAgisoftMaskIndex(zip.Read("doc.xml", kMaxDocumentBytes), zip.name() + ":doc.xml")) {
-    const bool known = std::any_of(p.chunk.cameras.begin(), p.chunk.cameras.end(),
-                                   [&](const AgisoftCamera& c) { return c.id == camera; });
-    if (!known) throw Error(StrCat(zip.name(), ":", mask, ": mask of camera ", camera, ", which chunk ", p.chunk.id, " does not have"));
+    if (!p.chunk.FindCamera(camera)) throw Error(StrCat(zip.name(), ":", mask, ": mask of camera ", camera, ", which chunk ", p.chunk.id, " does not have"));
     const std::string member_name = MemberBeside("doc.xml", mask, zip.name());
     p.masks[camera] = {member_name, zip.Read(member_name)};
   }

@@ -314,6 +314,13 @@ int64_t TrackId(double id, const std::string& source, const char* row_kind, size
 
 }  // namespace
 
+const AgisoftCamera* AgisoftChunk::FindCamera(int camera_id) const {
+  for (const AgisoftCamera& c : cameras) {
+    if (c.id == camera_id) return &c;
+  }
+  return nullptr;
+}
+
 const AgisoftSensor* AgisoftChunk::FindSensor(int sensor_id) const {
   for (const AgisoftSensor& s : sensors) {
     if (s.id == sensor_id) return &s;

@@ -80,6 +80,7 @@ struct AgisoftChunk {
   int active_model_id = -1;       // <models active_id>: which of a frame's models is current
 
   const AgisoftSensor* FindSensor(int id) const;
+  const AgisoftCamera* FindCamera(int id) const;  // nullptr: the chunk has no such camera
   // The transform for a camera's world coordinates (component, else chunk, else none).
   Similarity3 WorldFromChunkFor(const AgisoftCamera& camera) const;
 };

@@ -289,9 +289,7 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
   if (world_frame) {
     for (size_t i = 0; i < photos.size(); ++i) {
       const int id = camera_of_photo[i];
-      const auto camera = std::find_if(project.chunk.cameras.begin(), project.chunk.cameras.end(),
-                                       [&](const AgisoftCamera& c) { return c.id == id; });
-      photos[i].cam_from_world = project.chunk.WorldFromChunkFor(*camera).CamFromReference(Inverse(chunk_from_camera.at(id)));
+      photos[i].cam_from_world = project.chunk.WorldFromChunkFor(*project.chunk.FindCamera(id)).CamFromReference(Inverse(chunk_from_camera.at(id)));
     }
   }
 
