@@ -230,9 +230,10 @@ void AddImportPszCommand(CLI::App& app, ulr::ImportPszOptions& o) {
       "import-psz", "Make a lumigraph bundle from an Agisoft PhotoScan/Metashape project (.psz, .psx, or a "
                     "cameras.xml export): photos undistorted with Agisoft's exact lens model, poses in the chunk's "
                     "frame, masks from its masks.zip. The proxy, in this order: --mesh, the project's own model "
-                    "(model.zip, the active one, simplified to --max-faces), its tie points (meshed by Poisson, "
-                    "inside the masks where it has them), else points triangulated from the photos with the imported "
-                    "cameras held fixed (COLMAP); the summary says which was used and why not the others.");
+                    "(model.zip, the active one, simplified to --max-faces), its tie points, else points triangulated "
+                    "from the photos with the imported cameras held fixed (COLMAP); points are meshed as reconstruct "
+                    "meshes them (with masks: inside them, the visual hull, the floor), by Poisson; the summary says "
+                    "which was used and why not the others.");
   cmd->add_option("project", o.project, "The .psz, .psx or cameras .xml")->required();
   cmd->add_option("output", o.output, "Bundle directory to create (must not exist, unless --force)")->required();
   cmd->add_option("--chunk", o.chunk, "Chunk id (-1, the default: the active chunk)");

@@ -20,8 +20,9 @@ endforeach()
 set(allowed_pipeline "pipeline/[a-z]+|pipeline|${render_any}|${io_any}")  # main.cpp, progress
 set(allowed_pipeline/synth "pipeline|${render_any}|${io_any}")
 set(allowed_pipeline/colmap "pipeline|${io_any}")
-set(allowed_pipeline/import "pipeline/colmap|pipeline|${io_any}")
-set(allowed_pipeline/reconstruct "pipeline/(import|colmap)|pipeline|${io_any}")
+set(allowed_pipeline/proxy "pipeline/colmap|pipeline|${io_any}")
+set(allowed_pipeline/import "pipeline/(proxy|colmap)|pipeline|${io_any}")
+set(allowed_pipeline/reconstruct "pipeline/(import|proxy|colmap)|pipeline|${io_any}")
 set(allowed_pipeline/show "pipeline|${render_any}|${io_any}")
 set(allowed_pipeline/eval "pipeline/show|pipeline|${render_any}|${io_any}")
 

@@ -23,6 +23,8 @@
 #include "io/image/mask.h"
 #include "pipeline/import/known_pose_points.h"
 #include "pipeline/import/photo_bundle.h"
+#include "pipeline/proxy/proxy_points.h"
+#include "pipeline/proxy/sparse_proxy.h"
 
 namespace ulr {
 namespace fs = std::filesystem;
@@ -114,52 +116,55 @@ PhotoOnDisk AsAgisoftSawIt(const fs::path& photo, const AgisoftCamera& camera, c
   return out;
 }
 
-// Tie points seen by 3 or more imported cameras, within 2 px of where those cameras put
-// them (`calibrations`: as the projections were measured, at the sensor's size), with
-// normals towards the cameras (as reconstruct does with COLMAP's points). Where cameras
-// have masks, a point must fall inside the masks of most of those that see it (the
-// room, the turntable and the stand are not the object).
-TriangleMesh OrientedTiePoints(const AgisoftProject& p, const std::map<int, AgisoftCalibration>& calibrations,
-                               const std::map<int, Rigid3>& chunk_from_camera, const std::map<int, Image>& masks,
-                               size_t* outside_masks) {
+// The project's tie points as a COLMAP model of the undistorted blend views (the frame
+// the proxy route reads: reconstruct's), each observation kept where the camera puts the
+// point within 2 px of where Agisoft measured it (`calibrations`: at the sensor's size),
+// and placed where the view's pinhole camera puts the point; a point's error is the mean
+// of those distances.
+ColmapModel TiePointModel(const AgisoftProject& p, const std::map<int, AgisoftCalibration>& calibrations,
+                          const std::map<int, Rigid3>& chunk_from_camera, const std::vector<BundleView>& views,
+                          const std::map<std::string, int>& camera_of_view) {
+  ColmapModel model;
+  std::map<int, uint32_t> image_of_camera;
+  for (size_t i = 0; i < views.size(); ++i) {
+    const uint32_t id = static_cast<uint32_t>(i + 1);
+    model.cameras[id] = {id, AsPinholeIntrinsics(views[i].camera)};
+    ColmapImage image;
+    image.image_id = id;
+    image.camera_id = id;
+    image.name = views[i].image.filename().string();
+    image.SetCamFromWorld(views[i].cam_from_local);
+    model.images[id] = image;
+    image_of_camera[camera_of_view.at(views[i].name)] = id;
+  }
   std::map<int64_t, Eigen::Vector3d> xyz;
   for (const AgisoftTiePoint& t : p.tie_points) xyz[t.id] = t.xyz;
-  std::map<int64_t, SeenPoint> seen;
-  std::map<int64_t, std::pair<int, int>> votes;  // id -> (inside a mask, in a camera with one)
+  std::map<int64_t, double> error_sum;
   for (const auto& [camera_id, observations] : p.projections) {
-    const auto pose = chunk_from_camera.find(camera_id);
-    if (pose == chunk_from_camera.end()) continue;
+    const auto image_id = image_of_camera.find(camera_id);
+    if (image_id == image_of_camera.end()) continue;
+    ColmapImage& image = model.images.at(image_id->second);
+    const Rigid3& pose = chunk_from_camera.at(camera_id);
     const AgisoftCalibration& c = calibrations.at(camera_id);
-    const auto mask = masks.find(camera_id);
+    const PinholeCamera& pinhole = views[image_id->second - 1].camera;
     for (const AgisoftProjection& o : observations) {
       const auto point = xyz.find(o.id);
       if (point == xyz.end()) continue;
-      const Eigen::Vector3d x = pose->second.rotation.transpose() * (point->second - pose->second.translation);
-      if (!(x.z() > 0) || (AgisoftImageFromCamera(c, x) - o.xy).norm() > 2.0) continue;
-      SeenPoint& s = seen[o.id];
-      s.xyz = point->second;
-      s.seen_from.push_back(pose->second.translation);
-      if (mask != masks.end()) {
-        const Image& m = mask->second;
-        const double scale = static_cast<double>(m.width) / c.width;  // a mask of a resized photo
-        const int u = std::clamp(static_cast<int>(o.xy.x() * scale), 0, m.width - 1);
-        const int v = std::clamp(static_cast<int>(o.xy.y() * scale), 0, m.height - 1);
-        auto& [inside, counted] = votes[o.id];
-        inside += m.at(u, v, 0) > 0.5f;
-        ++counted;
-      }
+      const Eigen::Vector3d x = pose.rotation.transpose() * (point->second - pose.translation);
+      if (!(x.z() > 0)) continue;
+      const double error = (AgisoftImageFromCamera(c, x) - o.xy).norm();
+      if (!(error <= 2.0)) continue;
+      ColmapPoint3D& p3 = model.points3D[static_cast<uint64_t>(o.id)];
+      p3.point3D_id = static_cast<uint64_t>(o.id);
+      p3.xyz = point->second;
+      p3.rgb = {128, 128, 128};
+      p3.track.push_back({image.image_id, static_cast<uint32_t>(image.points2D.size())});
+      image.points2D.push_back({pinhole.Project(x), static_cast<uint64_t>(o.id)});
+      error_sum[o.id] += error;
     }
   }
-  std::vector<SeenPoint> points;
-  *outside_masks = 0;
-  for (auto& [id, s] : seen) {
-    if (const auto vote = votes.find(id); vote != votes.end() && 2 * vote->second.first <= vote->second.second) {
-      ++*outside_masks;
-      continue;
-    }
-    points.push_back(std::move(s));
-  }
-  return OrientTowardsCameras(points);
+  for (auto& [id, point] : model.points3D) point.error = error_sum[static_cast<int64_t>(id)] / static_cast<double>(point.track.size());
+  return model;
 }
 
 // The import's scratch folder, made when first needed; the default one (OUTPUT.workspace)
@@ -310,6 +315,19 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
   const auto passed_over = [&](const std::string& what) { summary.proxy_passed_over.push_back(what); };
   const std::string threads = std::to_string(WorkerThreads(options.threads));
   bool triangulate = false;
+  std::map<std::string, int> camera_of_view;  // view name -> its camera's id
+  for (size_t i = 0; i < photos.size(); ++i) camera_of_view[photos[i].name] = camera_of_photo[i];
+  // The proxy route reconstruct takes (pipeline/proxy/sparse_proxy.h), with the project's
+  // masks where every blend view has one (undistorted: the bundle's), for the visual hull.
+  PointProxyInputs proxy_inputs;
+  proxy_inputs.threads = std::stoi(threads);
+  proxy_inputs.workspace = workspace.Path();
+  proxy_inputs.command = "import-psz";
+  const bool every_view_masked =
+      !project.masks.empty() && std::all_of(undistorted.views.begin(), undistorted.views.end(), [&](const BundleView& v) {
+        return project.masks.count(camera_of_view.at(v.name)) > 0;
+      });
+  if (every_view_masked) proxy_inputs.masks = out.staging() / "masks";
   if (!options.mesh.empty()) {
     mesh = ReadPly(options.mesh);
     summary.proxy_route = "--mesh " + options.mesh.string();
@@ -338,24 +356,19 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
     summary.proxy_route += ")";
     if (tie_points > 0) passed_over(StrCat("the project's ", tie_points, " tie points: its model comes first"));
   } else {
-    std::map<int, Image> masks;  // camera id -> its mask as the project has it (photo pixels)
-    for (size_t i = 0; i < photos.size(); ++i) {
-      if (!photos[i].mask.empty()) masks.emplace(camera_of_photo[i], ReadMask(photos[i].mask));
-    }
-    size_t outside = 0;
-    const TriangleMesh cloud = OrientedTiePoints(project, calibrations, chunk_from_camera, masks, &outside);
-    if (cloud.vertices.size() >= 100) {
-      const PoissonProxy poisson = MeshWithPoisson(FindColmap(), cloud, cloud, {}, workspace.Path(), threads, false);
-      mesh = poisson.mesh;
-      summary.proxy_route = StrCat("the project's tie points (", project.tie_points_source, ": ", cloud.vertices.size(),
-                                   " of ", tie_points, " seen by 3+ cameras",
-                                   masks.empty() ? "" : StrCat(", ", outside, " outside the masks left out"), ") + ",
-                                   poisson.route);
+    const ColmapModel tie_model = TiePointModel(project, calibrations, chunk_from_camera, undistorted.views, camera_of_view);
+    const size_t reliable = ReliablePoints(tie_model, 2.0).size();
+    if (reliable >= 100) {
+      PointProxyInputs in = proxy_inputs;
+      in.model = &tie_model;
+      PointProxy proxy = MeshProxyFromPoints(FindColmap(), in);
+      mesh = std::move(proxy.mesh);
+      summary.proxy_route = StrCat("the project's tie points (", project.tie_points_source, ": ", tie_points, ") as ",
+                                   proxy.route);
     } else {
       passed_over(tie_points == 0 ? "no model and no tie points in the project"
-                                  : StrCat("no model; the project's ", tie_points, " tie points: ", cloud.vertices.size(),
-                                           " seen by 3 cameras within 2 px", outside > 0 ? " and inside the masks" : "",
-                                           ", too few"));
+                                  : StrCat("no model; the project's ", tie_points, " tie points: ", reliable,
+                                           " seen by 3 cameras within 2 px, too few"));
       triangulate = true;
     }
   }
@@ -363,17 +376,20 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
     const ColmapInstallation colmap = FindColmap();
     KnownPoseOptions known;
     known.threads = threads;
-    const KnownPosePoints points =
+    const ColmapModel triangulated =
         TriangulateWithKnownPoses(colmap, undistorted.views, out.staging(), workspace.Path() / "triangulation", known);
-    const TriangleMesh cloud = OrientTowardsCameras(points.points);
-    if (cloud.vertices.size() < 100) {
+    PointProxyInputs in = proxy_inputs;
+    in.model = &triangulated;
+    PointProxy proxy;
+    try {
+      proxy = MeshProxyFromPoints(colmap, in);
+    } catch (const Error& e) {
       ThrowIn(options.project, StrCat("has no model or tie points to make a proxy from, and triangulating its photos "
-                                      "gave ", cloud.vertices.size(), " points seen by 3 cameras: too few; pass --mesh "
-                                      "FILE (chunk coordinates)"));
+                                      "did not give enough (", e.what(), "); pass --mesh FILE (chunk coordinates)"));
     }
-    const PoissonProxy poisson = MeshWithPoisson(colmap, cloud, cloud, {}, workspace.Path(), threads, false);
-    mesh = poisson.mesh;
-    summary.proxy_route = points.Describe() + " + " + poisson.route;
+    mesh = std::move(proxy.mesh);
+    summary.proxy_route = StrCat("triangulated from the photos with the cameras held fixed (",
+                                 DescribeTriangulation(triangulated), ") as ", proxy.route);
   }
 
   Provenance provenance;

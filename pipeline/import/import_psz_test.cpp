@@ -338,44 +338,116 @@ void Put(std::string& out, T value) {
 }
 
 // Tie points as Agisoft would have them for the scene: points on the true surface, each
-// observed (where the camera's photo shows its side, inside the frame) at its exact
-// projection through the scene's lens. `room`: that many more on a floor below the
-// object, seen by every camera: what masks must keep out of the proxy.
+// observed (where the photo sees it: inside the frame, nothing of the object in front)
+// at its exact projection through the scene's lens. `room`: that many more off the object, half on
+// the turntable's floor round and under it, half on a wall beyond the cameras, each
+// observed where nothing of the object stands between it and the camera: what masks
+// must keep out of the proxy.
 struct SceneTiePoints {
   std::vector<Eigen::Vector3d> points;
   std::map<uint32_t, std::vector<std::pair<Eigen::Vector2d, uint32_t>>> seen;  // image id -> (xy, track)
+  size_t room_seen_by_3 = 0;  // of the room's points, those 3 or more cameras see
+};
+// The depth of the nearest surface of `mesh` along each ray of one camera, on a grid of
+// its pinhole directions (twice the photo's resolution, half as wide again each side for
+// the lens's reach): a z-buffer, for what the photo sees. Occlusion needs no lens: a
+// point and what hides it lie on the same ray.
+class DepthBuffer {
+ public:
+  DepthBuffer(const TriangleMesh& mesh, const Rigid3& cam_from_world, const CameraIntrinsics& lens)
+      : cam_(cam_from_world),
+        f_(2.0 * FocalX(lens)),
+        cx_(2.0 * PrincipalX(lens) + lens.width),
+        cy_(2.0 * PrincipalY(lens) + lens.height),
+        width_(4 * lens.width),
+        height_(4 * lens.height),
+        depth_(static_cast<size_t>(width_ * height_), std::numeric_limits<double>::infinity()) {
+    std::vector<Eigen::Vector3d> p(mesh.vertices.size());
+    for (size_t i = 0; i < p.size(); ++i) p[i] = cam_ * mesh.vertices[i];
+    for (const auto& f : mesh.faces) Rasterize(p[f[0]], p[f[1]], p[f[2]]);
+  }
+  // Whether the mesh hides `x` (world): something nearer on its ray by more than `gap`.
+  bool Hides(const Eigen::Vector3d& x, double gap) const {
+    const Eigen::Vector3d q = cam_ * x;
+    const Eigen::Vector2d s = Screen(q);
+    const int u = static_cast<int>(s.x()), v = static_cast<int>(s.y());
+    if (!(q.z() > 0) || u < 0 || v < 0 || u >= width_ || v >= height_) return false;
+    return depth_[static_cast<size_t>(v * width_ + u)] < q.z() - gap;
+  }
+
+ private:
+  Eigen::Vector2d Screen(const Eigen::Vector3d& q) const { return {f_ * q.x() / q.z() + cx_, f_ * q.y() / q.z() + cy_}; }
+  // Depth interpolated as 1/z is linear on the screen.
+  void Rasterize(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+    if (!(a.z() > 0 && b.z() > 0 && c.z() > 0)) return;
+    const Eigen::Vector2d sa = Screen(a), sb = Screen(b), sc = Screen(c);
+    const double area = (sb - sa).x() * (sc - sa).y() - (sb - sa).y() * (sc - sa).x();
+    if (std::abs(area) < 1e-12) return;
+    const int u0 = std::max(0, static_cast<int>(std::floor(std::min({sa.x(), sb.x(), sc.x()}))));
+    const int u1 = std::min(width_ - 1, static_cast<int>(std::ceil(std::max({sa.x(), sb.x(), sc.x()}))));
+    const int v0 = std::max(0, static_cast<int>(std::floor(std::min({sa.y(), sb.y(), sc.y()}))));
+    const int v1 = std::min(height_ - 1, static_cast<int>(std::ceil(std::max({sa.y(), sb.y(), sc.y()}))));
+    for (int v = v0; v <= v1; ++v)
+      for (int u = u0; u <= u1; ++u) {
+        const Eigen::Vector2d s(u + 0.5, v + 0.5);
+        const double wa = ((sb - s).x() * (sc - s).y() - (sb - s).y() * (sc - s).x()) / area;
+        const double wb = ((sc - s).x() * (sa - s).y() - (sc - s).y() * (sa - s).x()) / area;
+        const double wc = 1.0 - wa - wb;
+        if (wa < 0 || wb < 0 || wc < 0) continue;
+        const double z = 1.0 / (wa / a.z() + wb / b.z() + wc / c.z());
+        double& d = depth_[static_cast<size_t>(v * width_ + u)];
+        d = std::min(d, z);
+      }
+  }
+  Rigid3 cam_;
+  double f_, cx_, cy_;
+  int width_, height_;
+  std::vector<double> depth_;
 };
 SceneTiePoints TiePointsOf(const fs::path& scene, const ColmapModel& model, size_t count, size_t room) {
   const TriangleMesh truth = ReadPly(scene / "mesh_gt.ply");
   const std::vector<Eigen::Vector3d> samples = SurfaceSamples(truth, count, 7);
   const Aabb box = BoundingBox(truth);
-  SceneTiePoints t;
+  const Eigen::Vector3d centre = 0.5 * (box.min + box.max);
+  const Eigen::Vector3d extent = box.max - box.min;
+  double camera_distance = 0.0;
+  for (const auto& [id, image] : model.images) {
+    camera_distance = std::max(camera_distance, (CameraCenter(image.CamFromWorld()) - centre).norm());
+  }
+  std::vector<Eigen::Vector3d> room_points;
+  for (size_t k = 0; k < room; ++k) {
+    const double a = 2.399963 * static_cast<double>(k);  // golden-angle steps
+    if (k % 2 == 0) {  // the floor the object stands on, a disc twice its width
+      const double r = 2.0 * std::sqrt((static_cast<double>(k / 2) + 0.5) / static_cast<double>((room + 1) / 2));
+      room_points.emplace_back(centre.x() + r * extent.x() * std::cos(a), centre.y() + r * extent.y() * std::sin(a),
+                               box.min.z());
+    } else {  // the wall, at the object's heights
+      const double h = box.min.z() + extent.z() * std::fmod(0.618034 * static_cast<double>(k), 1.0);
+      room_points.emplace_back(centre.x() + 1.5 * camera_distance * std::cos(a),
+                               centre.y() + 1.5 * camera_distance * std::sin(a), h);
+    }
+  }
+  std::map<uint32_t, DepthBuffer> sees;  // what each photo sees of the object
   const CameraIntrinsics& lens = model.cameras.begin()->second.intrinsics;
+  for (const auto& [id, image] : model.images) sees.emplace(id, DepthBuffer(truth, image.CamFromWorld(), lens));
+  const double gap = 0.003 * extent.norm();  // the surface's own samples are not hidden by it
+  SceneTiePoints t;
   for (size_t i = 0; i < samples.size() + room; ++i) {
-    const bool on_floor = i >= samples.size();
-    const double a = 2.399963 * static_cast<double>(i);  // golden-angle spiral on the floor
-    const double r = on_floor ? std::sqrt((static_cast<double>(i - samples.size()) + 0.5) / static_cast<double>(room)) : 0.0;
-    const Eigen::Vector3d x =
-        on_floor ? Eigen::Vector3d(0.5 * (box.min.x() + box.max.x()) + 2.0 * (box.max.x() - box.min.x()) * r * std::cos(a),
-                                   0.5 * (box.min.y() + box.max.y()) + 2.0 * (box.max.y() - box.min.y()) * r * std::sin(a),
-                                   box.min.z() - 0.1 * (box.max.z() - box.min.z()))
-                 : samples[i];
+    const bool in_room = i >= samples.size();
+    const Eigen::Vector3d x = in_room ? room_points[i - samples.size()] : samples[i];
     const uint32_t track = static_cast<uint32_t>(t.points.size());
     int views = 0;
     for (const auto& [id, image] : model.images) {
       const Rigid3 cam = image.CamFromWorld();
       const Eigen::Vector3d xc = cam.rotation * x + cam.translation;
       if (!(xc.z() > 0)) continue;
-      // The near side only (a crude visibility: the sample's outward side faces the camera).
-      if (!on_floor) {
-        const Eigen::Vector3d centre = 0.5 * (box.min + box.max);
-        if ((x - centre).dot(CameraCenter(cam) - x) <= 0) continue;
-      }
       const Eigen::Vector2d xy = ImageFromCamera(lens, xc);
       if (xy.x() < 0 || xy.y() < 0 || xy.x() >= lens.width || xy.y() >= lens.height) continue;
+      if (sees.at(id).Hides(x, gap)) continue;
       t.seen[id].push_back({xy, track});
       ++views;
     }
+    if (in_room && views >= 3) ++t.room_seen_by_3;
     t.points.push_back(x);
   }
   return t;
@@ -410,6 +482,20 @@ testkit::ZipMembers PointCloudZip(const SceneTiePoints& t, bool old_names) {
   }
   if (!old_names) entries.push_back({"doc.xml", doc + "</point_cloud>"});
   return entries;
+}
+
+// masks.zip as Metashape writes it (doc.xml, one PNG per camera): the scene's true
+// silhouettes of its photos.
+testkit::ZipMembers MasksZip(const fs::path& scene, const ColmapModel& model) {
+  testkit::ZipMembers masks;
+  std::string doc = "<?xml version=\"1.0\"?><masks version=\"1.2.0\">";
+  for (const auto& [id, image] : model.images) {
+    const std::string name = StrCat("c", id, ".png");
+    masks.push_back({name, testkit::ReadText(scene / "photo_masks" / fs::path(image.name).stem().concat(".png"))});
+    doc += StrCat("<mask camera_id=\"", id, "\" path=\"", name, "\"/>");
+  }
+  masks.push_back({"doc.xml", doc + "</masks>"});
+  return masks;
 }
 
 // A Metashape .psx (NAME.files/project.zip -> 3/chunk.zip -> 3/0/frame.zip) of the scene,
@@ -489,9 +575,9 @@ TEST_F(ImportPszTest, TheProjectsOwnModelIsTheProxyTheActiveOneAndSimplified) {
   EXPECT_NE(g.proxy_passed_over[0].find("--mesh comes first"), std::string::npos);
 }
 
-// The tie-point route is Poisson on the points alone (no visual hull yet: that is
-// reconstruct's route, for masks, and a later step here): on this one-ring scene 1.86 dB
-// below the truth's views (the model route: +0.04 dB).
+// Without masks the tie points are the proxy alone (reconstruct's route without masks):
+// on this one-ring scene measured 0.81 dB below the truth's views (the model route:
+// +0.04 dB; with masks, below: 0.42 dB).
 TEST_F(ImportPszTest, TiePointsInPointCloudZipInBothStylesMakeTheProxy) {
   const SceneTiePoints tie = TiePointsOf(Scene(), *model_, 6000, 0);
   for (const bool old_names : {false, true}) {
@@ -507,23 +593,17 @@ TEST_F(ImportPszTest, TiePointsInPointCloudZipInBothStylesMakeTheProxy) {
     EXPECT_NE(s.proxy_route.find("tie points"), std::string::npos) << s.proxy_route;
     EXPECT_NE(s.proxy_route.find(old_names ? "points0.ply" : "point_cloud.zip:points.ply"), std::string::npos);
     testkit::ExpectSameCameras(ReadBundle(out / "bundle"), ReadBundle(Scene() / "bundle"), 1e-9, 1e-9);
-    testkit::ExpectHeldOutViewsLikeTheTruth(out / "bundle", Scene(), 2.0);
+    testkit::ExpectHeldOutViewsLikeTheTruth(out / "bundle", Scene(), 1.0);
   }
 }
 
-// masks.zip: into the bundle (through the lens's undistortion), and keeping the floor's
-// tie points out of the proxy.
+// masks.zip: into the bundle (through the lens's undistortion), keeping the room's tie
+// points out of the proxy, and carving the visual hull that fills and clips it, down to
+// the floor (reconstruct's route with masks).
 TEST_F(ImportPszTest, MasksZipGoesIntoTheBundleAndKeepsTheRoomOutOfTheProxy) {
   TempDir out;
   const SceneTiePoints tie = TiePointsOf(Scene(), *model_, 6000, 1500);
-  testkit::ZipMembers masks;
-  std::string doc = "<?xml version=\"1.0\"?><masks version=\"1.2.0\">";
-  for (const auto& [id, image] : model_->images) {
-    const std::string name = "c" + std::to_string(id) + ".png";
-    masks.push_back({name, testkit::ReadText(Scene() / "photo_masks" / (fs::path(image.name).stem().string() + ".png"))});
-    doc += "<mask camera_id=\"" + std::to_string(id) + "\" path=\"" + name + "\"/>";
-  }
-  masks.push_back({"doc.xml", doc + "</masks>"});
+  const testkit::ZipMembers masks = MasksZip(Scene(), *model_);
   const fs::path psx = WriteNestedProject(
       out / "p", *model_, Scene(), "<point_cloud path=\"point_cloud/point_cloud.zip\"/><masks path=\"masks/masks.zip\"/>",
       {{"point_cloud/point_cloud.zip", PointCloudZip(tie, false)}, {"masks/masks.zip", masks}});
@@ -534,13 +614,17 @@ TEST_F(ImportPszTest, MasksZipGoesIntoTheBundleAndKeepsTheRoomOutOfTheProxy) {
   const ImportPszSummary s = RunImportPsz(o);
   std::cout << "proxy: " << s.proxy_route << "\nmasks: " << s.masks << "\n";
   EXPECT_NE(s.masks.find(StrCat(model_->images.size(), " of ", model_->images.size(), " cameras")), std::string::npos);
-  // The floor's 1500 points, but for those no 3 cameras see and a few under the jug that
-  // project inside its outline (measured: 1484).
-  const size_t at = s.proxy_route.find(" outside the masks");
-  ASSERT_NE(at, std::string::npos) << s.proxy_route;
-  const size_t outside = std::stoul(s.proxy_route.substr(s.proxy_route.rfind(", ", at) + 2));
-  EXPECT_GE(outside, 1400u);
-  EXPECT_LE(outside, 1500u);
+  // The room's points that 3 or more cameras see are reliable and outside the masks.
+  const size_t reliable_at = s.proxy_route.find(" reliable points, ");
+  ASSERT_NE(reliable_at, std::string::npos) << s.proxy_route;
+  const size_t reliable = std::stoul(s.proxy_route.substr(s.proxy_route.rfind(' ', reliable_at - 1) + 1));
+  const size_t inside = std::stoul(s.proxy_route.substr(reliable_at + std::strlen(" reliable points, ")));
+  std::cout << "room points seen by 3+ cameras: " << tie.room_seen_by_3 << "\n";
+  EXPECT_GE(reliable - inside, tie.room_seen_by_3 * 95 / 100) << s.proxy_route;
+  // ... and the object's points at its outline that most of their photos put just outside.
+  EXPECT_LE(reliable - inside, tie.room_seen_by_3 + inside / 50) << s.proxy_route;
+  EXPECT_NE(s.proxy_route.find("visual hull"), std::string::npos) << s.proxy_route;
+  EXPECT_NE(s.proxy_route.find("on a floor under the object"), std::string::npos) << s.proxy_route;
   const Bundle imported = ReadBundle(out / "bundle");
   const Bundle truth = ReadBundle(Scene() / "bundle");
   ASSERT_EQ(imported.views.size(), truth.views.size());
@@ -558,19 +642,28 @@ TEST_F(ImportPszTest, MasksZipGoesIntoTheBundleAndKeepsTheRoomOutOfTheProxy) {
     }
     EXPECT_LT(differ, object / 20) << imported.views[i].name;
   }
-  // Measured 1.24 dB below the truth's views (the points alone, as above).
+  // Measured 0.42 dB below the truth's views (the bound: 0.5 dB).
   testkit::ExpectSameCameras(imported, truth, 1e-9, 1e-9);
-  testkit::ExpectHeldOutViewsLikeTheTruth(out / "bundle", Scene(), 2.0);
-
-  // Without the masks the floor's points would be meshed too: the proxy reaches out.
+  testkit::ExpectHeldOutViewsLikeTheTruth(out / "bundle", Scene(), 0.5);
+  // The proxy ends where the object does (measured: within 3.6% along each axis, the
+  // floor carved below it); without the masks the floor's points are meshed too (the
+  // cameras' ball keeps the wall out): it reaches 15% or more further.
   const fs::path bare = WriteNestedProject(out / "q", *model_, Scene(), "<point_cloud path=\"point_cloud/point_cloud.zip\"/>",
                                            {{"point_cloud/point_cloud.zip", PointCloudZip(tie, false)}});
   o.project = bare;
   o.output = out / "bare";
   RunImportPsz(o);
-  const double extent = (BoundingBox(ReadBundle(out / "bare").mesh).max - BoundingBox(ReadBundle(out / "bare").mesh).min).norm();
-  const double masked = (BoundingBox(imported.mesh).max - BoundingBox(imported.mesh).min).norm();
-  EXPECT_GT(extent, 1.5 * masked);
+  const auto extent = [](const TriangleMesh& mesh) {
+    const Aabb box = BoundingBox(mesh);
+    return Eigen::Vector3d(box.max - box.min);
+  };
+  const Eigen::Vector3d object = extent(ReadPly(Scene() / "mesh_gt.ply"));
+  const Eigen::Vector3d masked = extent(imported.mesh).cwiseQuotient(object);
+  const Eigen::Vector3d unmasked = extent(ReadBundle(out / "bare").mesh).cwiseQuotient(object);
+  std::cout << "extent against the object's: with masks " << masked.transpose() << ", without " << unmasked.transpose() << "\n";
+  EXPECT_LT(masked.maxCoeff(), 1.05);
+  EXPECT_GT(masked.minCoeff(), 0.97);
+  EXPECT_GT(unmasked.maxCoeff(), 1.15);
 }
 
 // A copied project: the frame names archives that are gone. Said, and the next source used.
@@ -593,20 +686,22 @@ TEST_F(ImportPszTest, ProductsTheFrameNamesButLacksAreNotedAndTheNextSourceServe
 
 }
 
-// Neither a model nor tie points (a project copied without its point cloud): the proxy
-// triangulated from the photos with the imported cameras held fixed, the cameras exact.
-// The views: measured 4.07 dB below the truth's (1011 points, Poisson alone: the visual
-// hull from masks that reconstruct adds is not in this route yet; the aim is 2
-// dB), held here to 4.5 dB. The scene: the CI capture pattern (66 photos in 5
-// rings) at 256 px through an OPENCV lens, as a museum's turntable session would give;
-// the 12-photo ring the other tests use leaves too few points seen by 3 photos.
+// Neither a model nor tie points (a project copied without its point cloud, its masks
+// kept): the proxy triangulated from the photos with the imported cameras held fixed,
+// then reconstruct's route with masks (visual hull); the cameras exact. The views:
+// measured 0.56 dB below the truth's (996 points inside the masks; without the masks,
+// the points alone: 4.10 dB), held to the 2 dB. The scene: the CI capture
+// pattern (66 photos in 5 rings) at 256 px through an OPENCV lens, as a museum's
+// turntable session would give; the 12-photo ring the other tests use leaves too few
+// points seen by 3 photos.
 TEST(ImportPszTriangulation, WithoutModelOrTiePointsTheProxyIsTriangulatedFromThePhotos) {
   if (!testkit::HaveColmap()) GTEST_SKIP() << "colmap is not installed";
   Progress::SetQuiet(true);
   const fs::path scene = testkit::LensScene("triangulation", "ci");
   const ColmapModel model = ReadColmapModel(scene / "colmap_gt");
   TempDir out;
-  const fs::path none = WriteNestedProject(out / "n", model, scene, "", {});
+  const fs::path none =
+      WriteNestedProject(out / "n", model, scene, "<masks path=\"masks/masks.zip\"/>", {{"masks/masks.zip", MasksZip(scene, model)}});
   ImportPszOptions o;
   o.project = none;
   o.output = out / "bundle";
@@ -616,8 +711,9 @@ TEST(ImportPszTriangulation, WithoutModelOrTiePointsTheProxyIsTriangulatedFromTh
   ASSERT_EQ(s.proxy_passed_over.size(), 1u);
   EXPECT_NE(s.proxy_passed_over[0].find("no model and no tie points"), std::string::npos) << s.proxy_passed_over[0];
   EXPECT_NE(s.proxy_route.find("triangulated from the photos with the cameras held fixed"), std::string::npos);
+  EXPECT_NE(s.proxy_route.find("inside the masks; visual hull"), std::string::npos) << s.proxy_route;
   testkit::ExpectSameCameras(ReadBundle(out / "bundle"), ReadBundle(scene / "bundle"), 1e-9, 1e-9);
-  testkit::ExpectHeldOutViewsLikeTheTruth(out / "bundle", scene, 4.5);
+  testkit::ExpectHeldOutViewsLikeTheTruth(out / "bundle", scene, 2.0);
   EXPECT_FALSE(fs::exists(out / "bundle.workspace"));
 }
 

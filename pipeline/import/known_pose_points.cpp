@@ -8,7 +8,6 @@
 #include "io/colmap/colmap_model.h"
 #include "io/core/atomic_file.h"
 #include "io/core/error.h"
-#include "io/image/mask.h"
 #include "pipeline/colmap/feature_budget.h"
 #include "pipeline/progress.h"
 
@@ -103,15 +102,13 @@ void WriteKnownPoseModel(const std::vector<BundleView>& views, const fs::path& d
 
 }  // namespace
 
-std::string KnownPosePoints::Describe() const {
-  return StrCat("triangulated from the photos with the cameras held fixed (", pairs, " overlapping pairs matched, ",
-                triangulated, " points, ", points.size(), " kept",
-                outside_masks > 0 ? StrCat(", ", outside_masks, " outside the masks left out") : "", ")");
+std::string DescribeTriangulation(const ColmapModel& model) {
+  return StrCat(model.points3D.size(), " points in ", model.images.size(), " views");
 }
 
-KnownPosePoints TriangulateWithKnownPoses(const ColmapInstallation& colmap, const std::vector<BundleView>& views,
-                                          const fs::path& bundle_dir, const fs::path& workspace,
-                                          const KnownPoseOptions& options) {
+ColmapModel TriangulateWithKnownPoses(const ColmapInstallation& colmap, const std::vector<BundleView>& views,
+                                      const fs::path& bundle_dir, const fs::path& workspace,
+                                      const KnownPoseOptions& options) {
   const fs::path images = bundle_dir / "images";
   const fs::path database = workspace / "database.db";
   fs::create_directories(workspace);
@@ -133,41 +130,7 @@ KnownPosePoints TriangulateWithKnownPoses(const ColmapInstallation& colmap, cons
              "--Mapper.ba_refine_focal_length", "0", "--Mapper.ba_refine_principal_point", "0",
              "--Mapper.ba_refine_extra_params", "0"},
             workspace / "point_triangulator.log", &progress);
-  const ColmapModel model = ReadColmapModel(triangulated);
-
-  KnownPosePoints out;
-  out.pairs = pairs.size();
-  out.triangulated = model.points3D.size();
-  std::map<std::string, const BundleView*> view_of;
-  for (const BundleView& v : views) view_of[v.image.filename().string()] = &v;
-  std::map<uint32_t, Image> masks;  // image id -> its undistorted mask, where it has one
-  for (const auto& [id, image] : model.images) {
-    const BundleView* v = view_of.at(image.name);
-    if (!v->mask.empty()) masks.emplace(id, ReadMask(bundle_dir / v->mask));
-  }
-  for (const auto& [id, point] : model.points3D) {
-    if (static_cast<int>(point.track.size()) < options.min_views || !(point.error <= options.max_error_px)) continue;
-    SeenPoint seen;
-    seen.xyz = point.xyz;
-    int inside = 0, counted = 0;
-    for (const ColmapTrackElement& t : point.track) {
-      const ColmapImage& image = model.images.at(t.image_id);
-      seen.seen_from.push_back(CameraCenter(image.CamFromWorld()));
-      if (const auto mask = masks.find(t.image_id); mask != masks.end()) {
-        const Eigen::Vector2d xy = image.points2D.at(t.point2D_idx).xy;
-        const Image& m = mask->second;
-        inside += m.at(std::clamp(static_cast<int>(xy.x()), 0, m.width - 1),
-                       std::clamp(static_cast<int>(xy.y()), 0, m.height - 1), 0) > 0.5f;
-        ++counted;
-      }
-    }
-    if (counted > 0 && 2 * inside <= counted) {
-      ++out.outside_masks;
-      continue;
-    }
-    out.points.push_back(std::move(seen));
-  }
-  return out;
+  return ReadColmapModel(triangulated);
 }
 
 }  // namespace ulr

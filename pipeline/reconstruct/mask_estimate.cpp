@@ -13,7 +13,7 @@
 #include "io/geometry/camera_model.h"
 #include "io/image/image.h"
 #include "pipeline/progress.h"
-#include "pipeline/reconstruct/parallel_for.h"
+#include "pipeline/proxy/parallel_for.h"
 
 namespace ulr {
 namespace fs = std::filesystem;

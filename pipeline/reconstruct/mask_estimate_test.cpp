@@ -12,7 +12,7 @@
 #include "io/image/image.h"
 #include "io/image/mask.h"
 #include "pipeline/progress.h"
-#include "pipeline/reconstruct/parallel_for.h"
+#include "pipeline/proxy/parallel_for.h"
 #include "tests/temp_dir.h"
 
 namespace ulr {

@@ -17,7 +17,7 @@
 #include "io/image/image.h"
 #include "io/image/mask.h"
 #include "pipeline/progress.h"
-#include "pipeline/reconstruct/field_sampling.h"
+#include "pipeline/proxy/field_sampling.h"
 
 namespace ulr {
 namespace fs = std::filesystem;

@@ -33,13 +33,14 @@
 #include "pipeline/colmap/workspace.h"
 #include "pipeline/import/photo_bundle.h"
 #include "pipeline/progress.h"
-#include "pipeline/reconstruct/inner_walls.h"
+#include "pipeline/proxy/inner_walls.h"
 #include "pipeline/reconstruct/input_checks.h"
 #include "pipeline/reconstruct/mask_estimate.h"
 #include "pipeline/reconstruct/photo_refinement.h"
 #include "pipeline/reconstruct/photo_survey.h"
-#include "pipeline/reconstruct/proxy_points.h"
-#include "pipeline/reconstruct/visual_hull.h"
+#include "pipeline/proxy/proxy_points.h"
+#include "pipeline/proxy/sparse_proxy.h"
+#include "pipeline/proxy/visual_hull.h"
 #include "pipeline/reconstruct/workspace_stage.h"
 
 namespace ulr {
@@ -255,22 +256,6 @@ std::string MatchByPlan(const ColmapInstallation& colmap, const PhotoSurvey& sur
   }
   fs::remove(workspace / "matching_pairs_chunk.txt");
   return StrCat("plan: ", plan.Describe(n), ", guided; capture order from ", survey.capture_order_source);
-}
-
-// Masks the others overruled are worth a look: a mask that cuts into the object still
-// gates that photo's weight in the bundle, so the render there shows the cut.
-void WarnOfOverruledMasks(const VisualHull& hull) {
-  if (hull.overruled.empty() || Progress::Quiet()) return;
-  std::string names;
-  for (size_t i = 0; i < hull.overruled.size() && i < 8; ++i) {
-    names += StrCat(i ? ", " : "", hull.overruled[i].image, " (", Fixed(100 * hull.overruled[i].share, 1), "%)");
-  }
-  if (hull.overruled.size() > 8) names += StrCat(" and ", hull.overruled.size() - 8, " more");
-  std::fprintf(stderr,
-               "reconstruct: warning: %zu masks cut away parts of the object the other photos see (share of the "
-               "visual hull only that mask would carve): %s; the proxy keeps those parts, but each of these "
-               "photos' own mask still limits where it blends\n",
-               hull.overruled.size(), names.c_str());
 }
 
 // The masks the proxy and the bundle use, and what made them (for the proxy stage's key:
@@ -595,74 +580,21 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
     summary.proxy_route = "--mesh " + options.mesh.string();
   } else {
     const bool dense = options.proxy == "dense" || (options.proxy == "auto" && colmap.cuda);
-    std::string selection;
-    TriangleMesh sparse_cloud;  // the measured points (sparse or dense), for meshing and coverage
-    std::vector<uint64_t> ids;  // the sparse points among them (dense points have no tracks)
-    std::vector<uint64_t> outside_masks;  // the reliable points not on the object (a stand, the room)
+    PointProxyInputs in;
+    in.model = &model;
     if (dense) {
-      sparse_cloud = DenseStereoPoints(colmap, final_model, fs::absolute(options.photos).lexically_normal(), workspace, 2000);
-      selection = StrCat("dense stereo: ", sparse_cloud.vertices.size(), " fused points");
-    } else {
-      ids = ReliablePoints(model, 2.0 * pixel_scale);
-      selection = StrCat("sparse: ", ids.size(), " reliable points");
-      if (!masks.empty()) {
-        const std::vector<uint64_t> reliable = std::move(ids);
-        ids = PointsInsideMasks(model, reliable, masks);
-        std::set_difference(reliable.begin(), reliable.end(), ids.begin(), ids.end(), std::back_inserter(outside_masks));
-        selection += StrCat(", ", ids.size(), " inside the masks");
-      }
-      sparse_cloud = OrientedPoints(model, ids);
+      in.dense = DenseStereoPoints(colmap, final_model, fs::absolute(options.photos).lexically_normal(), workspace, 2000);
     }
-    if ((masks.empty() || dense) && !CropToWhereCamerasLook(model, sparse_cloud, &selection)) {
-      selection += "; all kept (the cameras do not converge on one place)";
-    }
-    if (sparse_cloud.vertices.size() < 100) {
-      throw Error(StrCat("reconstruct: only ", sparse_cloud.vertices.size(),
-                         " reliable points: too few for a proxy mesh; pass --mesh"));
-    }
-    TriangleMesh cloud = sparse_cloud;
-    std::optional<VisualHull> hull;
-    MaskOffsets offsets;
-    HullVoting voting;  // its defaults: measured in docs/benchmarks.md ("Issue 12")
-    // Estimated masks err where their offsets do not show it (a dot of the wall taken in,
-    // a handle cut by a highlight), so they never earn the tighter share that agreeing
-    // masks get: 2.2-2.6 dB below the truth with it, 1.6-1.9 without (docs/benchmarks.md).
-    if (proxy_masks.estimated) voting.agreeing_share = voting.min_veto_share;
-    if (!masks.empty()) {
-      hull = AddVisualHull(model, ids, outside_masks, masks, std::stoi(threads), cloud, &selection, voting, offsets);
-      WarnOfOverruledMasks(*hull);
-    }
-    // With masks, faces must lie inside every silhouette, to 1.5 voxels: the Poisson
-    // surface wanders about half a percent of the radius around the true one, so a
-    // tighter clip cuts those faces out and punches holes (held-out PSNR against the
-    // clip's width: docs/benchmarks.md).
-    InsideTest inside;
-    if (hull) {
-      inside = [&, tolerance = 1.5 * hull->grid.cell_size](const TriangleMesh& centroids) {
-        const std::vector<double> distance =
-            SilhouetteDistance(centroids.vertices, model, masks, std::stoi(threads), hull->voting, offsets);
-        std::vector<bool> flags(distance.size());
-        for (size_t i = 0; i < distance.size(); ++i) flags[i] = std::isfinite(distance[i]) && distance[i] >= -tolerance;
-        return flags;
-      };
-    }
-    PoissonProxy poisson = MeshWithPoisson(colmap, cloud, sparse_cloud, inside, workspace, threads, proxy.Done());
-    proxy_reused = !poisson.ran;
-    mesh = std::move(poisson.mesh);
-    summary.proxy_route = StrCat("points (", selection, ") + ", poisson.route);
-    if (!dense) {
-      // The space the photos see through: faces that hide measured points from photos
-      // that saw past them (the rule that drops hull samples). The lid Poisson lays over
-      // a bowl's opening survives the silhouettes' clip near the rim; a shell's rim is
-      // cut back through it before the inner wall joins there.
-      CentroidTest free_space;
-      if (hull) {
-        free_space = [&, margin = kHullSlackVoxels * hull->grid.cell_size](const TriangleMesh& centroids) {
-          return HidesSeenPoints(centroids, model, ids, margin);
-        };
-      }
-      summary.proxy_route += "; " + AddInnerWalls(mesh, SeenPoints(model, ids), free_space).Describe();
-    }
+    in.masks = masks;
+    in.masks_estimated = proxy_masks.estimated;
+    in.max_error_px = 2.0 * pixel_scale;
+    in.threads = std::stoi(threads);
+    in.workspace = workspace;
+    in.reuse = proxy.Done();
+    PointProxy point_proxy = MeshProxyFromPoints(colmap, in);
+    proxy_reused = !point_proxy.ran;
+    mesh = std::move(point_proxy.mesh);
+    summary.proxy_route = point_proxy.route;
   }
   proxy.Finish(proxy_reused);
 

@@ -1,4 +1,4 @@
-#include "pipeline/reconstruct/inner_walls.h"
+#include "pipeline/proxy/inner_walls.h"
 
 #include <gtest/gtest.h>
 

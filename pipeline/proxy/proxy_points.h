@@ -12,7 +12,8 @@
 #include "io/geometry/mesh.h"
 #include "io/geometry/voxel_grid.h"
 #include "pipeline/colmap/poisson_proxy.h"
-#include "pipeline/reconstruct/visual_hull.h"
+#include "pipeline/proxy/floor_plane.h"
+#include "pipeline/proxy/visual_hull.h"
 
 namespace ulr {
 
@@ -56,8 +57,9 @@ std::vector<SeenPoint> SeenPoints(const ColmapModel& model, const std::vector<ui
 // others overruled; `offsets` gets each mask's offset against the others (the clip must
 // read the masks through them too). `occluder_ids`: the sparse points not on the object
 // (outside the masks), which hide it from photos they stand in front of (HullOcclusion).
+// `floor` (may be null): the plane the object stands on; the hull ends there.
 VisualHull AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& point_ids,
-                         const std::vector<uint64_t>& occluder_ids,
+                         const std::vector<uint64_t>& occluder_ids, const FloorPlane* floor,
                          const std::filesystem::path& masks, int threads, TriangleMesh& cloud, std::string* note,
                          const HullVoting& voting, MaskOffsets& offsets);
 

@@ -1,4 +1,4 @@
-#include "pipeline/reconstruct/visual_hull.h"
+#include "pipeline/proxy/visual_hull.h"
 
 #include <gtest/gtest.h>
 

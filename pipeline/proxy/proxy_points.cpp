@@ -1,4 +1,4 @@
-#include "pipeline/reconstruct/proxy_points.h"
+#include "pipeline/proxy/proxy_points.h"
 
 #include <algorithm>
 #include <map>
@@ -9,7 +9,7 @@
 #include "io/image/image.h"
 #include "io/image/mask.h"
 #include "pipeline/colmap/poisson_proxy.h"
-#include "pipeline/reconstruct/visual_hull.h"
+#include "pipeline/proxy/visual_hull.h"
 
 namespace ulr {
 namespace fs = std::filesystem;
@@ -123,7 +123,7 @@ TriangleMesh OrientedPoints(const ColmapModel& model, const std::vector<uint64_t
 // and sparse points outside the hull (mismatches) leave it. Returns the hull, whose
 // voxel size sets the clip's tolerance.
 VisualHull AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& point_ids,
-                         const std::vector<uint64_t>& occluder_ids, const fs::path& masks,
+                         const std::vector<uint64_t>& occluder_ids, const FloorPlane* floor, const fs::path& masks,
                          int threads, TriangleMesh& cloud, std::string* note, const HullVoting& voting,
                          MaskOffsets& offsets) {
   Aabb box = BoundingBox(cloud);
@@ -146,6 +146,22 @@ VisualHull AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& 
     tighter.min_veto_share = voted.agreeing_share;
     carved = CarveVisualHull(model, masks, box, kResolution, threads, tighter, offsets);
     carved.rule += " (the masks agree: the tighter share)";
+  }
+  // Below the floor is not the object (it stands on the floor, the cameras above), yet
+  // no silhouette carves the space under its base that the photos see it over. The
+  // plane itself, not its tolerance: the object's base is on it.
+  size_t below_floor = 0;
+  if (floor != nullptr) {
+    VoxelGrid& grid = carved.grid;
+    for (int z = 0; z < grid.size.z(); ++z)
+      for (int y = 0; y < grid.size.y(); ++y)
+        for (int x = 0; x < grid.size.x(); ++x) {
+          const size_t i = grid.Index(x, y, z);
+          if (grid.occupied[i] && floor->Height(grid.Center(x, y, z)) < 0) {
+            grid.occupied[i] = 0;
+            ++below_floor;
+          }
+        }
   }
   const VoxelGrid& hull = carved.grid;
   VoxelGrid sparse = hull;  // same lattice, marking voxels with sparse points
@@ -176,7 +192,8 @@ VisualHull AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& 
     kept.colors.push_back(samples.colors[i]);
     ++filled;
   }
-  *note += StrCat("; visual hull ", hull.size.x(), "x", hull.size.y(), "x", hull.size.z(), ": ", outside,
+  *note += StrCat("; visual hull ", hull.size.x(), "x", hull.size.y(), "x", hull.size.z(),
+                  floor != nullptr ? StrCat(" (", below_floor, " voxels below the floor carved)") : std::string(), ": ", outside,
                   " points outside it dropped; of ", outline.vertices.size(), " samples of its outline, ", opened,
                   " hid points the photos see past them and ", filled, " fill the gaps; mesh clipped to it (",
                   carved.Describe(), "; ", DescribeMaskOffsets(offsets), ")");

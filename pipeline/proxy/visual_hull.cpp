@@ -1,4 +1,4 @@
-#include "pipeline/reconstruct/visual_hull.h"
+#include "pipeline/proxy/visual_hull.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,8 +14,8 @@
 #include "io/image/image.h"
 #include "io/image/mask.h"
 #include "pipeline/progress.h"
-#include "pipeline/reconstruct/field_sampling.h"
-#include "pipeline/reconstruct/parallel_for.h"
+#include "pipeline/proxy/field_sampling.h"
+#include "pipeline/proxy/parallel_for.h"
 
 namespace ulr {
 

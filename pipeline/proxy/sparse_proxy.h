@@ -1,0 +1,41 @@
+// The proxy from measured points, the route `ulr reconstruct` takes and `ulr import-psz`
+// shares: reliable sparse points (inside the masks, where there are masks; else where the
+// cameras look), or fused dense points; with masks, the visual hull voted from them fills
+// what the points leave open and clips the surface to the silhouettes; poisson_mesher;
+// then, for sparse points, the inner wall of an open shell.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "io/colmap/colmap_model.h"
+#include "io/geometry/mesh.h"
+#include "pipeline/colmap/colmap_cli.h"
+
+namespace ulr {
+
+struct PointProxyInputs {
+  const ColmapModel* model = nullptr;   // the cameras, and the sparse points with their tracks
+  std::optional<TriangleMesh> dense;    // fused dense points, used instead of the sparse ones
+  // Object masks of every image (any naming FindMask knows, by the model's image names),
+  // or empty.
+  std::filesystem::path masks;
+  bool masks_estimated = false;         // estimated masks never earn the tighter share agreeing ones get
+  double max_error_px = 2.0;            // sparse points reprojecting farther are not reliable
+  int threads = 1;
+  std::filesystem::path workspace;      // poisson_mesher's files
+  bool reuse = false;                   // meshes an earlier run left in `workspace` may serve (same points)
+  std::string command = "reconstruct";  // names the warnings and errors
+};
+
+struct PointProxy {
+  TriangleMesh mesh;
+  std::string route;  // "points (sparse: 3653 reliable points, ...) + poisson_mesher (...); ..."
+  bool ran = false;   // false: poisson_mesher's earlier meshes were reused
+};
+
+// Throws ulr::Error (naming `command`) when fewer than 100 points remain.
+PointProxy MeshProxyFromPoints(const ColmapInstallation& colmap, const PointProxyInputs& in);
+
+}  // namespace ulr
