@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <map>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -23,6 +25,7 @@
 #include "io/image/mask.h"
 #include "pipeline/import/known_pose_points.h"
 #include "pipeline/import/photo_bundle.h"
+#include "pipeline/proxy/mask_estimate.h"
 #include "pipeline/proxy/proxy_points.h"
 #include "pipeline/proxy/sparse_proxy.h"
 
@@ -193,6 +196,44 @@ std::string Plural(size_t n, const char* one, const char* many) { return StrCat(
 
 }  // namespace
 
+// For a project without masks: the object's masks estimated from the undistorted views
+// (proxy/mask_estimate.h, seeded by `model`'s points where the cameras look, as
+// reconstruct seeds them) into the workspace for the proxy, and into the bundle as its
+// views' masks (within the lens's valid area where it has one). Nothing when asked not
+// to, or when the cameras do not look at one place.
+void EstimateMasks(const ColmapModel& model, const ImportPszOptions& options, const fs::path& staging,
+                   const fs::path& workspace, UndistortedPhotos& undistorted, PointProxyInputs& in,
+                   ImportPszSummary& summary) {
+  if (!options.estimate_masks) return;
+  const std::optional<LookedAtBall> ball = WhereCamerasLook(model);
+  if (!ball) {
+    summary.masks = "none (the cameras do not converge on one place: no object to estimate masks of)";
+    return;
+  }
+  const std::vector<uint64_t> reliable = ReliablePoints(model, 2.0);
+  const std::vector<uint64_t> object = PointsInBall(model, reliable, *ball);
+  std::vector<uint64_t> room;
+  std::set_difference(reliable.begin(), reliable.end(), object.begin(), object.end(), std::back_inserter(room));
+  const fs::path folder = workspace / "estimated_masks";
+  fs::remove_all(folder);
+  MaskEstimateOptions estimate;
+  estimate.threads = in.threads;
+  const fs::path images = staging / undistorted.views.front().image.parent_path();
+  summary.masks = EstimateObjectMasks(model, images, object, room, folder, estimate).Describe();
+  for (BundleView& view : undistorted.views) {
+    Image mask = ReadMask(RequireMask(folder, view.image.filename().string()));
+    if (!view.mask.empty()) {  // the lens's valid area: no photo there
+      const Image valid = ReadMask(staging / view.mask);
+      for (size_t k = 0; k < mask.data.size() && k < valid.data.size(); ++k) mask.data[k] = std::min(mask.data[k], valid.data[k]);
+    }
+    view.mask = fs::path("masks") / (view.name + ".png");
+    fs::create_directories((staging / view.mask).parent_path());
+    WriteImage(staging / view.mask, mask);
+  }
+  in.masks = folder;
+  in.masks_estimated = true;
+}
+
 ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   options.Check();
@@ -306,7 +347,7 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
 
   // The photos undistorted into the bundle first: triangulation works on them.
   AtomicDirectory out(options.output, {options.force, {kBundleFileName}});
-  const UndistortedPhotos undistorted = UndistortPhotos(photos, {options.holdout_every, options.max_size}, out.staging());
+  UndistortedPhotos undistorted = UndistortPhotos(photos, {options.holdout_every, options.max_size}, out.staging());
 
   // Proxy: --mesh, else the project's model, else its tie points, else points
   // triangulated from the photos; whatever is passed over is said, with why.
@@ -361,6 +402,7 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
     if (reliable >= 100) {
       PointProxyInputs in = proxy_inputs;
       in.model = &tie_model;
+      if (project.masks.empty()) EstimateMasks(tie_model, options, out.staging(), workspace.Path(), undistorted, in, summary);
       PointProxy proxy = MeshProxyFromPoints(FindColmap(), in);
       mesh = std::move(proxy.mesh);
       summary.proxy_route = StrCat("the project's tie points (", project.tie_points_source, ": ", tie_points, ") as ",
@@ -380,6 +422,7 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
         TriangulateWithKnownPoses(colmap, undistorted.views, out.staging(), workspace.Path() / "triangulation", known);
     PointProxyInputs in = proxy_inputs;
     in.model = &triangulated;
+    if (project.masks.empty()) EstimateMasks(triangulated, options, out.staging(), workspace.Path(), undistorted, in, summary);
     PointProxy proxy;
     try {
       proxy = MeshProxyFromPoints(colmap, in);

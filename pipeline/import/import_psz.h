@@ -9,9 +9,10 @@
 //
 // The proxy, in this order: --mesh; the project's own model (model.zip, the active one;
 // simplified to max_faces); its tie points (flat tables or point_cloud.zip, seen by 3+
-// cameras within 2 px, inside the masks where the project has them) meshed by Poisson;
-// else points triangulated from the undistorted photos with the imported cameras held
-// fixed (known_pose_points.h), meshed the same way.
+// cameras within 2 px); else points triangulated from the undistorted photos with the
+// imported cameras held fixed (known_pose_points.h). Points go through reconstruct's
+// route (proxy/sparse_proxy.h): with the project's masks (or, if asked, masks estimated
+// from the photos), the points inside them, the visual hull, the floor; Poisson.
 // The project's masks (masks.zip) go into the bundle through the same undistortion.
 #pragma once
 
@@ -44,6 +45,14 @@ struct ImportPszOptions {
   int max_size = 0;                 // longest side of undistorted images (0: keep)
   int threads = 0;                  // poisson_mesher threads; 0: all cores
   bool force = false;               // replace an existing bundle
+  // Where the project has no masks and the proxy is made from points: the object's masks
+  // estimated from the undistorted photos as reconstruct estimates them (GrabCut seeded
+  // by the points where the cameras look, proxy/mask_estimate.h), for the visual hull
+  // and the bundle's views. Off by default, unlike reconstruct's: a project need not be
+  // of one object on a background (dbat's c4040z, a test field filling the photos: its
+  // held-out photos 25.5 dB with the points alone, 16.0 dB with estimated masks), and
+  // on the synthetic jug they gain only 0.2 dB (docs/benchmarks.md).
+  bool estimate_masks = false;
   void Check() const;
 };
 

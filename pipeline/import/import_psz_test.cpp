@@ -128,6 +128,24 @@ class ImportPszTest : public ::testing::Test {
     testkit::ExpectSameCameras(imported, truth, 1e-9, 1e-9);
     testkit::ExpectHeldOutViewsLikeTheTruth(bundle_dir, Scene(), 0.5);
   }
+  // Every view of `imported` (in `dir`) has a mask differing from the truth's view's in
+  // under `share` of the truth's object pixels.
+  static void ExpectMasksLikeTheTruth(const Bundle& imported, const fs::path& dir, double share) {
+    const Bundle truth = ReadBundle(Scene() / "bundle");
+    ASSERT_EQ(imported.views.size(), truth.views.size());
+    for (size_t i = 0; i < imported.views.size(); ++i) {
+      ASSERT_FALSE(imported.views[i].mask.empty()) << imported.views[i].name;
+      const Image a = ReadMask(dir / imported.views[i].mask);
+      const Image b = ReadMask(Scene() / "bundle" / truth.views[i].mask);
+      ASSERT_EQ(a.data.size(), b.data.size()) << imported.views[i].name;
+      size_t differ = 0, object = 0;
+      for (size_t k = 0; k < a.data.size(); ++k) {
+        differ += (a.data[k] > 0.5f) != (b.data[k] > 0.5f);
+        object += b.data[k] > 0.5f;
+      }
+      EXPECT_LT(static_cast<double>(differ), share * static_cast<double>(object)) << imported.views[i].name;
+    }
+  }
   static fs::path* scene_;
   static ColmapModel* model_;
 };
@@ -529,6 +547,23 @@ fs::path WriteNestedProject(const fs::path& dir, const ColmapModel& model, const
   return dir / "scan.psx";
 }
 
+// A nested project whose frame holds only point_cloud.zip with `tie`.
+fs::path PointCloudProject(const fs::path& dir, const ColmapModel& model, const fs::path& scene, const SceneTiePoints& tie,
+                           bool old_names = false) {
+  return WriteNestedProject(dir, model, scene, "<point_cloud path=\"point_cloud/point_cloud.zip\"/>",
+                            {{"point_cloud/point_cloud.zip", PointCloudZip(tie, old_names)}});
+}
+
+// Options to import `project` into `output` with poisson_mesher on one thread: beside
+// CTest's other tests 18 s, not 35 s at 2 threads, with the 2 cores busy.
+ImportPszOptions OneThreadImport(const fs::path& project, const fs::path& output) {
+  ImportPszOptions o;
+  o.project = project;
+  o.output = output;
+  o.threads = 1;
+  return o;
+}
+
 // model.zip: <model><mesh path>, the mesh in chunk coordinates.
 testkit::ZipMembers ModelZip(const TriangleMesh& mesh, const fs::path& scratch) {
   WritePly(scratch, mesh);
@@ -577,24 +612,41 @@ TEST_F(ImportPszTest, TheProjectsOwnModelIsTheProxyTheActiveOneAndSimplified) {
 
 // Without masks the tie points are the proxy alone (reconstruct's route without masks):
 // on this one-ring scene measured 0.81 dB below the truth's views (the model route:
-// +0.04 dB; with masks, below: 0.42 dB).
+// +0.04 dB; the project's masks, below: 0.42 dB; masks estimated, below: 0.60 dB).
 TEST_F(ImportPszTest, TiePointsInPointCloudZipInBothStylesMakeTheProxy) {
   const SceneTiePoints tie = TiePointsOf(Scene(), *model_, 6000, 0);
   for (const bool old_names : {false, true}) {
     TempDir out;
-    const fs::path psx = WriteNestedProject(out / "p", *model_, Scene(), "<point_cloud path=\"point_cloud/point_cloud.zip\"/>",
-                                            {{"point_cloud/point_cloud.zip", PointCloudZip(tie, old_names)}});
-    ImportPszOptions o;
-    o.project = psx;
-    o.output = out / "bundle";
-    o.threads = 1;  // poisson_mesher beside CTest's other tests: 18 s, not 35 s, with 2 cores busy
-    const ImportPszSummary s = RunImportPsz(o);
+    const ImportPszSummary s =
+        RunImportPsz(OneThreadImport(PointCloudProject(out / "p", *model_, Scene(), tie, old_names), out / "bundle"));
     std::cout << (old_names ? "points0.ply style: " : "points.ply style: ") << s.proxy_route << "\n";
     EXPECT_NE(s.proxy_route.find("tie points"), std::string::npos) << s.proxy_route;
     EXPECT_NE(s.proxy_route.find(old_names ? "points0.ply" : "point_cloud.zip:points.ply"), std::string::npos);
+    EXPECT_TRUE(s.masks.empty()) << s.masks;
+    EXPECT_EQ(s.proxy_route.find("visual hull"), std::string::npos) << s.proxy_route;
     testkit::ExpectSameCameras(ReadBundle(out / "bundle"), ReadBundle(Scene() / "bundle"), 1e-9, 1e-9);
     testkit::ExpectHeldOutViewsLikeTheTruth(out / "bundle", Scene(), 1.0);
   }
+}
+
+// --estimate-masks: a project without masks gets them from its photos (GrabCut seeded by
+// the tie points), for the visual hull and the bundle's views. Measured 0.60 dB below
+// the truth's views (the points alone: 0.81 dB).
+TEST_F(ImportPszTest, EstimatedMasksMakeTheHullAndGoIntoTheBundle) {
+  const SceneTiePoints tie = TiePointsOf(Scene(), *model_, 6000, 0);
+  TempDir out;
+  ImportPszOptions o = OneThreadImport(PointCloudProject(out / "p", *model_, Scene(), tie), out / "bundle");
+  o.estimate_masks = true;
+  const ImportPszSummary s = RunImportPsz(o);
+  std::cout << "proxy: " << s.proxy_route << "\nmasks: " << s.masks << "\n";
+  EXPECT_NE(s.masks.find(StrCat("estimated by GrabCut from the sparse points for ", model_->images.size(), " photos")),
+            std::string::npos) << s.masks;
+  EXPECT_NE(s.proxy_route.find("visual hull"), std::string::npos) << s.proxy_route;
+  const Bundle imported = ReadBundle(out / "bundle");
+  const Bundle truth = ReadBundle(Scene() / "bundle");
+  ExpectMasksLikeTheTruth(imported, out / "bundle", 0.1);  // estimates: off by the outline's band at most
+  testkit::ExpectSameCameras(imported, truth, 1e-9, 1e-9);
+  testkit::ExpectHeldOutViewsLikeTheTruth(out / "bundle", Scene(), 0.8);
 }
 
 // masks.zip: into the bundle (through the lens's undistortion), keeping the room's tie
@@ -607,11 +659,7 @@ TEST_F(ImportPszTest, MasksZipGoesIntoTheBundleAndKeepsTheRoomOutOfTheProxy) {
   const fs::path psx = WriteNestedProject(
       out / "p", *model_, Scene(), "<point_cloud path=\"point_cloud/point_cloud.zip\"/><masks path=\"masks/masks.zip\"/>",
       {{"point_cloud/point_cloud.zip", PointCloudZip(tie, false)}, {"masks/masks.zip", masks}});
-  ImportPszOptions o;
-  o.project = psx;
-  o.output = out / "bundle";
-  o.threads = 1;  // poisson_mesher beside CTest's other tests: 18 s, not 35 s, with 2 cores busy
-  const ImportPszSummary s = RunImportPsz(o);
+  const ImportPszSummary s = RunImportPsz(OneThreadImport(psx, out / "bundle"));
   std::cout << "proxy: " << s.proxy_route << "\nmasks: " << s.masks << "\n";
   EXPECT_NE(s.masks.find(StrCat(model_->images.size(), " of ", model_->images.size(), " cameras")), std::string::npos);
   // The room's points that 3 or more cameras see are reliable and outside the masks.
@@ -627,32 +675,18 @@ TEST_F(ImportPszTest, MasksZipGoesIntoTheBundleAndKeepsTheRoomOutOfTheProxy) {
   EXPECT_NE(s.proxy_route.find("on a floor under the object"), std::string::npos) << s.proxy_route;
   const Bundle imported = ReadBundle(out / "bundle");
   const Bundle truth = ReadBundle(Scene() / "bundle");
-  ASSERT_EQ(imported.views.size(), truth.views.size());
-  for (size_t i = 0; i < imported.views.size(); ++i) {
-    ASSERT_FALSE(imported.views[i].mask.empty());
-    // The undistorted mask against the truth's (rendered through an ideal lens): equal
-    // but for the outline's pixels.
-    const Image a = ReadMask(out / "bundle" / imported.views[i].mask);
-    const Image b = ReadMask(Scene() / "bundle" / truth.views[i].mask);
-    ASSERT_EQ(a.width, b.width);
-    size_t differ = 0, object = 0;
-    for (size_t k = 0; k < a.data.size(); ++k) {
-      differ += (a.data[k] > 0.5f) != (b.data[k] > 0.5f);
-      object += b.data[k] > 0.5f;
-    }
-    EXPECT_LT(differ, object / 20) << imported.views[i].name;
-  }
+  // The undistorted masks against the truth's (rendered through an ideal lens): equal
+  // but for the outline's pixels.
+  ExpectMasksLikeTheTruth(imported, out / "bundle", 0.05);
   // Measured 0.42 dB below the truth's views (the bound: 0.5 dB).
   testkit::ExpectSameCameras(imported, truth, 1e-9, 1e-9);
   testkit::ExpectHeldOutViewsLikeTheTruth(out / "bundle", Scene(), 0.5);
   // The proxy ends where the object does (measured: within 3.6% along each axis, the
   // floor carved below it); without the masks the floor's points are meshed too (the
   // cameras' ball keeps the wall out): it reaches 15% or more further.
-  const fs::path bare = WriteNestedProject(out / "q", *model_, Scene(), "<point_cloud path=\"point_cloud/point_cloud.zip\"/>",
-                                           {{"point_cloud/point_cloud.zip", PointCloudZip(tie, false)}});
-  o.project = bare;
-  o.output = out / "bare";
-  RunImportPsz(o);
+  const ImportPszSummary b = RunImportPsz(OneThreadImport(PointCloudProject(out / "q", *model_, Scene(), tie), out / "bare"));
+  EXPECT_TRUE(b.masks.empty()) << b.masks;
+  EXPECT_EQ(b.proxy_route.find("visual hull"), std::string::npos) << b.proxy_route;
   const auto extent = [](const TriangleMesh& mesh) {
     const Aabb box = BoundingBox(mesh);
     return Eigen::Vector3d(box.max - box.min);
@@ -674,11 +708,7 @@ TEST_F(ImportPszTest, ProductsTheFrameNamesButLacksAreNotedAndTheNextSourceServe
                                           "<model path=\"model/model.zip\"/><masks path=\"masks/masks.zip\"/>"
                                           "<point_cloud path=\"point_cloud/point_cloud.zip\"/>",
                                           {{"point_cloud/point_cloud.zip", PointCloudZip(tie, false)}});
-  ImportPszOptions o;
-  o.project = psx;
-  o.output = out / "bundle";
-  o.threads = 1;  // poisson_mesher beside CTest's other tests: 18 s, not 35 s, with 2 cores busy
-  const ImportPszSummary s = RunImportPsz(o);
+  const ImportPszSummary s = RunImportPsz(OneThreadImport(psx, out / "bundle"));
   ASSERT_EQ(s.notes.size(), 2u);
   EXPECT_NE(s.notes[0].find("model.zip, which is missing"), std::string::npos) << s.notes[0];
   EXPECT_NE(s.notes[1].find("masks.zip, which are missing"), std::string::npos) << s.notes[1];
@@ -868,7 +898,7 @@ TEST(ImportPszRealData, C4040zPhotosByFileNameAndTiePointProxy) {
   const EvalReport report = RunEval(eval);
   std::cout << "c4040z held-out photos: " << report.mean_psnr_db << " dB\n";
   EXPECT_EQ(report.views.size(), 4u);
-  EXPECT_GT(report.mean_psnr_db, 15.0);
+  EXPECT_GT(report.mean_psnr_db, 24.0);  // measured 25.47 dB (with masks estimated by GrabCut: 16.02)
 }
 
 TEST(ImportPszRealData, MetashapeNestedProjectsParse) {

@@ -9,6 +9,7 @@
 #include "io/core/atomic_file.h"
 #include "io/core/error.h"
 #include "pipeline/colmap/feature_budget.h"
+#include "pipeline/colmap/pair_matching.h"
 #include "pipeline/progress.h"
 
 namespace ulr {
@@ -61,26 +62,6 @@ std::vector<std::pair<std::string, std::string>> OverlappingPairs(const std::vec
   return pairs;
 }
 
-void MatchPairs(const ColmapInstallation& colmap, const std::vector<std::pair<std::string, std::string>>& pairs,
-                const fs::path& database, const fs::path& workspace, const std::string& threads) {
-  const fs::path log = workspace / "matches_importer.log";
-  fs::remove(log);
-  Progress progress("triangulation: matching overlapping pairs", pairs.size());
-  const size_t chunk = std::max<size_t>(100, (pairs.size() + 9) / 10);  // progress in tenths
-  for (size_t begin = 0; begin < pairs.size(); begin += chunk) {
-    std::string list;
-    for (size_t k = begin; k < std::min(begin + chunk, pairs.size()); ++k) list += pairs[k].first + " " + pairs[k].second + "\n";
-    const fs::path list_file = workspace / "pairs_chunk.txt";
-    WriteFileAtomically(list_file, list);
-    RunColmap(colmap, "matches_importer",
-              {"--database_path", database.string(), "--match_list_path", list_file.string(), "--match_type", "pairs",
-               "--SiftMatching.use_gpu", "0", "--SiftMatching.num_threads", threads},
-              log);
-    progress.Advance(std::min(chunk, pairs.size() - begin));
-  }
-  fs::remove(workspace / "pairs_chunk.txt");
-}
-
 // The imported cameras as a COLMAP model with the database's ids, and no points.
 void WriteKnownPoseModel(const std::vector<BundleView>& views, const fs::path& database, const fs::path& dir) {
   const std::map<std::string, ColmapDatabaseImage> ids = ReadColmapDatabaseImages(database);
@@ -115,7 +96,12 @@ ColmapModel TriangulateWithKnownPoses(const ColmapInstallation& colmap, const st
   ExtractFeatures(colmap, views, images, database, workspace, options.threads);
   const std::vector<std::pair<std::string, std::string>> pairs = OverlappingPairs(views, options.max_pair_angle_deg);
   if (pairs.empty()) throw Error("triangulation: no two cameras look the same way (no pair to match)");
-  MatchPairs(colmap, pairs, database, workspace, options.threads);
+  const fs::path log = workspace / "matches_importer.log";
+  fs::remove(log);
+  MatchListedPairs(colmap, pairs,
+                   {"--database_path", database.string(), "--match_type", "pairs", "--SiftMatching.use_gpu", "0",
+                    "--SiftMatching.num_threads", options.threads},
+                   workspace, log, "triangulation: matching overlapping pairs");
   const fs::path known = workspace / "known_poses";
   const fs::path triangulated = workspace / "triangulated";
   fs::remove_all(known);

@@ -29,13 +29,14 @@
 #include "pipeline/colmap/dense_stereo.h"
 #include "pipeline/colmap/feature_budget.h"
 #include "pipeline/colmap/matching_plan.h"
+#include "pipeline/colmap/pair_matching.h"
 #include "pipeline/colmap/poisson_proxy.h"
 #include "pipeline/colmap/workspace.h"
 #include "pipeline/import/photo_bundle.h"
 #include "pipeline/progress.h"
 #include "pipeline/proxy/inner_walls.h"
 #include "pipeline/reconstruct/input_checks.h"
-#include "pipeline/reconstruct/mask_estimate.h"
+#include "pipeline/proxy/mask_estimate.h"
 #include "pipeline/reconstruct/photo_refinement.h"
 #include "pipeline/reconstruct/photo_survey.h"
 #include "pipeline/proxy/proxy_points.h"
@@ -238,23 +239,9 @@ std::string MatchByPlan(const ColmapInstallation& colmap, const PhotoSurvey& sur
             workspace / "first_pass_matcher.log", &first);
   const MatchingPlan plan = PlanMatchingPairs(survey.capture_order, ReadColmapViewGraph(first_db));
   WriteFileAtomically(pair_list, PairListText(plan));
-  // matches_importer logs one line per 1225 pairs: in chunks of a tenth, progress moves.
-  const size_t chunk = std::max<size_t>(100, (plan.pairs.size() + 9) / 10);
   const fs::path log = workspace / "matches_importer.log";
   fs::remove(log);
-  Progress progress("matching (planned pairs)", plan.pairs.size());
-  for (size_t begin = 0; begin < plan.pairs.size(); begin += chunk) {
-    MatchingPlan part;
-    part.pairs.assign(plan.pairs.begin() + static_cast<std::ptrdiff_t>(begin),
-                      plan.pairs.begin() + static_cast<std::ptrdiff_t>(std::min(begin + chunk, plan.pairs.size())));
-    const fs::path list = workspace / "matching_pairs_chunk.txt";
-    WriteFileAtomically(list, PairListText(part));
-    std::vector<std::string> args = match_args;
-    args.insert(args.end(), {"--match_list_path", list.string()});
-    RunColmap(colmap, "matches_importer", args, log);
-    progress.Advance(part.pairs.size());
-  }
-  fs::remove(workspace / "matching_pairs_chunk.txt");
+  MatchListedPairs(colmap, plan.pairs, match_args, workspace, log, "matching (planned pairs)");
   return StrCat("plan: ", plan.Describe(n), ", guided; capture order from ", survey.capture_order_source);
 }
 

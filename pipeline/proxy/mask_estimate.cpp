@@ -1,4 +1,4 @@
-#include "pipeline/reconstruct/mask_estimate.h"
+#include "pipeline/proxy/mask_estimate.h"
 
 #include <algorithm>
 #include <cmath>
