@@ -238,11 +238,13 @@ void AddImportPszCommand(CLI::App& app, ulr::ImportPszOptions& o) {
   cmd->add_option("output", o.output, "Bundle directory to create (must not exist, unless --force)")->required();
   cmd->add_option("--chunk", o.chunk, "Chunk id (-1, the default: the active chunk)");
   cmd->add_option("--photos", o.photos, "Also look for photos by file name in this folder");
-  cmd->add_flag("--estimate-masks", o.estimate_masks,
-                "Without masks in the project and with a proxy from points: estimate object masks from the "
-                "photos (GrabCut seeded by the points where the cameras look, as reconstruct does) for the visual "
-                "hull and the bundle; only for one object on a background (a scene filling the photos loses "
-                "by it)");
+  cmd->add_option("--estimate-masks", o.estimate_masks,
+                  "Without masks in the project and with a proxy from points: estimate object masks from the "
+                  "photos (GrabCut seeded by the points where the cameras look, as reconstruct does) for the "
+                  "visual hull and the bundle. auto: for triangulated points only (the project's tie points "
+                  "make a proxy alone, and a scene that fills its photos loses by estimated masks); always; never")
+      ->check(CLI::IsMember({"auto", "always", "never"}))
+      ->capture_default_str();
   cmd->add_option("--mesh", o.mesh, "Proxy mesh (PLY) in chunk coordinates (default: the project's model, else "
                                     "its tie points)");
   cmd->add_option("--max-faces", o.max_faces, "The project's model is simplified to at most this many faces, and "

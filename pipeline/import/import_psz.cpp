@@ -38,6 +38,9 @@ void ImportPszOptions::Check() const {
   if (holdout_every < 0 || holdout_every == 1) throw Error("--holdout-every: 0 or at least 2");
   if (max_size < 0) throw Error("--max-size: must be >= 0");
   if (chunk < -1) throw Error(StrCat("--chunk: a chunk id (0 or more), or -1 for the active chunk; not ", chunk));
+  if (estimate_masks != "auto" && estimate_masks != "always" && estimate_masks != "never") {
+    throw Error(StrCat("--estimate-masks: '", estimate_masks, "' (choose auto, always or never)"));
+  }
 }
 
 namespace {
@@ -199,12 +202,10 @@ std::string Plural(size_t n, const char* one, const char* many) { return StrCat(
 // For a project without masks: the object's masks estimated from the undistorted views
 // (proxy/mask_estimate.h, seeded by `model`'s points where the cameras look, as
 // reconstruct seeds them) into the workspace for the proxy, and into the bundle as its
-// views' masks (within the lens's valid area where it has one). Nothing when asked not
-// to, or when the cameras do not look at one place.
-void EstimateMasks(const ColmapModel& model, const ImportPszOptions& options, const fs::path& staging,
-                   const fs::path& workspace, UndistortedPhotos& undistorted, PointProxyInputs& in,
-                   ImportPszSummary& summary) {
-  if (!options.estimate_masks) return;
+// views' masks (within the lens's valid area where it has one). Nothing when the
+// cameras do not look at one place.
+void EstimateMasks(const ColmapModel& model, const fs::path& staging, const fs::path& workspace,
+                   UndistortedPhotos& undistorted, PointProxyInputs& in, ImportPszSummary& summary) {
   const std::optional<LookedAtBall> ball = WhereCamerasLook(model);
   if (!ball) {
     summary.masks = "none (the cameras do not converge on one place: no object to estimate masks of)";
@@ -402,7 +403,9 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
     if (reliable >= 100) {
       PointProxyInputs in = proxy_inputs;
       in.model = &tie_model;
-      if (project.masks.empty()) EstimateMasks(tie_model, options, out.staging(), workspace.Path(), undistorted, in, summary);
+      if (project.masks.empty() && options.estimate_masks == "always") {
+        EstimateMasks(tie_model, out.staging(), workspace.Path(), undistorted, in, summary);
+      }
       PointProxy proxy = MeshProxyFromPoints(FindColmap(), in);
       mesh = std::move(proxy.mesh);
       summary.proxy_route = StrCat("the project's tie points (", project.tie_points_source, ": ", tie_points, ") as ",
@@ -422,7 +425,9 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
         TriangulateWithKnownPoses(colmap, undistorted.views, out.staging(), workspace.Path() / "triangulation", known);
     PointProxyInputs in = proxy_inputs;
     in.model = &triangulated;
-    if (project.masks.empty()) EstimateMasks(triangulated, options, out.staging(), workspace.Path(), undistorted, in, summary);
+    if (project.masks.empty() && options.estimate_masks != "never") {
+      EstimateMasks(triangulated, out.staging(), workspace.Path(), undistorted, in, summary);
+    }
     PointProxy proxy;
     try {
       proxy = MeshProxyFromPoints(colmap, in);

@@ -11,8 +11,8 @@
 // simplified to max_faces); its tie points (flat tables or point_cloud.zip, seen by 3+
 // cameras within 2 px); else points triangulated from the undistorted photos with the
 // imported cameras held fixed (known_pose_points.h). Points go through reconstruct's
-// route (proxy/sparse_proxy.h): with the project's masks (or, if asked, masks estimated
-// from the photos), the points inside them, the visual hull, the floor; Poisson.
+// route (proxy/sparse_proxy.h): with the project's masks (or masks estimated from the
+// photos: estimate_masks), the points inside them, the visual hull, the floor; Poisson.
 // The project's masks (masks.zip) go into the bundle through the same undistortion.
 #pragma once
 
@@ -45,14 +45,16 @@ struct ImportPszOptions {
   int max_size = 0;                 // longest side of undistorted images (0: keep)
   int threads = 0;                  // poisson_mesher threads; 0: all cores
   bool force = false;               // replace an existing bundle
-  // Where the project has no masks and the proxy is made from points: the object's masks
+  // For a project without masks whose proxy is made from points: the object's masks
   // estimated from the undistorted photos as reconstruct estimates them (GrabCut seeded
   // by the points where the cameras look, proxy/mask_estimate.h), for the visual hull
-  // and the bundle's views. Off by default, unlike reconstruct's: a project need not be
-  // of one object on a background (dbat's c4040z, a test field filling the photos: its
-  // held-out photos 25.5 dB with the points alone, 16.0 dB with estimated masks), and
-  // on the synthetic jug they gain only 0.2 dB (docs/benchmarks.md).
-  bool estimate_masks = false;
+  // and the bundle's views. "auto": for the triangulated points only, reconstruct's own
+  // route for points it made (on the synthetic 66-photo capture 1.07-1.11 dB below the truth
+  // with them, 4.10 dB without), not for the project's tie points, which make a proxy
+  // alone and need not be of one object on a background (dbat's c4040z, a test field
+  // filling its photos: held-out 25.5 dB alone, 16.0 dB with estimated masks).
+  // "always", "never".
+  std::string estimate_masks = "auto";
   void Check() const;
 };
 

@@ -319,6 +319,9 @@ TEST_F(ImportPszTest, BadInputIsAClearErrorAndWritesNothing) {
   expect(out / "nothing.psz", "no such project file");
   std::ofstream(out / "project.txt") << "x";
   expect(out / "project.txt", "not an Agisoft project");
+  o.estimate_masks = "sometimes";
+  expect(out / "text.psz", "--estimate-masks: 'sometimes' (choose auto, always or never)");
+  o.estimate_masks = "auto";
 
   // Missing photos: listed; with --allow-missing-photos the rest is imported.
   WriteZip(out / "lost.psz", {{"doc.xml", FlatDocument(ChunkXml(*model_, Dialect::kCurrent, "/nowhere/", true))}});
@@ -629,14 +632,14 @@ TEST_F(ImportPszTest, TiePointsInPointCloudZipInBothStylesMakeTheProxy) {
   }
 }
 
-// --estimate-masks: a project without masks gets them from its photos (GrabCut seeded by
+// --estimate-masks always: a project without masks gets them from its photos (GrabCut seeded by
 // the tie points), for the visual hull and the bundle's views. Measured 0.60 dB below
 // the truth's views (the points alone: 0.81 dB).
 TEST_F(ImportPszTest, EstimatedMasksMakeTheHullAndGoIntoTheBundle) {
   const SceneTiePoints tie = TiePointsOf(Scene(), *model_, 6000, 0);
   TempDir out;
   ImportPszOptions o = OneThreadImport(PointCloudProject(out / "p", *model_, Scene(), tie), out / "bundle");
-  o.estimate_masks = true;
+  o.estimate_masks = "always";
   const ImportPszSummary s = RunImportPsz(o);
   std::cout << "proxy: " << s.proxy_route << "\nmasks: " << s.masks << "\n";
   EXPECT_NE(s.masks.find(StrCat("estimated by GrabCut from the sparse points for ", model_->images.size(), " photos")),
@@ -716,11 +719,12 @@ TEST_F(ImportPszTest, ProductsTheFrameNamesButLacksAreNotedAndTheNextSourceServe
 
 }
 
-// Neither a model nor tie points (a project copied without its point cloud, its masks
-// kept): the proxy triangulated from the photos with the imported cameras held fixed,
-// then reconstruct's route with masks (visual hull); the cameras exact. The views:
-// measured 0.56 dB below the truth's (996 points inside the masks; without the masks,
-// the points alone: 4.10 dB), held to the 2 dB. The scene: the CI capture
+// Neither a model nor tie points nor masks (a project copied without its point cloud):
+// the proxy triangulated from the photos with the imported cameras held fixed, then
+// reconstruct's route: masks estimated from the photos, the visual hull; the cameras
+// exact. The views: measured 1.07-1.11 dB below the truth's (with the project's masks
+// instead: 0.56 dB; with --estimate-masks never, the points alone: 4.10 dB), held to
+// the 2 dB. The scene: the CI capture
 // pattern (66 photos in 5 rings) at 256 px through an OPENCV lens, as a museum's
 // turntable session would give; the 12-photo ring the other tests use leaves too few
 // points seen by 3 photos.
@@ -730,8 +734,7 @@ TEST(ImportPszTriangulation, WithoutModelOrTiePointsTheProxyIsTriangulatedFromTh
   const fs::path scene = testkit::LensScene("triangulation", "ci");
   const ColmapModel model = ReadColmapModel(scene / "colmap_gt");
   TempDir out;
-  const fs::path none =
-      WriteNestedProject(out / "n", model, scene, "<masks path=\"masks/masks.zip\"/>", {{"masks/masks.zip", MasksZip(scene, model)}});
+  const fs::path none = WriteNestedProject(out / "n", model, scene, "", {});
   ImportPszOptions o;
   o.project = none;
   o.output = out / "bundle";
@@ -742,6 +745,7 @@ TEST(ImportPszTriangulation, WithoutModelOrTiePointsTheProxyIsTriangulatedFromTh
   EXPECT_NE(s.proxy_passed_over[0].find("no model and no tie points"), std::string::npos) << s.proxy_passed_over[0];
   EXPECT_NE(s.proxy_route.find("triangulated from the photos with the cameras held fixed"), std::string::npos);
   EXPECT_NE(s.proxy_route.find("inside the masks; visual hull"), std::string::npos) << s.proxy_route;
+  EXPECT_NE(s.masks.find("estimated by GrabCut"), std::string::npos) << s.masks;
   testkit::ExpectSameCameras(ReadBundle(out / "bundle"), ReadBundle(scene / "bundle"), 1e-9, 1e-9);
   testkit::ExpectHeldOutViewsLikeTheTruth(out / "bundle", scene, 2.0);
   EXPECT_FALSE(fs::exists(out / "bundle.workspace"));
