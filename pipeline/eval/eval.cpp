@@ -129,12 +129,20 @@ EvalReport RunEval(const EvalOptions& options) {
       ThrowIn(r.mask, StrCat("is ", mask.width, "x", mask.height, " but its image ", r.image.string(), " is ",
                              reference.width, "x", reference.height));
     }
-    const auto start = std::chrono::steady_clock::now();
-    const Image rgba = renderer.Render(r.camera.camera, r.camera.cam_from_local, options.blend);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    using Clock = std::chrono::steady_clock;
+    const auto ms_since = [](Clock::time_point t) {
+      return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+    };
+    const auto start = Clock::now();
+    renderer.Draw(r.camera.camera, r.camera.cam_from_local, options.blend);
+    const double gpu_ms = renderer.LastDrawGpuMilliseconds();  // waits for the drawing
+    const auto drawn = Clock::now();
+    const Image rgba = renderer.ReadBack();
+    const double readback_ms = ms_since(drawn);
+    const double ms = ms_since(start);
     const Image rendered = EncodeSrgb(rgba);
-    report.views.push_back(
-        {r.camera.name, ScoreImage(reference, rendered, mask), ms, mask.empty() ? -1.0 : MaskCoverage(rgba, mask)});
+    report.views.push_back({r.camera.name, ScoreImage(reference, rendered, mask), ms, gpu_ms, readback_ms,
+                            mask.empty() ? -1.0 : MaskCoverage(rgba, mask)});
     if (pictures) {
       const Image heat = ErrorHeatMap(reference, rendered);
       WriteImage(pictures->staging() / (r.camera.name + ".png"), SideBySide({&reference, &rendered, &heat}));
@@ -145,12 +153,16 @@ EvalReport RunEval(const EvalOptions& options) {
     report.mean_psnr_db += v.scores.psnr_db;
     report.mean_ssim += v.scores.ssim;
     report.ms_per_frame += v.ms;
+    report.gpu_ms_per_frame += v.gpu_ms;
+    report.readback_ms_per_frame += v.readback_ms;
     if (v.coverage >= 0) report.min_coverage = report.min_coverage < 0 ? v.coverage : std::min(report.min_coverage, v.coverage);
   }
   const double n = static_cast<double>(report.views.size());
   report.mean_psnr_db /= n;
   report.mean_ssim /= n;
   report.ms_per_frame /= n;
+  report.gpu_ms_per_frame /= n;
+  report.readback_ms_per_frame /= n;
   if (pictures) {
     WriteFileAtomically(pictures->staging() / "eval.json", EvalReportJson(report) + "\n");
     pictures->Commit();
@@ -169,7 +181,9 @@ std::string EvalReportJson(const EvalReport& report) {
                      {"ssim", v.scores.ssim},
                      {"mask_fraction", v.scores.mask_fraction},
                      {"mask_coverage", v.coverage >= 0 ? nlohmann::ordered_json(v.coverage) : nlohmann::ordered_json()},
-                     {"ms", v.ms}});
+                     {"ms", v.ms},
+                     {"gpu_ms", v.gpu_ms},
+                     {"readback_ms", v.readback_ms}});
   }
   nlohmann::ordered_json json{{"mode", report.mode},
                               {"alpha", report.alpha},
@@ -178,6 +192,8 @@ std::string EvalReportJson(const EvalReport& report) {
                               {"mean_psnr_db", report.mean_psnr_db},
                               {"mean_ssim", report.mean_ssim},
                               {"ms_per_frame", report.ms_per_frame},
+                              {"gpu_ms_per_frame", report.gpu_ms_per_frame},
+                              {"readback_ms_per_frame", report.readback_ms_per_frame},
                               {"min_mask_coverage", report.min_coverage >= 0
                                                         ? nlohmann::ordered_json(report.min_coverage)
                                                         : nlohmann::ordered_json()},
@@ -212,7 +228,8 @@ std::string FormatEvalReport(const EvalReport& report) {
   out.precision(4);
   out << report.mean_ssim;
   out.precision(2);
-  out << "  " << report.ms_per_frame << " ms/frame (" << report.views.size() << " views)\n";
+  out << "  " << report.ms_per_frame << " ms/frame (" << report.views.size() << " views; GPU "
+      << report.gpu_ms_per_frame << " ms, readback " << report.readback_ms_per_frame << " ms)\n";
   // The proxy's reach: where it misses the object, no photo can be blended.
   if (report.min_coverage >= 0) out << "proxy covers at least " << 100 * report.min_coverage << "% of each view's mask\n";
   return out.str();

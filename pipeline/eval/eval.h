@@ -39,7 +39,9 @@ struct EvalOptions {
 struct ViewScore {
   std::string name;
   ImageScores scores;
-  double ms;
+  double ms;              // wall clock: drawing, waiting for the GPU, reading the pixels back
+  double gpu_ms = 0.0;    // the GPU's own time for the drawing (GL_TIME_ELAPSED)
+  double readback_ms = 0.0;  // reading the float pixels back, after the drawing finished
   double coverage = -1;  // share of the reference mask the proxy covers; -1: no mask
 };
 
@@ -48,6 +50,8 @@ struct EvalReport {
   double mean_psnr_db = 0.0;
   double mean_ssim = 0.0;
   double ms_per_frame = 0.0;
+  double gpu_ms_per_frame = 0.0;
+  double readback_ms_per_frame = 0.0;
   double min_coverage = -1;  // the least ViewScore::coverage; -1: no view has a mask
   double alpha = 0.0;
   std::string mode;

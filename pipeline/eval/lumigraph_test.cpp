@@ -150,6 +150,28 @@ TEST_F(LumigraphTest, HeldOutViewsImprovedBeatsDiffuseAndOcclusionHelps) {
   EXPECT_GT(worst_gain, -0.1);
 }
 
+// Honest timing: the GPU's own time for the drawing (a GL_TIME_ELAPSED query) and the
+// readback apart; both lie within the wall clock round the two.
+TEST_F(LumigraphTest, EvalTimesTheGpuApartFromTheReadback) {
+  EvalOptions options;
+  options.bundle = Dense() / "bundle";
+  options.reference = Dense() / "test";
+  const EvalReport report = RunEval(options);
+  ASSERT_FALSE(report.views.empty());
+  for (const ViewScore& v : report.views) {
+    EXPECT_GT(v.gpu_ms, 0.0) << v.name;
+    EXPECT_GT(v.readback_ms, 0.0) << v.name;
+    // The query ends inside Draw() and its result is waited for before the readback starts.
+    EXPECT_LE(v.gpu_ms + v.readback_ms, v.ms * 1.01 + 0.05) << v.name;
+  }
+  EXPECT_GT(report.gpu_ms_per_frame, 0.0);
+  const std::string json = EvalReportJson(report);
+  EXPECT_NE(json.find("\"gpu_ms_per_frame\""), std::string::npos);
+  EXPECT_NE(json.find("\"readback_ms_per_frame\""), std::string::npos);
+  std::cout << "per frame: " << report.ms_per_frame << " ms, GPU " << report.gpu_ms_per_frame << " ms, readback "
+            << report.readback_ms_per_frame << " ms\n";
+}
+
 TEST_F(LumigraphTest, StableForEveryAlphaOnASparseScene) {
   const fs::path dir = Sparse() / "bundle";
   const Bundle bundle = ReadBundle(dir);

@@ -69,6 +69,12 @@ VertexArray CreateVertexArray() { return CreateOne<VertexArray>(glCreateVertexAr
 Framebuffer CreateFramebuffer() { return CreateOne<Framebuffer>(glCreateFramebuffers); }
 Renderbuffer CreateRenderbuffer() { return CreateOne<Renderbuffer>(glCreateRenderbuffers); }
 
+Query CreateQuery(GLenum target) {
+  GLuint id = 0;
+  glCreateQueries(target, 1, &id);
+  return Query(id);
+}
+
 Program LinkProgram(const std::vector<ShaderStage>& stages) {
   std::vector<Shader> shaders;
   Program program(glCreateProgram());

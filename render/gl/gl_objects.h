@@ -62,6 +62,9 @@ struct ShaderTraits {
 struct ProgramTraits {
   static void Destroy(GLuint id) noexcept { glDeleteProgram(id); }
 };
+struct QueryTraits {
+  static void Destroy(GLuint id) noexcept { glDeleteQueries(1, &id); }
+};
 
 using Texture = Owned<TextureTraits>;
 using Buffer = Owned<BufferTraits>;
@@ -70,6 +73,7 @@ using Framebuffer = Owned<FramebufferTraits>;
 using Renderbuffer = Owned<RenderbufferTraits>;
 using Shader = Owned<ShaderTraits>;
 using Program = Owned<ProgramTraits>;
+using Query = Owned<QueryTraits>;
 
 Texture CreateTexture(GLenum target);
 // Levels of a full mip chain for a width x height texture, down to 1x1.
@@ -78,6 +82,7 @@ Buffer CreateBuffer();
 VertexArray CreateVertexArray();
 Framebuffer CreateFramebuffer();
 Renderbuffer CreateRenderbuffer();
+Query CreateQuery(GLenum target);  // GL_TIME_ELAPSED, GL_SAMPLES_PASSED, ...
 
 struct ShaderStage {
   GLenum type;              // GL_VERTEX_SHADER, GL_FRAGMENT_SHADER, ...

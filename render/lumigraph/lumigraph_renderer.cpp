@@ -3,12 +3,14 @@
 #include <epoxy/gl.h>
 
 #include <algorithm>
+#include <optional>
 #include <cmath>
 #include <limits>
 
 #include "io/core/error.h"
 #include "io/core/format.h"
 #include "render/gl/gl_objects.h"
+#include "render/gl/gpu_timer.h"
 #include "render/gl/gpu_mesh.h"
 #include "render/gl/offscreen_target.h"
 #include "render/gl/projection.h"
@@ -127,6 +129,7 @@ struct LumigraphRenderer::Gpu {
   gl::Program present;
   gl::VertexArray empty_vertex_array;
   gl::Program prepass;  // depth only, before the blend
+  std::optional<gl::GpuTimer> timer;  // the last Draw()'s GPU time (made at the first)
 };
 
 namespace {
@@ -185,7 +188,7 @@ LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem
            {GL_FRAGMENT_SHADER, "lumigraph_depth.frag", ShaderSource("lumigraph_depth.frag")}}),
       GpuMesh(RecentredMesh(bundle.mesh, gpu_origin_)), gl::CreateTexture(GL_TEXTURE_2D_ARRAY),
       gl::CreateTexture(GL_TEXTURE_2D_ARRAY), gl::CreateBuffer(), count, nullptr, gl::Program(),
-      gl::Buffer(), gl::VertexArray(), 0, gl::Program(), gl::VertexArray(), gl::Program()});
+      gl::Buffer(), gl::VertexArray(), 0, gl::Program(), gl::VertexArray(), gl::Program(), std::nullopt});
 
   // Colours: sRGB storage, so sampling decodes to linear and filtering happens in linear.
   const GLuint colors = gpu_->colors.id();
@@ -358,6 +361,8 @@ void LumigraphRenderer::Draw(const PinholeCamera& camera, const Rigid3& cam_from
   if (!gpu_->target || gpu_->target->width() != camera.width || gpu_->target->height() != camera.height) {
     gpu_->target = std::make_unique<OffscreenTarget>(camera.width, camera.height);
   }
+  if (!gpu_->timer) gpu_->timer.emplace();
+  gpu_->timer->Begin();
   gpu_->target->Bind();
   glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
   glClearDepth(1.0);
@@ -401,7 +406,10 @@ void LumigraphRenderer::Draw(const PinholeCamera& camera, const Rigid3& cam_from
   glDepthMask(GL_TRUE);
   glDepthFunc(GL_LESS);
   glUseProgram(0);
+  gpu_->timer->End();
   gl::CheckErrors("rendering the lumigraph");
 }
+
+double LumigraphRenderer::LastDrawGpuMilliseconds() const { return gpu_->timer ? gpu_->timer->Milliseconds() : 0.0; }
 
 }  // namespace ulr

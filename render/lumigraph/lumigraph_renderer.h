@@ -77,6 +77,10 @@ class LumigraphRenderer {
   // Adds the source cameras as frusta (Berrier et al., Fig. 2) to what Draw() drew.
   void DrawFrusta(const PinholeCamera& camera, const Rigid3& cam_from_local);
   Image ReadBack() const;
+  // What the GPU spent on the last Draw(), milliseconds (GL_TIME_ELAPSED; waits for it to
+  // finish): without the readback, which a wall clock round Render() counts too. 0
+  // before the first Draw().
+  double LastDrawGpuMilliseconds() const;
   // Copies the target to the current default framebuffer (a window), flipping rows.
   void PresentToWindow(int framebuffer_width, int framebuffer_height) const;
 
