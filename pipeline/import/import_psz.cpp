@@ -197,8 +197,6 @@ class ImportWorkspace {
 
 std::string Plural(size_t n, const char* one, const char* many) { return StrCat(n, " ", n == 1 ? one : many); }
 
-}  // namespace
-
 // For a project without masks: the object's masks estimated from the undistorted views
 // (proxy/mask_estimate.h, seeded by `model`'s points where the cameras look, as
 // reconstruct seeds them) into the workspace for the proxy, and into the bundle as its
@@ -211,16 +209,12 @@ void EstimateMasks(const ColmapModel& model, const fs::path& staging, const fs::
     summary.masks = "none (the cameras do not converge on one place: no object to estimate masks of)";
     return;
   }
-  const std::vector<uint64_t> reliable = ReliablePoints(model, 2.0);
-  const std::vector<uint64_t> object = PointsInBall(model, reliable, *ball);
-  std::vector<uint64_t> room;
-  std::set_difference(reliable.begin(), reliable.end(), object.begin(), object.end(), std::back_inserter(room));
   const fs::path folder = workspace / "estimated_masks";
   fs::remove_all(folder);
   MaskEstimateOptions estimate;
   estimate.threads = in.threads;
   const fs::path images = staging / undistorted.views.front().image.parent_path();
-  summary.masks = EstimateObjectMasks(model, images, object, room, folder, estimate).Describe();
+  summary.masks = EstimateObjectMasksWhereCamerasLook(model, images, *ball, 2.0, folder, estimate).Describe();
   for (BundleView& view : undistorted.views) {
     Image mask = ReadMask(RequireMask(folder, view.image.filename().string()));
     if (!view.mask.empty()) {  // the lens's valid area: no photo there
@@ -234,6 +228,8 @@ void EstimateMasks(const ColmapModel& model, const fs::path& staging, const fs::
   in.masks = folder;
   in.masks_estimated = true;
 }
+
+}  // namespace
 
 ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
   const auto start = std::chrono::steady_clock::now();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <mutex>
 #include <unordered_set>
 
@@ -246,6 +247,16 @@ EstimatedMasks EstimateObjectMasks(const ColmapModel& model, const fs::path& pho
   out.median_object_share = Median(object_shares);
   out.median_hull_share = Median(hull_shares);
   return out;
+}
+
+EstimatedMasks EstimateObjectMasksWhereCamerasLook(const ColmapModel& model, const fs::path& photos,
+                                                   const LookedAtBall& ball, double max_error_px,
+                                                   const fs::path& folder, const MaskEstimateOptions& options) {
+  const std::vector<uint64_t> reliable = ReliablePoints(model, max_error_px);
+  const std::vector<uint64_t> object = PointsInBall(model, reliable, ball);
+  std::vector<uint64_t> room;
+  std::set_difference(reliable.begin(), reliable.end(), object.begin(), object.end(), std::back_inserter(room));
+  return EstimateObjectMasks(model, photos, object, room, folder, options);
 }
 
 }  // namespace ulr

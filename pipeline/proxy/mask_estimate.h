@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "io/colmap/colmap_model.h"
+#include "pipeline/proxy/proxy_points.h"
 
 namespace ulr {
 
@@ -53,5 +54,13 @@ struct EstimatedMasks {
 EstimatedMasks EstimateObjectMasks(const ColmapModel& model, const std::filesystem::path& photos,
                                    const std::vector<uint64_t>& object_ids, const std::vector<uint64_t>& room_ids,
                                    const std::filesystem::path& folder, const MaskEstimateOptions& options = {});
+
+// The same, seeded as reconstruct and import-psz seed it: the model's reliable points
+// (ReliablePoints at `max_error_px`) inside `ball` (where the cameras look) are the
+// object, the other reliable ones the room.
+EstimatedMasks EstimateObjectMasksWhereCamerasLook(const ColmapModel& model, const std::filesystem::path& photos,
+                                                   const LookedAtBall& ball, double max_error_px,
+                                                   const std::filesystem::path& folder,
+                                                   const MaskEstimateOptions& options = {});
 
 }  // namespace ulr

@@ -281,12 +281,9 @@ ProxyMasks EstimateMasksUnlessGiven(const ColmapModel& model, const ReconstructO
     return {folder, stage.key(), true};
   }
   // The same points the proxy is made from: reliable ones, inside the ball for the object.
-  const std::vector<uint64_t> reliable = ReliablePoints(model, 2.0 * pixel_scale);
-  const std::vector<uint64_t> object = PointsInBall(model, reliable, *ball);
-  std::vector<uint64_t> room;
-  std::set_difference(reliable.begin(), reliable.end(), object.begin(), object.end(), std::back_inserter(room));
   fs::remove_all(folder);
-  summary.masks = EstimateObjectMasks(model, options.photos, object, room, folder, estimate).Describe();
+  summary.masks =
+      EstimateObjectMasksWhereCamerasLook(model, options.photos, *ball, 2.0 * pixel_scale, folder, estimate).Describe();
   WriteFileAtomically(note, summary.masks + "\n");
   if (!Progress::Quiet()) std::fprintf(stderr, "reconstruct: masks %s\n", summary.masks.c_str());
   stage.Finish(false);
