@@ -9,6 +9,7 @@
 #include "io/core/error.h"
 #include "io/core/format.h"
 #include "io/image/image.h"
+#include "pipeline/eval/bench.h"
 #include "pipeline/eval/eval.h"
 #include "pipeline/eval/pose_comparison.h"
 #include "pipeline/import/import_colmap.h"
@@ -135,7 +136,17 @@ void AddBlendOptions(CLI::App* cmd, BlendArgs& args, ulr::BlendSettings& blend,
   cmd->add_option("--fallback", args.fallback,
                   "Where no view has weight: nearest (unoccluded view), mesh (grey proxy), transparent")
       ->capture_default_str();
+  cmd->add_option("--max-dropped-weight", blend.max_dropped_weight,
+                  "View selection's budget: the largest share of a pixel's weight the views dropped "
+                  "from its tile may carry (a colour moves by at most this); 0 = exact")
+      ->capture_default_str();
+  cmd->add_option("--selection-tile", blend.selection_tile,
+                  "Output pixels per side of a view-selection tile; 0 = no selection (every pixel "
+                  "blends every view)")
+      ->capture_default_str();
   cmd->add_option("--texture-size", load.texture_size, "Longest side of each view on the GPU, pixels")
+      ->capture_default_str();
+  cmd->add_option("--view-stride", load.view_stride, "Use every Nth of the bundle's views (1 = all)")
       ->capture_default_str();
   cmd->add_option("--gpu-memory", load.gpu_memory_mib,
                   "GPU memory budget for views and depth maps, MiB (texture size shrinks to fit)")
@@ -184,6 +195,36 @@ void AddEvalCommand(CLI::App& app, EvalArgs& a) {
   AddBlendOptions(cmd, a.blend, a.options.blend, a.options.load);
 }
 
+struct BenchArgs {
+  ulr::BenchOptions options;
+  BlendArgs blend;
+};
+
+void AddBenchCommand(CLI::App& app, BenchArgs& a) {
+  CLI::App* cmd = app.add_subcommand(
+      "bench", "Speed against error: render the held-out views under the settings that trade one for the "
+               "other; a table (stdout), JSON and an SVG plot with the Pareto front.");
+  cmd->add_option("bundle", a.options.bundle, "Bundle directory")->required();
+  cmd->add_option("--reference", a.options.reference,
+                  "Reference views as for `ulr eval` (default: the bundle's held-out views)");
+  cmd->add_option("--json", a.options.json, "Also write the table as JSON to this file");
+  cmd->add_option("--plot", a.options.plot, "Write ms per frame against PSNR as SVG to this file");
+  cmd->add_flag("--force", a.options.force, "Replace an existing --json or --plot file");
+  cmd->add_option("--budgets", a.options.budgets, "Dropped-weight budgets to sweep")->capture_default_str();
+  cmd->add_option("--texture-scales", a.options.texture_scales, "Texture sizes to sweep, as shares of --texture-size (1: none)")
+      ->capture_default_str();
+  cmd->add_option("--output-scales", a.options.output_scales, "Output sizes to sweep, as shares of the views' size (1: none)")
+      ->capture_default_str();
+  cmd->add_option("--view-strides", a.options.view_strides, "Every Nth view, to sweep (1: none)")->capture_default_str();
+  cmd->add_option("--modes", a.options.modes, "Also sweep the blend modes (1) or not (0)")->capture_default_str();
+  cmd->add_option("--repeats", a.options.repeats, "Time each setting's frames this often; the fastest counts")
+      ->capture_default_str();
+  cmd->add_option("--budget-ms", a.options.budget_ms,
+                  "Name the best setting within this many ms per frame, as a `ulr render` command line");
+  cmd->add_option("--budget-mb", a.options.budget_mb, "... and within this GPU memory, MiB");
+  AddBlendOptions(cmd, a.blend, a.options.blend, a.options.load);
+}
+
 struct ViewArgs {
   ulr::ViewerOptions options;
   BlendArgs blend;
@@ -192,8 +233,9 @@ struct ViewArgs {
 void AddViewCommand(CLI::App& app, ViewArgs& a) {
   CLI::App* cmd = app.add_subcommand(
       "view", "Interactive lumigraph viewer (needs a display). Mouse: left drag orbit, right drag "
-              "pan, wheel zoom. Keys: M mode, O occlusion, +/- alpha, 0 auto alpha, N nearest source "
-              "view, F frusta, S screenshot, R record path, Q quit. Status in the title bar.");
+              "pan, wheel zoom. Keys: M mode, O occlusion, +/- alpha, 0 auto alpha, B dropped-weight budget, "
+              "N nearest source view, F frusta, S screenshot, R record path, Q quit. Status on screen and "
+              "in the title bar; while the camera moves, frames are drawn smaller to hold --target-fps.");
   cmd->add_option("bundle", a.options.bundle, "Bundle directory")->required();
   cmd->add_option("--width", a.options.width, "Window width")->capture_default_str();
   cmd->add_option("--height", a.options.height, "Window height")->capture_default_str();
@@ -204,6 +246,11 @@ void AddViewCommand(CLI::App& app, ViewArgs& a) {
   cmd->add_flag("--exit", a.options.exit_after_play,
                 "With --play: quit after the last frame, saving the screenshot");
   cmd->add_flag("--frusta", a.options.frusta, "Show the source cameras");
+  cmd->add_option("--target-fps", a.options.target_fps,
+                  "While the camera moves, draw smaller to hold this frame rate (0: always full size)")
+      ->capture_default_str();
+  cmd->add_option("--orbit-frames", a.options.orbit_frames,
+                  "Orbit this many frames as a drag would, print the frame rate while moving, and quit");
   AddBlendOptions(cmd, a.blend, a.options.blend, a.options.load);
 }
 
@@ -338,6 +385,8 @@ int main(int argc, char** argv) {
   AddRenderCommand(app, render, render_blend);
   EvalArgs eval;
   AddEvalCommand(app, eval);
+  BenchArgs bench;
+  AddBenchCommand(app, bench);
   ViewArgs view;
   AddViewCommand(app, view);
   ulr::ImportColmapOptions import_colmap;
@@ -375,6 +424,13 @@ int main(int argc, char** argv) {
       std::cout << "wrote " << s.frames << " frames to " << s.output.string() << ": "
                 << s.ms_per_frame << " ms per frame, alpha " << s.alpha << ", textures "
                 << s.texture_size << " px (" << s.gpu_mib << " MiB); " << s.gl_description << "\n";
+    } else if (app.got_subcommand("bench")) {
+      bench.blend.Apply(bench.options.blend);
+      const ulr::BenchReport report = ulr::RunBench(bench.options);
+      std::cout << ulr::FormatBenchReport(report);
+      if ((bench.options.budget_ms > 0 || bench.options.budget_mb > 0) && report.picked < 0) {
+        throw ulr::Error("bench: no setting fits --budget-ms / --budget-mb");
+      }
     } else if (app.got_subcommand("eval")) {
       eval.blend.Apply(eval.options.blend);
       if (!eval.options.poses.empty()) {

@@ -1,5 +1,7 @@
 // End-to-end runs of the `ulr` executable: exit codes, messages, files.
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
 #include <signal.h>
 #include <sys/mount.h>
 #include <sys/statvfs.h>
@@ -185,6 +187,52 @@ void WritePathFromHeldout(const fs::path& bundle_json, const fs::path& path) {
                       << text.substr(open, close - open + 1) << "}\n";
 }
 
+// `ulr bench` on the tiny preset: its table, JSON and plot, the Pareto front among
+// them, and a budget's pick as a command line that `ulr render` accepts.
+TEST(Cli, BenchWritesItsTableJsonAndPlot) {
+  TempDir tmp;
+  const std::string scene = (tmp / "scene").string();
+  ASSERT_EQ(Ulr("-q synth " + scene + " --preset tiny --test-views 2 --noise 0").exit_code, 0);
+  const std::string json = (tmp / "bench.json").string(), plot = (tmp / "bench.svg").string();
+  const CommandResult bench = Ulr("-q bench " + scene + "/bundle --json " + json + " --plot " + plot +
+                                  " --repeats 1 --budgets 0 0.05 --view-strides 2 --budget-ms 100000");
+  ASSERT_EQ(bench.exit_code, 0) << bench.output;
+  EXPECT_NE(bench.output.find("ms/frame"), std::string::npos) << bench.output;
+  EXPECT_NE(bench.output.find("every view (no selection)"), std::string::npos) << bench.output;
+  const nlohmann::json report = nlohmann::json::parse(ReadText(tmp / "bench.json"));
+  // base, every view, budgets 0 and 0.05, two modes, two texture and two output sizes, one stride.
+  ASSERT_EQ(report["results"].size(), 11u) << report.dump(2);
+  int front = 0;
+  for (const auto& r : report["results"]) {
+    EXPECT_GT(r["ms_per_frame"].get<double>(), 0.0);
+    EXPECT_GT(r["psnr_db"].get<double>(), 10.0);
+    EXPECT_GT(r["gpu_mib"].get<double>(), 0.0);
+    front += r["pareto"].get<bool>() ? 1 : 0;
+  }
+  EXPECT_GE(front, 1);
+  const std::string svg = ReadText(tmp / "bench.svg");
+  EXPECT_EQ(svg.rfind("<svg", 0), 0u);
+  size_t circles = 0;
+  for (size_t at = svg.find("<circle"); at != std::string::npos; at = svg.find("<circle", at + 1)) ++circles;
+  EXPECT_EQ(circles, 11u);
+  EXPECT_NE(svg.find("class=\"pareto\""), std::string::npos);
+  // The pick within the budget is a command line `ulr render` runs.
+  const std::string command = report["picked_command"].get<std::string>();
+  const size_t out = command.find(" OUT ");
+  ASSERT_NE(out, std::string::npos) << command;
+  const std::string args = command.substr(out + 5);
+  const CommandResult render = Ulr("-q render " + scene + "/bundle " + (tmp / "picked").string() + " " + args);
+  EXPECT_EQ(render.exit_code, 0) << render.output;
+  // An existing report is kept without --force; a budget nothing meets is an error.
+  const CommandResult again = Ulr("-q bench " + scene + "/bundle --json " + json + " --repeats 1");
+  EXPECT_EQ(again.exit_code, 1);
+  EXPECT_NE(again.output.find("--force"), std::string::npos) << again.output;
+  const CommandResult tight = Ulr("-q bench " + scene + "/bundle --repeats 1 --modes 0 --texture-scales 1 "
+                                  "--output-scales 1 --view-strides 1 --budgets 0 --budget-mb 0.0001");
+  EXPECT_EQ(tight.exit_code, 1);
+  EXPECT_NE(tight.output.find("no setting fits"), std::string::npos) << tight.output;
+}
+
 TEST(Cli, RenderAndEvalHeadless) {
   TempDir tmp;
   const std::string scene = (tmp / "scene").string();
@@ -351,6 +399,14 @@ TEST(Cli, ViewerScreenshotMatchesTheHeadlessRender) {
   const std::string diff = "oiiotool " + (tmp / "shot.png").string() + " " +
                            (tmp / "frames/test_001.png").string() + " --diff --fail 0.004 > /dev/null";
   EXPECT_EQ(std::system(diff.c_str()), 0) << "the viewer's screenshot differs from `ulr render`";
+  // While the camera moves the viewer draws smaller to hold its target: a renderer this
+  // slow (a target of 1000 fps) is held at the smallest size it may draw.
+  const std::string orbit = "xvfb-run -a -s '-screen 0 640x480x24' " + std::string(ULR_EXECUTABLE) + " view " + scene +
+                            "/bundle --width 320 --height 240 --orbit-frames 6 --target-fps 1000 > " +
+                            (tmp / "orbit.txt").string() + " 2>&1";
+  ASSERT_EQ(std::system(orbit.c_str()), 0) << ReadText(tmp / "orbit.txt");
+  EXPECT_NE(ReadText(tmp / "orbit.txt").find("fps while moving, drawn at 0.125 of its width and height"), std::string::npos)
+      << ReadText(tmp / "orbit.txt");
 }
 
 }  // namespace

@@ -4,6 +4,9 @@
 // centre of the top-left pixel is (0.5, 0.5). Camera frame: x right, y down, z forward.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+
 #include <Eigen/Core>
 
 namespace ulr {
@@ -25,5 +28,21 @@ struct PinholeCamera {
     return {(pixel.x() - cx) / fx, (pixel.y() - cy) / fy, 1.0};
   }
 };
+
+// The camera with its image scaled by `scale` (width and height rounded, at least
+// `min_side` pixels), focal lengths and principal point with it: the same view, fewer
+// pixels. scale 1 returns it unchanged.
+inline PinholeCamera ScaledCamera(const PinholeCamera& c, double scale, int min_side = 1) {
+  if (scale == 1.0) return c;
+  PinholeCamera s = c;
+  s.width = std::max(min_side, static_cast<int>(std::lround(c.width * scale)));
+  s.height = std::max(min_side, static_cast<int>(std::lround(c.height * scale)));
+  const double sx = static_cast<double>(s.width) / c.width, sy = static_cast<double>(s.height) / c.height;
+  s.fx *= sx;
+  s.cx *= sx;
+  s.fy *= sy;
+  s.cy *= sy;
+  return s;
+}
 
 }  // namespace ulr

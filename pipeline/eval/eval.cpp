@@ -17,52 +17,13 @@
 #include "io/core/paths.h"
 #include "pipeline/progress.h"
 #include "pipeline/show/render_command.h"
+#include "pipeline/eval/reference_views.h"
 #include "pipeline/show/view_cameras.h"
 #include "render/context/headless_context.h"
 
 namespace ulr {
 namespace fs = std::filesystem;
 namespace {
-
-struct ReferenceView {
-  NamedCamera camera;
-  fs::path image;
-  fs::path mask;  // empty: none
-};
-
-std::vector<ReferenceView> ReferenceViews(const EvalOptions& options, const Bundle& bundle,
-                                          const Similarity3* reference_from_world) {
-  std::vector<ReferenceView> views;
-  if (options.reference.empty()) {
-    for (const BundleView& v : bundle.heldout_views) {
-      views.push_back({{v.name, v.camera, v.cam_from_local},
-                       options.bundle / v.image,
-                       v.mask.empty() ? fs::path() : options.bundle / v.mask});
-    }
-    if (views.empty()) {
-      throw Error(StrCat(options.bundle.string(),
-                         ": no held-out views to score; pass --reference DIR"));
-    }
-    return views;
-  }
-  const fs::path model = fs::exists(options.reference / "colmap") ? options.reference / "colmap"
-                                                                   : options.reference;
-  for (const NamedCamera& c : CamerasFromColmap(model, bundle, reference_from_world)) {
-    ReferenceView v{c, {}, {}};
-    for (const char* ext : {".png", ".jpg", ".JPG", ".tif", ".exr"}) {
-      const fs::path candidate = options.reference / "images" / (c.name + ext);
-      if (fs::exists(candidate)) v.image = candidate;
-    }
-    if (v.image.empty()) {
-      throw Error(StrCat(options.reference.string(), ": no image for reference view ", c.name,
-                         " in images/"));
-    }
-    const fs::path mask = options.reference / "masks" / (c.name + ".png");
-    if (fs::exists(mask)) v.mask = mask;
-    views.push_back(v);
-  }
-  return views;
-}
 
 // Whether `file` holds an earlier `ulr eval` report: the only file --force replaces.
 bool IsEvalReport(const fs::path& file) {
@@ -103,7 +64,7 @@ EvalReport RunEval(const EvalOptions& options) {
     report.aligned_cameras = alignment.views.size();
   }
   const std::vector<ReferenceView> references =
-      ReferenceViews(options, bundle, report.reference_from_bundle ? &*report.reference_from_bundle : nullptr);
+      ReferenceViews(options.bundle, options.reference, bundle, report.reference_from_bundle ? &*report.reference_from_bundle : nullptr);
   std::unique_ptr<AtomicDirectory> pictures;
   if (!options.pictures.empty()) {
     pictures = std::make_unique<AtomicDirectory>(options.pictures,
@@ -116,6 +77,9 @@ EvalReport RunEval(const EvalOptions& options) {
   report.alpha = options.blend.alpha > 0 ? options.blend.alpha : renderer.auto_alpha();
   report.occlusion = options.blend.occlusion;
   report.texture_size = renderer.texture_size();
+  report.view_count = bundle.views.size();
+  report.selection_tile = options.blend.mode == BlendMode::kDiffuse ? 0 : options.blend.selection_tile;
+  report.max_dropped_weight = options.blend.max_dropped_weight;
   report.gl_description = context.Description();
   Progress progress("eval: views", references.size());
   for (const ReferenceView& r : references) {
@@ -141,8 +105,9 @@ EvalReport RunEval(const EvalOptions& options) {
     const double readback_ms = ms_since(drawn);
     const double ms = ms_since(start);
     const Image rendered = EncodeSrgb(rgba);
+    const LumigraphRenderer::SelectionStats selection = renderer.LastSelectionStats();
     report.views.push_back({r.camera.name, ScoreImage(reference, rendered, mask), ms, gpu_ms, readback_ms,
-                            mask.empty() ? -1.0 : MaskCoverage(rgba, mask)});
+                            selection.cpu_ms, selection.mean_views, selection.fallback_share, mask.empty() ? -1.0 : MaskCoverage(rgba, mask)});
     if (pictures) {
       const Image heat = ErrorHeatMap(reference, rendered);
       WriteImage(pictures->staging() / (r.camera.name + ".png"), SideBySide({&reference, &rendered, &heat}));
@@ -155,6 +120,9 @@ EvalReport RunEval(const EvalOptions& options) {
     report.ms_per_frame += v.ms;
     report.gpu_ms_per_frame += v.gpu_ms;
     report.readback_ms_per_frame += v.readback_ms;
+    report.selection_ms_per_frame += v.selection_ms;
+    report.views_per_tile += v.views_per_tile;
+    report.fallback_share += v.fallback_share;
     if (v.coverage >= 0) report.min_coverage = report.min_coverage < 0 ? v.coverage : std::min(report.min_coverage, v.coverage);
   }
   const double n = static_cast<double>(report.views.size());
@@ -163,6 +131,9 @@ EvalReport RunEval(const EvalOptions& options) {
   report.ms_per_frame /= n;
   report.gpu_ms_per_frame /= n;
   report.readback_ms_per_frame /= n;
+  report.selection_ms_per_frame /= n;
+  report.views_per_tile /= n;
+  report.fallback_share /= n;
   if (pictures) {
     WriteFileAtomically(pictures->staging() / "eval.json", EvalReportJson(report) + "\n");
     pictures->Commit();
@@ -183,7 +154,10 @@ std::string EvalReportJson(const EvalReport& report) {
                      {"mask_coverage", v.coverage >= 0 ? nlohmann::ordered_json(v.coverage) : nlohmann::ordered_json()},
                      {"ms", v.ms},
                      {"gpu_ms", v.gpu_ms},
-                     {"readback_ms", v.readback_ms}});
+                     {"readback_ms", v.readback_ms},
+                     {"selection_ms", v.selection_ms},
+                     {"views_per_tile", v.views_per_tile},
+                     {"fallback_share", v.fallback_share}});
   }
   nlohmann::ordered_json json{{"mode", report.mode},
                               {"alpha", report.alpha},
@@ -194,6 +168,12 @@ std::string EvalReportJson(const EvalReport& report) {
                               {"ms_per_frame", report.ms_per_frame},
                               {"gpu_ms_per_frame", report.gpu_ms_per_frame},
                               {"readback_ms_per_frame", report.readback_ms_per_frame},
+                              {"selection_ms_per_frame", report.selection_ms_per_frame},
+                              {"views", report.view_count},
+                              {"selection_tile", report.selection_tile},
+                              {"max_dropped_weight", report.max_dropped_weight},
+                              {"views_per_tile", report.views_per_tile},
+                              {"fallback_share", report.fallback_share},
                               {"min_mask_coverage", report.min_coverage >= 0
                                                         ? nlohmann::ordered_json(report.min_coverage)
                                                         : nlohmann::ordered_json()},
@@ -229,7 +209,14 @@ std::string FormatEvalReport(const EvalReport& report) {
   out << report.mean_ssim;
   out.precision(2);
   out << "  " << report.ms_per_frame << " ms/frame (" << report.views.size() << " views; GPU "
-      << report.gpu_ms_per_frame << " ms, readback " << report.readback_ms_per_frame << " ms)\n";
+      << report.gpu_ms_per_frame << " ms, readback " << report.readback_ms_per_frame << " ms";
+  if (report.selection_tile > 0) {
+    out << "; selection " << report.selection_ms_per_frame << " ms, " << report.views_per_tile << " of "
+        << report.view_count << " views per " << report.selection_tile << " px tile within "
+        << report.max_dropped_weight << " of the weight, " << 100.0 * report.fallback_share
+        << "% of pixels fell back to every view";
+  }
+  out << ")\n";
   // The proxy's reach: where it misses the object, no photo can be blended.
   if (report.min_coverage >= 0) out << "proxy covers at least " << 100 * report.min_coverage << "% of each view's mask\n";
   return out.str();

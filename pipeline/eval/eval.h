@@ -42,6 +42,9 @@ struct ViewScore {
   double ms;              // wall clock: drawing, waiting for the GPU, reading the pixels back
   double gpu_ms = 0.0;    // the GPU's own time for the drawing (GL_TIME_ELAPSED)
   double readback_ms = 0.0;  // reading the float pixels back, after the drawing finished
+  double selection_ms = 0.0; // view selection on the CPU (depth readback, lists, upload), inside ms
+  double views_per_tile = 0.0;  // views in a covered tile's list (0: no selection)
+  double fallback_share = 0.0;  // drawn pixels that blended every view, not their tile's list
   double coverage = -1;  // share of the reference mask the proxy covers; -1: no mask
 };
 
@@ -52,6 +55,12 @@ struct EvalReport {
   double ms_per_frame = 0.0;
   double gpu_ms_per_frame = 0.0;
   double readback_ms_per_frame = 0.0;
+  double selection_ms_per_frame = 0.0;
+  double views_per_tile = 0.0;      // mean over the frames; 0: no selection
+  double fallback_share = 0.0;      // mean over the frames
+  double max_dropped_weight = 0.0;  // the selection's budget
+  int selection_tile = 0;           // 0: no selection
+  size_t view_count = 0;            // views in the bundle
   double min_coverage = -1;  // the least ViewScore::coverage; -1: no view has a mask
   double alpha = 0.0;
   std::string mode;

@@ -329,5 +329,146 @@ TEST_F(LumigraphTest, AViewThatSeesNothingChangesNothing) {
   EXPECT_EQ(ra.data, rb.data);
 }
 
+// View selection (issue 15) is checked against the full loop on views that are hard
+// for it: the held-out views (the handle hides part of the body from some sources),
+// a source view itself and a hair beside it (the epipole), and a close-up.
+std::vector<BundleView> HardViews(const Bundle& bundle) {
+  std::vector<BundleView> hard(bundle.heldout_views.begin(),
+                               bundle.heldout_views.begin() + std::min<size_t>(3, bundle.heldout_views.size()));
+  const BundleView& source = bundle.views[5];
+  hard.push_back(source);
+  BundleView beside = source;
+  beside.cam_from_local.translation.x() += 1e-4 * bundle.scene.radius;
+  hard.push_back(beside);
+  BundleView close = bundle.heldout_views.at(0);
+  const Eigen::Vector3d center = CameraCenter(close.cam_from_local);
+  const Eigen::Vector3d nearer = bundle.scene.center + 0.6 * (center - bundle.scene.center);
+  close.cam_from_local.translation = -(close.cam_from_local.rotation * nearer);
+  hard.push_back(close);
+  return hard;
+}
+
+// The same photos with every camera zoomed in twice about its centre: each then sees a
+// part of the object, so image borders (and their fades) cross the surface everywhere.
+// The pictures no longer fit the cameras, which does not matter to a comparison of
+// two ways of blending them.
+fs::path ZoomedBundle(const fs::path& source, const fs::path& target) {
+  Bundle zoomed = ReadBundle(source);
+  for (BundleView& v : zoomed.views) {
+    v.camera.fx *= 2.0;
+    v.camera.fy *= 2.0;
+  }
+  WriteDerivedBundle(source, target, zoomed);
+  return target;
+}
+
+float LargestDifference(const Image& a, const Image& b) {
+  float largest = 0.0f;
+  for (size_t i = 0; i < a.data.size(); ++i) largest = std::max(largest, std::abs(a.data[i] - b.data[i]));
+  return largest;
+}
+
+TEST_F(LumigraphTest, ExactViewSelectionIsTheFullLoopBitForBit) {
+  const fs::path dir = Dense() / "bundle";
+  for (const fs::path& bundle_dir : {dir}) {
+    const Bundle bundle = ReadBundle(bundle_dir);
+    LumigraphRenderer renderer(bundle, bundle_dir, {});
+    for (const BlendMode mode : {BlendMode::kImproved, BlendMode::kBuehler}) {
+      BlendSettings selected;
+      selected.mode = mode;
+      selected.max_dropped_weight = 0.0;
+      BlendSettings full = selected;
+      full.selection_tile = 0;
+      double views_per_tile = 0.0;
+      for (const BundleView& v : HardViews(bundle)) {
+        const Image exact = renderer.Render(v.camera, v.cam_from_local, full);
+        const Image rendered = renderer.Render(v.camera, v.cam_from_local, selected);
+        views_per_tile += renderer.LastSelectionStats().mean_views;
+        EXPECT_EQ(rendered.data, exact.data) << bundle_dir << " " << BlendModeName(mode) << " " << v.name;
+      }
+      views_per_tile /= static_cast<double>(HardViews(bundle).size());
+      std::cout << bundle_dir.filename() << " " << BlendModeName(mode) << ": " << views_per_tile << " of "
+                << bundle.views.size() << " views per tile, exact\n";
+      // Not vacuous: even with no budget, the views that cannot see a tile (or see it
+      // from beyond 90 degrees) leave its list.
+      EXPECT_LT(views_per_tile, 0.75 * static_cast<double>(bundle.views.size())) << BlendModeName(mode);
+    }
+  }
+}
+
+// A dropped share s moves a colour by at most s: the bounded blend is within its budget
+// of the exact blend on every pixel (where a pixel's own kept weight cannot bound the
+// dropped share, it blends every view).
+TEST_F(LumigraphTest, BoundedViewSelectionStaysWithinItsBudgetOnEveryPixel) {
+  const fs::path dir = Dense() / "bundle";
+  const fs::path zoomed = ZoomedBundle(dir, Scratch("zoomed-bounded"));
+  for (const fs::path& bundle_dir : {dir, zoomed}) {
+    const Bundle bundle = ReadBundle(bundle_dir);
+    LumigraphRenderer renderer(bundle, bundle_dir, {});
+    BlendSettings full;
+    full.selection_tile = 0;
+    for (const double budget : {0.01, 0.1}) {
+      BlendSettings bounded;
+      bounded.max_dropped_weight = budget;
+      float worst = 0.0f;
+      double views_per_tile = 0.0, changed = 0.0, pixels = 0.0;
+      for (const BundleView& v : HardViews(bundle)) {
+        const Image exact = renderer.Render(v.camera, v.cam_from_local, full);
+        const Image rendered = renderer.Render(v.camera, v.cam_from_local, bounded);
+        ASSERT_TRUE(AllFinite(rendered));
+        views_per_tile += renderer.LastSelectionStats().mean_views;
+        EXPECT_LE(renderer.LastSelectionStats().max_dropped_share, budget);
+        const float difference = LargestDifference(rendered, exact);
+        worst = std::max(worst, difference);
+        // Float rounding of the two sums (a few ulp of a colour <= 1) on top of the budget.
+        EXPECT_LE(difference, budget + 1e-5) << bundle_dir << " budget " << budget << " " << v.name;
+        for (size_t i = 0; i < exact.data.size(); i += 4) {
+          changed += exact.data[i] != rendered.data[i] ? 1.0 : 0.0;
+          pixels += 1.0;
+        }
+      }
+      views_per_tile /= static_cast<double>(HardViews(bundle).size());
+      std::cout << bundle_dir.filename() << " budget " << budget << ": " << views_per_tile << " of "
+                << bundle.views.size() << " views per tile, largest difference " << worst << ", "
+                << 100.0 * changed / pixels << "% of pixels changed\n";
+      EXPECT_LT(views_per_tile, 0.5 * static_cast<double>(bundle.views.size()));
+      EXPECT_GT(changed, 0.0);  // the budget was used: this compares two different blends
+    }
+  }
+}
+
+// Colours are stored premultiplied by the mask: what lay behind the object in the
+// photos (a backdrop, a wall) never reaches a pixel, even where the views are shrunk and
+// filtered. Two copies of a capture that differ only there render the same, bit for bit.
+TEST_F(LumigraphTest, TheBackgroundBehindTheMaskNeverBleedsIntoTheSilhouette) {
+  const fs::path dir = Sparse() / "bundle";
+  const Bundle bundle = ReadBundle(dir);
+  std::vector<Image> renders;
+  for (const float background : {0.0f, 1.0f}) {
+    const fs::path target = Scratch(background == 0.0f ? "backdrop-black" : "backdrop-white");
+    Bundle painted = bundle;
+    fs::create_directories(target / "painted");
+    for (BundleView& v : painted.views) {
+      Image photo = ReadImage(dir / v.image);
+      const Image mask = ReadImage(dir / v.mask);
+      for (int y = 0; y < photo.height; ++y) {
+        for (int x = 0; x < photo.width; ++x) {
+          if (mask.at(x, y, 0) > 0.5f) continue;
+          for (int c = 0; c < photo.channels; ++c) photo.at(x, y, c) = background;
+        }
+      }
+      v.image = "painted/" + v.name + ".png";
+      WriteImage(target / v.image, photo);
+    }
+    WriteDerivedBundle(dir, target, painted);
+    LumigraphLoadOptions load;
+    load.texture_size = 40;  // a third of the photos' size: resizing and mipmaps mix texels
+    LumigraphRenderer renderer(ReadBundle(target), target, load);
+    const BundleView& t = bundle.heldout_views[0];
+    renders.push_back(renderer.Render(t.camera, t.cam_from_local, {}));
+  }
+  EXPECT_EQ(renders[0].data, renders[1].data);
+}
+
 }  // namespace
 }  // namespace ulr

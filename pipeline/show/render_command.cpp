@@ -53,7 +53,15 @@ void CheckBlendOptions(const BlendSettings& blend, const LumigraphLoadOptions& l
   if (!(blend.border_fade >= 0.0 && blend.border_fade <= 0.5)) {
     throw Error(StrCat("--border-fade: must be in [0, 0.5] (a share of the view's short side), not ", blend.border_fade));
   }
+  if (!(blend.max_dropped_weight >= 0.0 && blend.max_dropped_weight <= 0.5)) {
+    throw Error(StrCat("--max-dropped-weight: must be in [0, 0.5] (a share of a pixel's weight), not ",
+                       blend.max_dropped_weight));
+  }
+  if (blend.selection_tile != 0 && (blend.selection_tile < 4 || blend.selection_tile > 256)) {
+    throw Error(StrCat("--selection-tile: must be 0 (no selection) or 4..256 pixels, not ", blend.selection_tile));
+  }
   if (load.texture_size < 16 || load.texture_size > 16384) throw Error("--texture-size: 16..16384");
+  if (load.view_stride < 1 || load.view_stride > 1000) throw Error("--view-stride: 1..1000");
   if (!(load.gpu_memory_mib > 0 && std::isfinite(load.gpu_memory_mib))) {
     throw Error("--gpu-memory: must be a finite number of MiB above 0");
   }
@@ -112,6 +120,9 @@ RenderSummary RunRender(const RenderOptions& options) {
                                          {"alpha", summary.alpha},
                                          {"occlusion", options.blend.occlusion},
                                          {"texture_size", summary.texture_size},
+                                         {"view_stride", options.load.view_stride},
+                                         {"max_dropped_weight", options.blend.max_dropped_weight},
+                                         {"selection_tile", options.blend.selection_tile},
                                          {"gpu_mib", summary.gpu_mib},
                                          {"ms_per_frame", summary.ms_per_frame},
                                          {"opengl", summary.gl_description},

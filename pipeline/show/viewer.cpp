@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <thread>
 
 #include "io/bundle/bundle.h"
 #include "io/bundle/camera_path.h"
@@ -64,6 +65,10 @@ struct Viewer {
   int screenshots = 0;
   double last_x = 0, last_y = 0;
   bool dragging_orbit = false, dragging_pan = false;
+  FrameRateGovernor governor;
+  double Now() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  }
 
   PinholeCamera CurrentCamera() const {
     int w = 0, h = 0;
@@ -116,7 +121,17 @@ struct Viewer {
   }
 
   void OnKey(char key) {
+    governor.Changed(Now());
     switch (key) {
+      case 'b': {
+        const double budgets[] = {0.0, 0.001, 0.01, 0.05};
+        size_t next = 0;
+        for (size_t i = 0; i < 4; ++i) {
+          if (blend.max_dropped_weight == budgets[i]) next = (i + 1) % 4;
+        }
+        blend.max_dropped_weight = budgets[next];
+        break;
+      }
       case 'm': blend.mode = static_cast<BlendMode>((static_cast<int>(blend.mode) + 1) % 3); break;
       case 'o': blend.occlusion = !blend.occlusion; break;
       case '+': blend.alpha = std::min(1e4, (blend.alpha > 0 ? blend.alpha : renderer.auto_alpha()) * 1.25); break;
@@ -141,6 +156,7 @@ struct Viewer {
 
   void OnCursor(double x, double y) {
     const double dx = x - last_x, dy = y - last_y;
+    if (dragging_orbit || dragging_pan) governor.Changed(Now());
     last_x = x;
     last_y = y;
     if (dragging_orbit) {
@@ -158,6 +174,7 @@ struct Viewer {
   }
 
   void OnScroll(double amount) {
+    governor.Changed(Now());
     snapped = false;
     orbit.distance = std::clamp(orbit.distance * std::pow(0.9, amount), 0.05 * bundle.scene.radius,
                                 50.0 * bundle.scene.radius);
@@ -166,25 +183,67 @@ struct Viewer {
   std::string status;  // the status line, shown on screen and in the title bar
   TextOverlay* overlay = nullptr;
 
+  double drawn_scale = 1.0;  // share of the window's size the last frame was drawn at
+
   void UpdateTitle(double fps) {
+    // The error bound: no pixel's colour is further than this from the exact blend's.
+    char bound[64];
+    if (blend.mode == BlendMode::kDiffuse || blend.selection_tile == 0) {
+      std::snprintf(bound, sizeof bound, "every view");
+    } else if (blend.mode == BlendMode::kBuehler || blend.max_dropped_weight == 0.0) {
+      std::snprintf(bound, sizeof bound, "exact");
+    } else {
+      std::snprintf(bound, sizeof bound, "error <= %.3g", blend.max_dropped_weight);
+    }
     char line[256];
-    std::snprintf(line, sizeof line, "%s | alpha %.3g%s | occl. %s | %.1f fps%s%s",
+    std::snprintf(line, sizeof line, "%s | alpha %.3g%s | occl. %s | %s | %d%% size | %.1f fps%s%s",
                   BlendModeName(blend.mode).c_str(), blend.alpha > 0 ? blend.alpha : renderer.auto_alpha(),
-                  blend.alpha > 0 ? "" : " auto", blend.occlusion ? "on" : "off", fps,
-                  snapped ? " | source view" : "", recording ? " | REC" : "");
+                  blend.alpha > 0 ? "" : " auto", blend.occlusion ? "on" : "off", bound,
+                  static_cast<int>(std::lround(100.0 * drawn_scale)), fps, snapped ? " | source view" : "",
+                  recording ? " | REC" : "");
     status = line;
     window.SetTitle("ulr view - " + status);
   }
 
-  void DrawFrame(const PinholeCamera& camera, const Rigid3& pose) {
-    renderer.Draw(camera, pose, blend);
-    if (frusta) renderer.DrawFrusta(camera, pose);
+  // Draws at `camera` scaled by `scale` (its principal point and focal length with it),
+  // shown stretched to the camera's full size.
+  void DrawFrame(const PinholeCamera& camera, const Rigid3& pose, double scale = 1.0) {
+    const PinholeCamera drawn = ScaledCamera(camera, std::min(scale, 1.0), 16);
+    drawn_scale = scale;
+    renderer.Draw(drawn, pose, blend);
+    if (frusta) renderer.DrawFrusta(drawn, pose);
     renderer.PresentToWindow(camera.width, camera.height);
     // The status line is for people, not for scripted screenshots of a played path.
     if (overlay != nullptr && options.play.empty()) overlay->Draw(status, camera.width, camera.height);
     if (recording) recorded.push_back({StrCat("frame_", recorded.size()), camera, pose});
   }
 };
+
+// `--orbit-frames`: the orbit a drag would make, timed frame by frame after a few frames
+// that let the governor learn the scale.
+void MeasureOrbit(Viewer& viewer, WindowContext& window, int frames) {
+  constexpr int kWarmUp = 8;
+  double seconds = 0.0, scale_sum = 0.0;
+  for (int frame = 0; frame < kWarmUp + frames && !window.ShouldClose(); ++frame) {
+    window.PollEvents();
+    ThrowIfInterrupted();
+    viewer.orbit.azimuth_deg += 3.0;
+    const double start = viewer.Now();
+    viewer.governor.Changed(start);
+    const double scale = viewer.governor.ScaleFor(start);
+    viewer.DrawFrame(viewer.CurrentCamera(), viewer.CurrentPose(), scale);
+    window.SwapBuffers();
+    const double took = viewer.Now() - start;
+    viewer.governor.Drawn(start, scale, took);
+    if (frame >= kWarmUp) {
+      seconds += took;
+      scale_sum += scale;
+    }
+  }
+  const PinholeCamera camera = viewer.CurrentCamera();
+  std::printf("orbit: %d frames in a %dx%d window at %.2f fps while moving, drawn at %.3g of its width and height\n", frames,
+              camera.width, camera.height, frames / std::max(seconds, 1e-9), scale_sum / frames);
+}
 
 }  // namespace
 
@@ -198,7 +257,8 @@ void RunViewer(const ViewerOptions& options) {
   LumigraphRenderer renderer(bundle, options.bundle, options.load);
 
   Viewer viewer{options, bundle, renderer, window, options.blend, {}, options.frusta,
-                false, {}, {}, false, {}, 0, 0.0, 0.0, false, false, {}, nullptr};
+                false, {}, {}, false, {}, 0, 0.0, 0.0, false, false, {}, {}, nullptr};
+  viewer.governor = FrameRateGovernor(FrameRateGovernorOptions{options.target_fps, 0.125, 0.25});
   viewer.orbit.target = bundle.scene.center;
   viewer.orbit.distance = kOrbitDistanceInRadii * bundle.scene.radius;
   TextOverlay overlay(14);
@@ -214,6 +274,10 @@ void RunViewer(const ViewerOptions& options) {
                     [&](double x, double y) { viewer.OnCursor(x, y); },
                     [&](double dy) { viewer.OnScroll(dy); }});
 
+  if (options.orbit_frames > 0) {
+    MeasureOrbit(viewer, window, options.orbit_frames);
+    return;
+  }
   size_t frame = 0;
   auto fps_start = std::chrono::steady_clock::now();
   int fps_frames = 0;
@@ -230,7 +294,25 @@ void RunViewer(const ViewerOptions& options) {
         break;
       }
     } else {
-      viewer.DrawFrame(viewer.CurrentCamera(), viewer.CurrentPose());
+      const double now = viewer.Now();
+      if (!viewer.governor.FrameDue(now)) {
+        // Nothing changed and the last frame is the refined one: no work until an event.
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        continue;
+      }
+      const double scale = viewer.governor.ScaleFor(now);
+      viewer.DrawFrame(viewer.CurrentCamera(), viewer.CurrentPose(), scale);
+      window.SwapBuffers();
+      viewer.governor.Drawn(now, scale, viewer.Now() - now);
+      ++fps_frames;
+      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - fps_start).count();
+      if (elapsed > 0.5 || !viewer.governor.moving(viewer.Now())) {
+        fps = fps_frames / std::max(elapsed, 1e-6);
+        fps_frames = 0;
+        fps_start = std::chrono::steady_clock::now();
+        viewer.UpdateTitle(fps);
+      }
+      continue;
     }
     window.SwapBuffers();
     ++fps_frames;

@@ -10,12 +10,14 @@
 #include "io/core/error.h"
 #include "io/core/format.h"
 #include "render/gl/gl_objects.h"
+#include "render/gl/geometry_buffer.h"
 #include "render/gl/gpu_timer.h"
 #include "render/gl/gpu_mesh.h"
 #include "render/gl/offscreen_target.h"
 #include "render/gl/projection.h"
 #include "render/gl/shader_library.h"
 #include "render/lumigraph/blend_weights.h"
+#include "render/lumigraph/selection_pass.h"
 
 namespace ulr {
 namespace {
@@ -38,7 +40,9 @@ struct GpuView {
 };
 static_assert(sizeof(GpuView) == 128);
 
-// Linear-light area resampling of an sRGB image into RGBA8 sRGB bytes, alpha = mask.
+// Linear-light area resampling of an sRGB image into RGBA8 sRGB bytes, alpha = mask,
+// colour premultiplied by it: resizing and mipmaps then average only what the mask
+// keeps, and the background's colour under alpha 0 never bleeds into a silhouette.
 std::vector<uint8_t> LayerBytes(const Image& photo, const Image* mask, Eigen::Vector2i content,
                                 int layer_width, int layer_height) {
   Image linear(photo.width, photo.height, 4, 1.0f);
@@ -47,7 +51,9 @@ std::vector<uint8_t> LayerBytes(const Image& photo, const Image* mask, Eigen::Ve
       for (int c = 0; c < 3; ++c) {
         linear.at(x, y, c) = SrgbToLinear(photo.at(x, y, std::min(c, photo.channels - 1)));
       }
-      if (mask != nullptr) linear.at(x, y, 3) = mask->at(x, y, 0) > 0.5f ? 1.0f : 0.0f;
+      if (mask != nullptr && !(mask->at(x, y, 0) > 0.5f)) {
+        for (int c = 0; c < 4; ++c) linear.at(x, y, c) = 0.0f;
+      }
     }
   }
   const Image resized = ResizeImage(linear, content.x(), content.y());
@@ -73,15 +79,28 @@ GLint Uniform(GLuint program, const char* name) { return glGetUniformLocation(pr
 
 // Clip space for a camera `cam_from_gpu` (GPU frame: the scene centre at the origin),
 // with near and far planes around the scene's bounding sphere, `margin` radii wide.
-Eigen::Matrix4f ClipFromGpu(const PinholeCamera& camera, const Rigid3& cam_from_gpu, double radius,
+Eigen::Matrix4d ClipFromGpu(const PinholeCamera& camera, const Rigid3& cam_from_gpu, double radius,
                             double margin) {
   const double distance = CameraCenter(cam_from_gpu).norm();
   const double near = std::max(1e-4 * radius, distance - margin * radius);
   const double far = distance + margin * radius;
-  return ToFloat(ClipFromCamera(camera, near, far) * cam_from_gpu.Matrix());
+  return ClipFromCamera(camera, near, far) * cam_from_gpu.Matrix();
+}
+
+// log((1 - b) / b): a pixel's kept weight K against the dropped bound D must reach
+// exp(this) for D / (D + K) <= b. No budget: nothing may be dropped that weighs.
+float LogBudgetOdds(double budget) {
+  if (!(budget > 0.0)) return 3.0e38f;
+  return static_cast<float>(std::log((1.0 - budget) / budget));
 }
 
 }  // namespace
+
+std::vector<BundleView> EveryNthView(const std::vector<BundleView>& views, int stride) {
+  std::vector<BundleView> kept;
+  for (size_t i = 0; i < views.size(); i += static_cast<size_t>(std::max(stride, 1))) kept.push_back(views[i]);
+  return kept;
+}
 
 std::string WithWeights(std::string_view fragment_source) {
   return std::string(ShaderSource("lumigraph_weights.glsl")) + "\n" + std::string(fragment_source);
@@ -114,22 +133,73 @@ int FitTextureSize(const std::vector<BundleView>& views, int requested, double b
 }
 
 struct LumigraphRenderer::Gpu {
-  gl::Program blend;
+  // The blend program's uniform locations, looked up once at link time.
+  struct BlendUniforms {
+    explicit BlendUniforms(GLuint program)
+        : eye(Uniform(program, "u_eye")),
+          view_count(Uniform(program, "u_view_count")),
+          mode(Uniform(program, "u_mode")),
+          alpha(Uniform(program, "u_alpha")),
+          k(Uniform(program, "u_k")),
+          occlusion(Uniform(program, "u_occlusion")),
+          depth_epsilon(Uniform(program, "u_depth_epsilon")),
+          fallback(Uniform(program, "u_fallback")),
+          border_fade(Uniform(program, "u_border_fade")),
+          viewer_focal(Uniform(program, "u_viewer_focal")),
+          colors(Uniform(program, "u_colors")),
+          depths(Uniform(program, "u_depths")),
+            tile_size(Uniform(program, "u_tile_size")),
+          tiles_x(Uniform(program, "u_tiles_x")),
+          log_budget_odds(Uniform(program, "u_log_budget_odds")),
+        positions(Uniform(program, "u_positions")),
+        normals(Uniform(program, "u_normals")) {}
+    GLint eye, view_count, mode, alpha, k, occlusion, depth_epsilon, fallback, border_fade,
+        viewer_focal, colors, depths, tile_size, tiles_x, log_budget_odds, positions, normals;
+  };
+  Gpu(GpuMesh proxy, int views_in_bundle) : mesh(std::move(proxy)), view_count(views_in_bundle) {}
+
+  // The blend, one program per variant (view selection on or off, Buehler's weight or
+  // not), linked when first used.
+  struct BlendVariant {
+    gl::Program program;
+    std::optional<BlendUniforms> uniforms;
+  };
+  BlendVariant blend[2][2];
+  const BlendVariant& Blend(bool with_selection, bool with_buehler) {
+    BlendVariant& v = blend[with_selection ? 1 : 0][with_buehler ? 1 : 0];
+    if (!v.program) {
+      const std::string defines = StrCat("#define ULR_SELECTION ", with_selection ? 1 : 0,
+                                         "\n#define ULR_BUEHLER ", with_buehler ? 1 : 0, "\n");
+      const std::string source = defines + WithWeights(ShaderSource("lumigraph.frag"));
+      v.program = gl::LinkProgram({{GL_VERTEX_SHADER, "fullscreen.vert", ShaderSource("fullscreen.vert")},
+                                   {GL_FRAGMENT_SHADER, "lumigraph_weights.glsl + lumigraph.frag", source}});
+      v.uniforms.emplace(v.program.id());
+    }
+    return v;
+  }
+
   gl::Program depth;
   GpuMesh mesh;
-  gl::Texture colors;
-  gl::Texture depths;
-  gl::Buffer views;
+  gl::Texture colors = gl::CreateTexture(GL_TEXTURE_2D_ARRAY);
+  gl::Texture depths = gl::CreateTexture(GL_TEXTURE_2D_ARRAY);
+  gl::Buffer views = gl::CreateBuffer();
   int view_count = 0;
   std::unique_ptr<OffscreenTarget> target;
+  std::unique_ptr<GeometryBuffer> geometry;  // the pre-pass's, the target's size
   gl::Program lines;
   gl::Buffer frusta;
   gl::VertexArray frusta_vertex_array;
   GLsizei frusta_vertex_count = 0;
   gl::Program present;
   gl::VertexArray empty_vertex_array;
-  gl::Program prepass;  // depth only, before the blend
-  std::optional<gl::GpuTimer> timer;  // the last Draw()'s GPU time (made at the first)
+  gl::Program prepass;  // the geometry buffer, before the blend
+  GLint prepass_clip = -1;
+  std::optional<SelectionPass> selection;
+  bool selected = false;  // whether the last Draw() selected views
+  // The last Draw()'s GPU time (made at the first): the pre-pass and the blend apart, so
+  // that the CPU's selection between them does not count as GPU time.
+  std::optional<gl::GpuTimer> prepass_timer;
+  std::optional<gl::GpuTimer> blend_timer;
 };
 
 namespace {
@@ -164,7 +234,8 @@ std::vector<float> FrustumLines(const std::vector<BundleView>& views, const Eige
 LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem::path& directory,
                                      const LumigraphLoadOptions& options)
     : gpu_origin_(bundle.scene.center), scene_(bundle.scene) {
-  const std::vector<BundleView>& views = bundle.views;
+  if (options.view_stride < 1) throw Error("lumigraph: the view stride must be at least 1");
+  const std::vector<BundleView> views = EveryNthView(bundle.views, options.view_stride);
   if (views.empty()) throw Error("lumigraph: the bundle has no views");
   GLint max_layers = 0, max_size = 0;
   glGetIntegerv(GL_MAX_ARRAY_TEXTURE_LAYERS, &max_layers);
@@ -179,16 +250,11 @@ LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem
   const int lw = memory_.layer_width, lh = memory_.layer_height;
   const GLsizei count = static_cast<GLsizei>(views.size());
 
-  const std::string blend_source = WithWeights(ShaderSource("lumigraph.frag"));
-  gpu_ = std::make_unique<Gpu>(Gpu{
-      gl::LinkProgram({{GL_VERTEX_SHADER, "lumigraph.vert", ShaderSource("lumigraph.vert")},
-                       {GL_FRAGMENT_SHADER, "lumigraph_weights.glsl + lumigraph.frag", blend_source}}),
-      gl::LinkProgram(
-          {{GL_VERTEX_SHADER, "lumigraph_depth.vert", ShaderSource("lumigraph_depth.vert")},
-           {GL_FRAGMENT_SHADER, "lumigraph_depth.frag", ShaderSource("lumigraph_depth.frag")}}),
-      GpuMesh(RecentredMesh(bundle.mesh, gpu_origin_)), gl::CreateTexture(GL_TEXTURE_2D_ARRAY),
-      gl::CreateTexture(GL_TEXTURE_2D_ARRAY), gl::CreateBuffer(), count, nullptr, gl::Program(),
-      gl::Buffer(), gl::VertexArray(), 0, gl::Program(), gl::VertexArray(), gl::Program(), std::nullopt});
+  gpu_ = std::make_unique<Gpu>(GpuMesh(RecentredMesh(bundle.mesh, gpu_origin_)), count);
+  gpu_->Blend(true, false);  // the default's program: a shader error shows at load
+  gpu_->depth =
+      gl::LinkProgram({{GL_VERTEX_SHADER, "lumigraph_depth.vert", ShaderSource("lumigraph_depth.vert")},
+                       {GL_FRAGMENT_SHADER, "lumigraph_depth.frag", ShaderSource("lumigraph_depth.frag")}});
 
   // Colours: sRGB storage, so sampling decodes to linear and filtering happens in linear.
   const GLuint colors = gpu_->colors.id();
@@ -196,6 +262,7 @@ LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   std::vector<GpuView> gpu_views(views.size());
   std::vector<Eigen::Vector3d> centers;
+  std::vector<SelectionView> selection_views;
   for (size_t i = 0; i < views.size(); ++i) {
     const BundleView& v = views[i];
     const Image photo = ReadImage(directory / v.image);
@@ -229,7 +296,9 @@ LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem
     for (int k = 0; k < 3; ++k) g.center[k] = static_cast<float>(center[k]);
     g.center[3] = 1.0f;
     centers.push_back(CameraCenter(v.cam_from_local));
+    selection_views.push_back({v.camera, cam_from_gpu, center});
   }
+  gpu_->selection.emplace(std::move(selection_views));
   glGenerateTextureMipmap(colors);
   glTextureParameteri(colors, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
   glTextureParameteri(colors, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -280,7 +349,7 @@ LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem
     layer_camera.width = lw;
     layer_camera.height = lh;
     const Rigid3 cam_from_gpu = CamFromLocal(views[i].cam_from_local, gpu_origin_);
-    const Eigen::Matrix4f clip = ClipFromGpu(layer_camera, cam_from_gpu, radius, 4.0);
+    const Eigen::Matrix4f clip = ToFloat(ClipFromGpu(layer_camera, cam_from_gpu, radius, 4.0));
     const Eigen::Matrix4f cam = ToFloat(cam_from_gpu.Matrix());
     glUniformMatrix4fv(Uniform(program, "u_clip_from_local"), 1, GL_FALSE, clip.data());
     glUniformMatrix4fv(Uniform(program, "u_cam_from_local"), 1, GL_FALSE, cam.data());
@@ -292,6 +361,7 @@ LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem
   gpu_->prepass =
       gl::LinkProgram({{GL_VERTEX_SHADER, "lumigraph.vert", ShaderSource("lumigraph.vert")},
                        {GL_FRAGMENT_SHADER, "lumigraph_prepass.frag", ShaderSource("lumigraph_prepass.frag")}});
+  gpu_->prepass_clip = Uniform(gpu_->prepass.id(), "u_clip_from_local");
   gpu_->lines = gl::LinkProgram({{GL_VERTEX_SHADER, "lines.vert", ShaderSource("lines.vert")},
                                  {GL_FRAGMENT_SHADER, "lines.frag", ShaderSource("lines.frag")}});
   const std::vector<float> lines = FrustumLines(views, gpu_origin_, 0.25 * bundle.scene.radius);
@@ -329,8 +399,14 @@ void LumigraphRenderer::PresentToWindow(int width, int height) const {
   glViewport(0, 0, width, height);
   glDisable(GL_DEPTH_TEST);
   glUseProgram(gpu_->present.id());
-  glBindTextureUnit(0, gpu_->target->color_texture());
+  const GLuint image = gpu_->target->color_texture();
+  glTextureParameteri(image, GL_TEXTURE_MIN_FILTER, GL_LINEAR);  // one level: no mipmaps
+  glTextureParameteri(image, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTextureParameteri(image, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(image, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glBindTextureUnit(0, image);
   glUniform1i(Uniform(gpu_->present.id(), "u_image"), 0);
+  glUniform2f(Uniform(gpu_->present.id(), "u_window"), static_cast<float>(width), static_cast<float>(height));
   glBindVertexArray(gpu_->empty_vertex_array.id());
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
@@ -342,7 +418,7 @@ void LumigraphRenderer::DrawFrusta(const PinholeCamera& camera, const Rigid3& ca
   if (!gpu_->target) return;
   gpu_->target->Bind();
   const Rigid3 cam_from_gpu = CamFromLocal(cam_from_local, gpu_origin_);
-  const Eigen::Matrix4f clip = ClipFromGpu(camera, cam_from_gpu, scene_.radius, 8.0);
+  const Eigen::Matrix4f clip = ToFloat(ClipFromGpu(camera, cam_from_gpu, scene_.radius, 8.0));
   const GLuint program = gpu_->lines.id();
   glUseProgram(program);
   glUniformMatrix4fv(Uniform(program, "u_clip_from_local"), 1, GL_FALSE, clip.data());
@@ -358,58 +434,114 @@ void LumigraphRenderer::Draw(const PinholeCamera& camera, const Rigid3& cam_from
   if (settings.k < 1 || settings.k > 16) throw Error("lumigraph: k must be 1..16");
   const double alpha = settings.alpha > 0.0 ? settings.alpha : auto_alpha_;
   if (!(alpha >= 1.0 && alpha <= 1e4)) throw Error("lumigraph: alpha must be in [1, 10000]");
+  if (!(settings.max_dropped_weight >= 0.0 && settings.max_dropped_weight <= 0.5)) {
+    throw Error("lumigraph: the dropped-weight budget must be in [0, 0.5]");
+  }
+  if (settings.selection_tile != 0 && (settings.selection_tile < 4 || settings.selection_tile > 256)) {
+    throw Error("lumigraph: the selection tile must be 0 (no selection) or 4..256 pixels");
+  }
   if (!gpu_->target || gpu_->target->width() != camera.width || gpu_->target->height() != camera.height) {
     gpu_->target = std::make_unique<OffscreenTarget>(camera.width, camera.height);
+    gpu_->geometry = std::make_unique<GeometryBuffer>(camera.width, camera.height);
   }
-  if (!gpu_->timer) gpu_->timer.emplace();
-  gpu_->timer->Begin();
-  gpu_->target->Bind();
-  glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+  if (!gpu_->prepass_timer) {
+    gpu_->prepass_timer.emplace();
+    gpu_->blend_timer.emplace();
+  }
+  const Rigid3 cam_from_gpu = CamFromLocal(cam_from_local, gpu_origin_);
+  const Eigen::Matrix4d clip_double = ClipFromGpu(camera, cam_from_gpu, scene_.radius, 4.0);
+  const Eigen::Matrix4f clip = ToFloat(clip_double);
+  const Eigen::Vector3d eye_double = CameraCenter(cam_from_gpu);
+
+  // The geometry first: the nearest surface's position and normal per pixel. The blend
+  // then runs once per covered pixel, in a full-screen pass: not once per layer of the
+  // proxy drawn before the nearest, nor once per small triangle touching a block of pixels.
+  gpu_->prepass_timer->Begin();
+  gpu_->geometry->Bind();
+  const float nothing[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+  glClearBufferfv(GL_COLOR, 0, nothing);
+  glClearBufferfv(GL_COLOR, 1, nothing);
   glClearDepth(1.0);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glClear(GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glDisable(GL_CULL_FACE);
-
-  const Rigid3 cam_from_gpu = CamFromLocal(cam_from_local, gpu_origin_);
-  const Eigen::Matrix4f clip = ClipFromGpu(camera, cam_from_gpu, scene_.radius, 4.0);
-  // Depth first: the blend's loop over every view then runs once per visible pixel, not
-  // once per layer of the proxy that happens to be drawn before the nearest one.
+  glDisable(GL_BLEND);
   glUseProgram(gpu_->prepass.id());
-  glUniformMatrix4fv(Uniform(gpu_->prepass.id(), "u_clip_from_local"), 1, GL_FALSE, clip.data());
-  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+  glUniformMatrix4fv(gpu_->prepass_clip, 1, GL_FALSE, clip.data());
   gpu_->mesh.Draw();
-  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  glDepthFunc(GL_LEQUAL);
-  glDepthMask(GL_FALSE);
+  gpu_->target->Bind();
+  glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+  glClear(GL_COLOR_BUFFER_BIT);
+  gpu_->geometry->CopyDepthTo(gpu_->target->framebuffer());  // DrawFrusta's lines are hidden by the surface
+  gpu_->prepass_timer->End();
 
-  const GLuint program = gpu_->blend.id();
+  // Which views each tile needs (the diffuse weight ignores the viewer: nothing to bound).
+  gpu_->selected = settings.selection_tile > 0 && settings.mode != BlendMode::kDiffuse;
+  if (gpu_->selected) {
+    TileSelectionSettings selection;
+    selection.tile_size = settings.selection_tile;
+    selection.buehler = settings.mode == BlendMode::kBuehler;
+    selection.k = settings.k;
+    selection.alpha = alpha;
+    selection.max_dropped_share = settings.max_dropped_weight;
+    // The depth buffer and the blend's positions are float: a margin well beyond their rounding.
+    selection.radius_margin = 1e-4 * scene_.radius;
+    gpu_->selection->Run(*gpu_->geometry, clip_double, eye_double, selection);
+    gpu_->selection->Bind();
+    gpu_->target->Bind();
+  }
+
+  gpu_->blend_timer->Begin();
+  glDisable(GL_DEPTH_TEST);
+  const Gpu::BlendVariant& variant = gpu_->Blend(gpu_->selected, settings.mode == BlendMode::kBuehler);
+  const GLuint program = variant.program.id();
+  const Gpu::BlendUniforms& u = *variant.uniforms;
   glUseProgram(program);
-  glUniformMatrix4fv(Uniform(program, "u_clip_from_local"), 1, GL_FALSE, clip.data());
-  const Eigen::Vector3f eye = CameraCenter(cam_from_gpu).cast<float>();
-  glUniform3fv(Uniform(program, "u_eye"), 1, eye.data());
-  glUniform1i(Uniform(program, "u_view_count"), gpu_->view_count);
-  glUniform1i(Uniform(program, "u_mode"), static_cast<int>(settings.mode));
-  glUniform1f(Uniform(program, "u_alpha"), static_cast<float>(alpha));
-  glUniform1i(Uniform(program, "u_k"), settings.k);
-  glUniform1i(Uniform(program, "u_occlusion"), settings.occlusion ? 1 : 0);
-  glUniform1f(Uniform(program, "u_depth_epsilon"), static_cast<float>(settings.depth_epsilon));
-  glUniform1i(Uniform(program, "u_fallback"), static_cast<int>(settings.fallback));
-  glUniform1f(Uniform(program, "u_border_fade"), static_cast<float>(settings.border_fade));
-  glUniform1f(Uniform(program, "u_viewer_focal"), static_cast<float>(std::min(camera.fx, camera.fy)));
+  const Eigen::Vector3f eye = eye_double.cast<float>();
+  glUniform3fv(u.eye, 1, eye.data());
+  glUniform1i(u.view_count, gpu_->view_count);
+  glUniform1i(u.mode, static_cast<int>(settings.mode));
+  glUniform1f(u.alpha, static_cast<float>(alpha));
+  glUniform1i(u.k, settings.k);
+  glUniform1i(u.occlusion, settings.occlusion ? 1 : 0);
+  glUniform1f(u.depth_epsilon, static_cast<float>(settings.depth_epsilon));
+  glUniform1i(u.fallback, static_cast<int>(settings.fallback));
+  glUniform1f(u.border_fade, static_cast<float>(settings.border_fade));
+  glUniform1f(u.viewer_focal, static_cast<float>(std::min(camera.fx, camera.fy)));
+  glUniform1i(u.tile_size, std::max(settings.selection_tile, 1));
+  glUniform1i(u.tiles_x, gpu_->selected ? gpu_->selection->lists().tiles_x : 1);
+  glUniform1f(u.log_budget_odds, LogBudgetOdds(settings.max_dropped_weight));
   glBindTextureUnit(0, gpu_->colors.id());
   glBindTextureUnit(1, gpu_->depths.id());
-  glUniform1i(Uniform(program, "u_colors"), 0);
-  glUniform1i(Uniform(program, "u_depths"), 1);
+  glUniform1i(u.colors, 0);
+  glUniform1i(u.depths, 1);
+  glBindTextureUnit(2, gpu_->geometry->positions());
+  glBindTextureUnit(3, gpu_->geometry->normals());
+  glUniform1i(u.positions, 2);
+  glUniform1i(u.normals, 3);
   glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, gpu_->views.id());
-  gpu_->mesh.Draw();
-  glDepthMask(GL_TRUE);
-  glDepthFunc(GL_LESS);
+  glBindVertexArray(gpu_->empty_vertex_array.id());
+  glDrawArrays(GL_TRIANGLES, 0, 3);  // one triangle over the viewport (fullscreen.vert)
+  glBindVertexArray(0);
+  glEnable(GL_DEPTH_TEST);
   glUseProgram(0);
-  gpu_->timer->End();
+  gpu_->blend_timer->End();
   gl::CheckErrors("rendering the lumigraph");
 }
 
-double LumigraphRenderer::LastDrawGpuMilliseconds() const { return gpu_->timer ? gpu_->timer->Milliseconds() : 0.0; }
+double LumigraphRenderer::LastDrawGpuMilliseconds() const {
+  if (!gpu_->prepass_timer) return 0.0;
+  return gpu_->prepass_timer->Milliseconds() + gpu_->blend_timer->Milliseconds();
+}
+
+LumigraphRenderer::SelectionStats LumigraphRenderer::LastSelectionStats() const {
+  if (!gpu_->selected) return {};
+  const TileViewLists& lists = gpu_->selection->lists();
+  const auto [drawn_pixels, fallback] = gpu_->selection->PixelCounts();
+  const double drawn = static_cast<double>(drawn_pixels);
+  return {gpu_->selection->last_cpu_milliseconds(), lists.mean_kept, lists.max_share_bound, lists.covered_tiles,
+          drawn > 0.0 ? fallback / drawn : 0.0};
+}
 
 }  // namespace ulr

@@ -34,12 +34,23 @@ struct BlendSettings {
   double depth_epsilon = 0.005;   // relative depth tolerance of the occlusion test
   double border_fade = 0.04;      // fade width at image borders, fraction of the short side
   Fallback fallback = Fallback::kNearestView;
+  // View selection (issue 15): the largest share of a pixel's weight that the views
+  // dropped from its tile's list may carry; a colour moves by at most this. 0: only views
+  // that cannot weigh anything there are dropped, and the picture is the exact blend's,
+  // bit for bit. Buehler's k nearest is always exact; diffuse never selects.
+  double max_dropped_weight = 0.01;
+  // Output pixels per side of a selection tile; 0: no selection, every pixel loops over
+  // every view (the renderer before issue 15).
+  int selection_tile = 16;
 };
 
 // Load-time options: what goes to the GPU.
 struct LumigraphLoadOptions {
   int texture_size = 1024;       // longest side of a view on the GPU (never upscaled)
   double gpu_memory_mib = 2048;  // budget for colour + depth: texture_size shrinks to fit
+  // Load every Nth of the bundle's views (1: all): a sparser light field for less memory
+  // and time; the automatic alpha follows the sparser capture.
+  int view_stride = 1;
 };
 
 // GPU memory the views take at a texture size: RGBA8 with mipmaps plus R32F depth.
@@ -55,6 +66,9 @@ GpuMemoryEstimate EstimateGpuMemory(const std::vector<BundleView>& views, int te
 // The largest texture size <= requested whose estimate fits the budget, at least 16;
 // throws ulr::Error when not even 16 px textures fit.
 int FitTextureSize(const std::vector<BundleView>& views, int requested, double budget_bytes);
+
+// Views 0, stride, 2 stride, ... (LumigraphLoadOptions::view_stride).
+std::vector<BundleView> EveryNthView(const std::vector<BundleView>& views, int stride);
 
 // `fragment_source` with the weight functions (lumigraph_weights.glsl) prepended.
 std::string WithWeights(std::string_view fragment_source);
@@ -81,7 +95,17 @@ class LumigraphRenderer {
   // finish): without the readback, which a wall clock round Render() counts too. 0
   // before the first Draw().
   double LastDrawGpuMilliseconds() const;
-  // Copies the target to the current default framebuffer (a window), flipping rows.
+  // What the last Draw()'s view selection did (zeros when it did not select).
+  struct SelectionStats {
+    double cpu_ms = 0.0;             // reading the depth back, selecting, uploading
+    double mean_views = 0.0;         // views in a covered tile's list
+    double max_dropped_share = 0.0;  // the largest share a tile lets its dropped views carry
+    int covered_tiles = 0;
+    double fallback_share = 0.0;     // of the drawn pixels, those that blended every view
+  };
+  SelectionStats LastSelectionStats() const;
+  // Copies the target to the current default framebuffer (a window), flipping rows;
+  // stretched (bilinear) when the last Draw() was smaller than the window.
   void PresentToWindow(int framebuffer_width, int framebuffer_height) const;
 
   double auto_alpha() const { return auto_alpha_; }

@@ -85,9 +85,21 @@ ViewSelection SelectViews(const std::vector<LogWeightRange>& ranges, double max_
     dropped_max = with;
     if (r.log_max != -kInfinity) selection.dropped_share_bound = share;
   }
+  if (dropped_max > 0.0) selection.log_dropped_weight = std::log(dropped_max) + scale;
   for (size_t j = dropped; j < n; ++j) selection.kept.push_back(order[j]);
   std::sort(selection.kept.begin(), selection.kept.end());
   return selection;
+}
+
+bool BallOutsideView(const TileBall& ball, const PinholeCamera& camera, const Rigid3& cam_from) {
+  const Eigen::Vector3d x = cam_from * ball.center;
+  const double r = ball.radius;
+  if (x.z() + r <= 0.0) return true;
+  // Inside the image is u in [0, W], v in [0, H]; each edge is a plane through the
+  // centre, e.g. u >= 0 <=> fx x + cx z >= 0, whose unit normal gives the signed distance.
+  const auto beyond = [&](const Eigen::Vector3d& inward) { return inward.dot(x) < -r * inward.norm(); };
+  return beyond({camera.fx, 0.0, camera.cx}) || beyond({-camera.fx, 0.0, camera.width - camera.cx}) ||
+         beyond({0.0, camera.fy, camera.cy}) || beyond({0.0, -camera.fy, camera.height - camera.cy});
 }
 
 std::vector<uint32_t> KNearestCandidates(const std::vector<AngleRange>& angles, int k) {

@@ -19,9 +19,13 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "io/geometry/pinhole_camera.h"
+#include "io/geometry/rigid3.h"
 
 namespace ulr {
 
@@ -53,6 +57,10 @@ double OneMinusCosineOfAngle(double theta);
 struct ViewSelection {
   std::vector<uint32_t> kept;       // indices into the ranges, ascending
   double dropped_share_bound = 0.0; // the largest share of any tile pixel's weight the dropped views can carry
+  // log of the sum of the dropped views' largest possible weights (-infinity: none
+  // with any weight). A pixel that knows its kept views' actual weight K bounds its
+  // own dropped share by D / (D + K) with D = exp(this).
+  double log_dropped_weight = -std::numeric_limits<double>::infinity();
 };
 
 // Drops the views with the smallest largest-possible weight while the dropped share's
@@ -61,6 +69,11 @@ struct ViewSelection {
 // (log_max = +infinity) is never dropped, nor the last view. Sums are taken in the log domain (scaled by
 // the largest finite term), so alpha up to 1e4 neither overflows nor underflows.
 ViewSelection SelectViews(const std::vector<LogWeightRange>& ranges, double max_dropped_share);
+
+// True when no point of the ball can be seen by the camera: the ball lies wholly behind
+// it or beyond one of the four planes through its centre and its image's edges
+// (cam_from: the frame the ball is in to the camera's). Such a view has no weight.
+bool BallOutsideView(const TileBall& ball, const PinholeCamera& camera, const Rigid3& cam_from);
 
 // Buehler et al.'s k nearest over the tile: every view that can be among the k nearest
 // at some P, i.e. whose smallest angle is within the k-th smallest largest angle (the
