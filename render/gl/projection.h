@@ -17,6 +17,12 @@ namespace ulr {
 // x_ndc = 2u/W - 1, y_ndc = 2v/H - 1. Depth maps z in [near, far] to [-1, 1].
 Eigen::Matrix4d ClipFromCamera(const PinholeCamera& camera, double near, double far);
 
+// Clip space of a camera (cam_from_frame: the frame the scene is in) with its near and
+// far planes round a sphere of `radius` at the frame's origin, `margin` radii either
+// side of its centre's depth (the near plane never at or behind the camera).
+Eigen::Matrix4d ClipAroundSphere(const PinholeCamera& camera, const Rigid3& cam_from_frame, double radius,
+                                 double margin);
+
 // A 4x4 in float for glUniformMatrix4fv (column-major, as Eigen stores it).
 Eigen::Matrix4f ToFloat(const Eigen::Matrix4d& m);
 

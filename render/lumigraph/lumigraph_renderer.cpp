@@ -17,56 +17,13 @@
 #include "render/gl/projection.h"
 #include "render/gl/shader_library.h"
 #include "render/lumigraph/blend_weights.h"
+#include "render/lumigraph/camera_frusta.h"
+#include "render/lumigraph/depth_maps.h"
+#include "render/lumigraph/view_layers.h"
 #include "render/lumigraph/selection_pass.h"
 
 namespace ulr {
 namespace {
-
-// Content size of a view's layer: the view scaled so its longest side is at most
-// texture_size, keeping its aspect (never stretched).
-Eigen::Vector2i ContentSize(const PinholeCamera& c, int texture_size) {
-  const double scale = std::min(1.0, static_cast<double>(texture_size) / std::max(c.width, c.height));
-  return {std::max(1, static_cast<int>(std::lround(c.width * scale))),
-          std::max(1, static_cast<int>(std::lround(c.height * scale)))};
-}
-
-// std430 layout of `View` in lumigraph.frag.
-struct GpuView {
-  float cam_from_local[16];
-  float intrinsics[4];
-  float image[4];
-  float layer[4];
-  float center[4];
-};
-static_assert(sizeof(GpuView) == 128);
-
-// Linear-light area resampling of an sRGB image into RGBA8 sRGB bytes, alpha = mask,
-// colour premultiplied by it: resizing and mipmaps then average only what the mask
-// keeps, and the background's colour under alpha 0 never bleeds into a silhouette.
-std::vector<uint8_t> LayerBytes(const Image& photo, const Image* mask, Eigen::Vector2i content,
-                                int layer_width, int layer_height) {
-  Image linear(photo.width, photo.height, 4, 1.0f);
-  for (int y = 0; y < photo.height; ++y) {
-    for (int x = 0; x < photo.width; ++x) {
-      for (int c = 0; c < 3; ++c) {
-        linear.at(x, y, c) = SrgbToLinear(photo.at(x, y, std::min(c, photo.channels - 1)));
-      }
-      if (mask != nullptr && !(mask->at(x, y, 0) > 0.5f)) {
-        for (int c = 0; c < 4; ++c) linear.at(x, y, c) = 0.0f;
-      }
-    }
-  }
-  const Image resized = ResizeImage(linear, content.x(), content.y());
-  std::vector<uint8_t> bytes(static_cast<size_t>(layer_width) * layer_height * 4, 0);
-  for (int y = 0; y < content.y(); ++y) {
-    for (int x = 0; x < content.x(); ++x) {
-      uint8_t* out = &bytes[(static_cast<size_t>(y) * layer_width + x) * 4];
-      for (int c = 0; c < 3; ++c) out[c] = QuantizeUnorm8(LinearToSrgb(resized.at(x, y, c)));
-      out[3] = QuantizeUnorm8(resized.at(x, y, 3));
-    }
-  }
-  return bytes;
-}
 
 TriangleMesh RecentredMesh(const TriangleMesh& mesh, const Eigen::Vector3d& origin) {
   TriangleMesh out = mesh;
@@ -77,15 +34,6 @@ TriangleMesh RecentredMesh(const TriangleMesh& mesh, const Eigen::Vector3d& orig
 
 GLint Uniform(GLuint program, const char* name) { return glGetUniformLocation(program, name); }
 
-// Clip space for a camera `cam_from_gpu` (GPU frame: the scene centre at the origin),
-// with near and far planes around the scene's bounding sphere, `margin` radii wide.
-Eigen::Matrix4d ClipFromGpu(const PinholeCamera& camera, const Rigid3& cam_from_gpu, double radius,
-                            double margin) {
-  const double distance = CameraCenter(cam_from_gpu).norm();
-  const double near = std::max(1e-4 * radius, distance - margin * radius);
-  const double far = distance + margin * radius;
-  return ClipFromCamera(camera, near, far) * cam_from_gpu.Matrix();
-}
 
 // log((1 - b) / b): a pixel's kept weight K against the dropped bound D must reach
 // exp(this) for D / (D + K) <= b. No budget: nothing may be dropped that weighs.
@@ -109,7 +57,7 @@ std::string WithWeights(std::string_view fragment_source) {
 GpuMemoryEstimate EstimateGpuMemory(const std::vector<BundleView>& views, int texture_size) {
   int layer_width = 1, layer_height = 1;
   for (const BundleView& v : views) {
-    const Eigen::Vector2i content = ContentSize(v.camera, texture_size);
+    const Eigen::Vector2i content = LayerContentSize(v.camera, texture_size);
     layer_width = std::max(layer_width, content.x());
     layer_height = std::max(layer_height, content.y());
   }
@@ -178,18 +126,13 @@ struct LumigraphRenderer::Gpu {
     return v;
   }
 
-  gl::Program depth;
   GpuMesh mesh;
-  gl::Texture colors = gl::CreateTexture(GL_TEXTURE_2D_ARRAY);
-  gl::Texture depths = gl::CreateTexture(GL_TEXTURE_2D_ARRAY);
-  gl::Buffer views = gl::CreateBuffer();
   int view_count = 0;
+  std::optional<ViewLayers> layers;
+  std::optional<DepthMaps> depths;
+  std::optional<CameraFrusta> frusta;
   std::unique_ptr<OffscreenTarget> target;
   std::unique_ptr<GeometryBuffer> geometry;  // the pre-pass's, the target's size
-  gl::Program lines;
-  gl::Buffer frusta;
-  gl::VertexArray frusta_vertex_array;
-  GLsizei frusta_vertex_count = 0;
   gl::Program present;
   gl::VertexArray empty_vertex_array;
   gl::Program prepass;  // the geometry buffer, before the blend
@@ -201,35 +144,6 @@ struct LumigraphRenderer::Gpu {
   std::optional<gl::GpuTimer> prepass_timer;
   std::optional<gl::GpuTimer> blend_timer;
 };
-
-namespace {
-
-// Line segments of each source camera's frustum, 0.25 scene radii deep.
-std::vector<float> FrustumLines(const std::vector<BundleView>& views, const Eigen::Vector3d& origin,
-                                double depth) {
-  std::vector<float> lines;
-  const auto push = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-    for (const Eigen::Vector3d* p : {&a, &b}) {
-      for (int k = 0; k < 3; ++k) lines.push_back(static_cast<float>((*p)[k] - origin[k]));
-    }
-  };
-  for (const BundleView& v : views) {
-    const Rigid3 local_from_cam = Inverse(v.cam_from_local);
-    const Eigen::Vector3d center = CameraCenter(v.cam_from_local);
-    const PinholeCamera& c = v.camera;
-    Eigen::Vector3d corners[4];
-    const double us[4] = {0, static_cast<double>(c.width), static_cast<double>(c.width), 0};
-    const double vs[4] = {0, 0, static_cast<double>(c.height), static_cast<double>(c.height)};
-    for (int k = 0; k < 4; ++k) corners[k] = local_from_cam * (depth * c.Unproject({us[k], vs[k]}));
-    for (int k = 0; k < 4; ++k) {
-      push(center, corners[k]);
-      push(corners[k], corners[(k + 1) % 4]);
-    }
-  }
-  return lines;
-}
-
-}  // namespace
 
 LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem::path& directory,
                                      const LumigraphLoadOptions& options)
@@ -252,128 +166,26 @@ LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem
 
   gpu_ = std::make_unique<Gpu>(GpuMesh(RecentredMesh(bundle.mesh, gpu_origin_)), count);
   gpu_->Blend(true, false);  // the default's program: a shader error shows at load
-  gpu_->depth =
-      gl::LinkProgram({{GL_VERTEX_SHADER, "lumigraph_depth.vert", ShaderSource("lumigraph_depth.vert")},
-                       {GL_FRAGMENT_SHADER, "lumigraph_depth.frag", ShaderSource("lumigraph_depth.frag")}});
 
-  // Colours: sRGB storage, so sampling decodes to linear and filtering happens in linear.
-  const GLuint colors = gpu_->colors.id();
-  glTextureStorage3D(colors, gl::FullMipLevels(lw, lh), GL_SRGB8_ALPHA8, lw, lh, count);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  std::vector<GpuView> gpu_views(views.size());
+  gpu_->layers.emplace(views, directory, gpu_origin_, texture_size_, lw, lh);
   std::vector<Eigen::Vector3d> centers;
   std::vector<SelectionView> selection_views;
-  for (size_t i = 0; i < views.size(); ++i) {
-    const BundleView& v = views[i];
-    const Image photo = ReadImage(directory / v.image);
-    Image mask;
-    if (!v.mask.empty()) mask = ReadImage(directory / v.mask);
-    const Eigen::Vector2i content = ContentSize(v.camera, texture_size_);
-    const std::vector<uint8_t> bytes = LayerBytes(photo, mask.empty() ? nullptr : &mask, content, lw, lh);
-    glTextureSubImage3D(colors, 0, 0, 0, static_cast<GLint>(i), lw, lh, 1, GL_RGBA,
-                        GL_UNSIGNED_BYTE, bytes.data());
-
+  for (const BundleView& v : views) {
     const Rigid3 cam_from_gpu = CamFromLocal(v.cam_from_local, gpu_origin_);
-    const Eigen::Matrix4f m = ToFloat(cam_from_gpu.Matrix());
-    GpuView& g = gpu_views[i];
-    std::copy(m.data(), m.data() + 16, g.cam_from_local);
-    const PinholeCamera& c = v.camera;
-    const float sx = static_cast<float>(content.x()) / static_cast<float>(c.width);
-    const float sy = static_cast<float>(content.y()) / static_cast<float>(c.height);
-    g.intrinsics[0] = static_cast<float>(c.fx);
-    g.intrinsics[1] = static_cast<float>(c.fy);
-    g.intrinsics[2] = static_cast<float>(c.cx);
-    g.intrinsics[3] = static_cast<float>(c.cy);
-    g.image[0] = static_cast<float>(c.width);
-    g.image[1] = static_cast<float>(c.height);
-    g.image[2] = 0.0f;
-    g.image[3] = 0.0f;
-    g.layer[0] = sx / static_cast<float>(lw);
-    g.layer[1] = sy / static_cast<float>(lh);
-    g.layer[2] = static_cast<float>(1.0 / (std::min(c.fx, c.fy) * std::min(sx, sy)));
-    g.layer[3] = 0.0f;
-    const Eigen::Vector3d center = CameraCenter(cam_from_gpu);
-    for (int k = 0; k < 3; ++k) g.center[k] = static_cast<float>(center[k]);
-    g.center[3] = 1.0f;
     centers.push_back(CameraCenter(v.cam_from_local));
-    selection_views.push_back({v.camera, cam_from_gpu, center});
+    selection_views.push_back({v.camera, cam_from_gpu, CameraCenter(cam_from_gpu)});
   }
   gpu_->selection.emplace(std::move(selection_views));
-  glGenerateTextureMipmap(colors);
-  glTextureParameteri(colors, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
-  glTextureParameteri(colors, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  glTextureParameteri(colors, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTextureParameteri(colors, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  glNamedBufferStorage(gpu_->views.id(), static_cast<GLsizeiptr>(gpu_views.size() * sizeof(GpuView)),
-                       gpu_views.data(), GL_DYNAMIC_STORAGE_BIT);
   auto_alpha_ = AutoAlpha(centers, bundle.scene.center);
 
   // Depth maps, one layer per view, at the colour layer's resolution.
-  const GLuint depths = gpu_->depths.id();
-  glTextureStorage3D(depths, 1, GL_R32F, lw, lh, count);
-  glTextureParameteri(depths, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTextureParameteri(depths, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glTextureParameteri(depths, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTextureParameteri(depths, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  gl::Renderbuffer z_buffer = gl::CreateRenderbuffer();
-  glNamedRenderbufferStorage(z_buffer.id(), GL_DEPTH_COMPONENT32F, lw, lh);
-  gl::Framebuffer framebuffer = gl::CreateFramebuffer();
-  glNamedFramebufferRenderbuffer(framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, z_buffer.id());
-  const GLuint program = gpu_->depth.id();
-  glUseProgram(program);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glDisable(GL_CULL_FACE);
-  glDisable(GL_BLEND);
-  const double radius = bundle.scene.radius;
-  for (size_t i = 0; i < views.size(); ++i) {
-    glNamedFramebufferTextureLayer(framebuffer.id(), GL_COLOR_ATTACHMENT0, depths, 0, static_cast<GLint>(i));
-    if (glCheckNamedFramebufferStatus(framebuffer.id(), GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-      throw Error("lumigraph: depth-map framebuffer incomplete");
-    }
-    glBindFramebuffer(GL_FRAMEBUFFER, framebuffer.id());
-    const Eigen::Vector2i content = ContentSize(views[i].camera, texture_size_);
-    glViewport(0, 0, lw, lh);
-    const float nothing[4] = {std::numeric_limits<float>::max(), 0, 0, 0};
-    glClearBufferfv(GL_COLOR, 0, nothing);
-    glClearDepth(1.0);
-    glClear(GL_DEPTH_BUFFER_BIT);
-    // The view's camera at layer resolution, drawn into the layer's top-left content.
-    PinholeCamera layer_camera = views[i].camera;
-    const double sx = static_cast<double>(content.x()) / layer_camera.width;
-    const double sy = static_cast<double>(content.y()) / layer_camera.height;
-    layer_camera.fx *= sx;
-    layer_camera.cx *= sx;
-    layer_camera.fy *= sy;
-    layer_camera.cy *= sy;
-    layer_camera.width = lw;
-    layer_camera.height = lh;
-    const Rigid3 cam_from_gpu = CamFromLocal(views[i].cam_from_local, gpu_origin_);
-    const Eigen::Matrix4f clip = ToFloat(ClipFromGpu(layer_camera, cam_from_gpu, radius, 4.0));
-    const Eigen::Matrix4f cam = ToFloat(cam_from_gpu.Matrix());
-    glUniformMatrix4fv(Uniform(program, "u_clip_from_local"), 1, GL_FALSE, clip.data());
-    glUniformMatrix4fv(Uniform(program, "u_cam_from_local"), 1, GL_FALSE, cam.data());
-    gpu_->mesh.Draw();
-  }
-  glUseProgram(0);
-  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  gpu_->depths.emplace(views, gpu_->mesh, gpu_origin_, bundle.scene.radius, texture_size_, lw, lh);
 
   gpu_->prepass =
       gl::LinkProgram({{GL_VERTEX_SHADER, "lumigraph.vert", ShaderSource("lumigraph.vert")},
                        {GL_FRAGMENT_SHADER, "lumigraph_prepass.frag", ShaderSource("lumigraph_prepass.frag")}});
   gpu_->prepass_clip = Uniform(gpu_->prepass.id(), "u_clip_from_local");
-  gpu_->lines = gl::LinkProgram({{GL_VERTEX_SHADER, "lines.vert", ShaderSource("lines.vert")},
-                                 {GL_FRAGMENT_SHADER, "lines.frag", ShaderSource("lines.frag")}});
-  const std::vector<float> lines = FrustumLines(views, gpu_origin_, 0.25 * bundle.scene.radius);
-  gpu_->frusta = gl::CreateBuffer();
-  glNamedBufferStorage(gpu_->frusta.id(), static_cast<GLsizeiptr>(lines.size() * sizeof(float)), lines.data(), 0);
-  gpu_->frusta_vertex_array = gl::CreateVertexArray();
-  const GLuint vao = gpu_->frusta_vertex_array.id();
-  glVertexArrayVertexBuffer(vao, 0, gpu_->frusta.id(), 0, 3 * sizeof(float));
-  glEnableVertexArrayAttrib(vao, 0);
-  glVertexArrayAttribFormat(vao, 0, 3, GL_FLOAT, GL_FALSE, 0);
-  glVertexArrayAttribBinding(vao, 0, 0);
-  gpu_->frusta_vertex_count = static_cast<GLsizei>(lines.size() / 3);
+  gpu_->frusta.emplace(views, gpu_origin_, 0.25 * bundle.scene.radius);
   gpu_->present = gl::LinkProgram({{GL_VERTEX_SHADER, "fullscreen.vert", ShaderSource("fullscreen.vert")},
                                    {GL_FRAGMENT_SHADER, "present.frag", ShaderSource("present.frag")}});
   gpu_->empty_vertex_array = gl::CreateVertexArray();
@@ -418,15 +230,8 @@ void LumigraphRenderer::DrawFrusta(const PinholeCamera& camera, const Rigid3& ca
   if (!gpu_->target) return;
   gpu_->target->Bind();
   const Rigid3 cam_from_gpu = CamFromLocal(cam_from_local, gpu_origin_);
-  const Eigen::Matrix4f clip = ToFloat(ClipFromGpu(camera, cam_from_gpu, scene_.radius, 8.0));
-  const GLuint program = gpu_->lines.id();
-  glUseProgram(program);
-  glUniformMatrix4fv(Uniform(program, "u_clip_from_local"), 1, GL_FALSE, clip.data());
-  glBindVertexArray(gpu_->frusta_vertex_array.id());
-  glDrawArrays(GL_LINES, 0, gpu_->frusta_vertex_count);
-  glBindVertexArray(0);
-  glUseProgram(0);
-  gl::CheckErrors("drawing camera frusta");
+  const Eigen::Matrix4f clip = ToFloat(ClipAroundSphere(camera, cam_from_gpu, scene_.radius, 8.0));
+  gpu_->frusta->Draw(clip);
 }
 
 void LumigraphRenderer::Draw(const PinholeCamera& camera, const Rigid3& cam_from_local,
@@ -449,7 +254,7 @@ void LumigraphRenderer::Draw(const PinholeCamera& camera, const Rigid3& cam_from
     gpu_->blend_timer.emplace();
   }
   const Rigid3 cam_from_gpu = CamFromLocal(cam_from_local, gpu_origin_);
-  const Eigen::Matrix4d clip_double = ClipFromGpu(camera, cam_from_gpu, scene_.radius, 4.0);
+  const Eigen::Matrix4d clip_double = ClipAroundSphere(camera, cam_from_gpu, scene_.radius, 4.0);
   const Eigen::Matrix4f clip = ToFloat(clip_double);
   const Eigen::Vector3d eye_double = CameraCenter(cam_from_gpu);
 
@@ -512,15 +317,15 @@ void LumigraphRenderer::Draw(const PinholeCamera& camera, const Rigid3& cam_from
   glUniform1i(u.tile_size, std::max(settings.selection_tile, 1));
   glUniform1i(u.tiles_x, gpu_->selected ? gpu_->selection->lists().tiles_x : 1);
   glUniform1f(u.log_budget_odds, LogBudgetOdds(settings.max_dropped_weight));
-  glBindTextureUnit(0, gpu_->colors.id());
-  glBindTextureUnit(1, gpu_->depths.id());
+  glBindTextureUnit(0, gpu_->layers->colors());
+  glBindTextureUnit(1, gpu_->depths->texture());
   glUniform1i(u.colors, 0);
   glUniform1i(u.depths, 1);
   glBindTextureUnit(2, gpu_->geometry->positions());
   glBindTextureUnit(3, gpu_->geometry->normals());
   glUniform1i(u.positions, 2);
   glUniform1i(u.normals, 3);
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, gpu_->views.id());
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, gpu_->layers->table());
   glBindVertexArray(gpu_->empty_vertex_array.id());
   glDrawArrays(GL_TRIANGLES, 0, 3);  // one triangle over the viewport (fullscreen.vert)
   glBindVertexArray(0);

@@ -1,6 +1,9 @@
-// The unstructured lumigraph renderer (Berrier et al., section IV, on GL 4.5): all views in
-// one texture array, per-view depth maps of the proxy for occlusion, cameras in a
-// shader storage buffer (no camera limit), and per-pixel blending over every view.
+// The unstructured lumigraph renderer (Berrier et al., section IV, on GL 4.5), as small
+// owned passes: the views (view_layers.h: a texture array of premultiplied photos and an
+// SSBO of cameras, no camera limit) and their depth maps (depth_maps.h) made at load;
+// per frame a pre-pass of the proxy into a geometry buffer, view selection per tile
+// (selection_pass.h), and the blend as one full-screen pass over each covered pixel;
+// the source cameras' frusta (camera_frusta.h) on request.
 #pragma once
 
 #include <filesystem>
