@@ -2,7 +2,19 @@
 # (docs/architecture.md), and the `ulr` executable. Uses io and render.
 file(GLOB_RECURSE ULR_PIPELINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER ULR_PIPELINE_SOURCES EXCLUDE REGEX "(_test|/main)\\.cpp$")
-add_library(ulr_pipeline STATIC ${ULR_PIPELINE_SOURCES})
+# The web viewer's files (pipeline/web/site), embedded as the shaders are: `ulr export-web`
+# writes them out, so the executable needs nothing beside it.
+file(GLOB ULR_WEB_SITE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web/site/*)
+set(ULR_WEB_SITE_CPP ${CMAKE_CURRENT_BINARY_DIR}/web_site_files.cpp)
+string(REPLACE ";" "|" ULR_WEB_SITE_LIST "${ULR_WEB_SITE}")
+add_custom_command(
+  OUTPUT ${ULR_WEB_SITE_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${ULR_WEB_SITE_CPP} "-DSHADERS=${ULR_WEB_SITE_LIST}" -DFUNCTION=WebSiteFile
+          -DHEADER=pipeline/web/web_site_files.h -P ${PROJECT_SOURCE_DIR}/render/embed_shaders.cmake
+  DEPENDS ${ULR_WEB_SITE} ${PROJECT_SOURCE_DIR}/render/embed_shaders.cmake
+  COMMENT "Embedding the web viewer"
+  VERBATIM)
+add_library(ulr_pipeline STATIC ${ULR_PIPELINE_SOURCES} ${ULR_WEB_SITE_CPP})
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 find_package(Ceres REQUIRED)
 target_link_libraries(ulr_pipeline PUBLIC ulr_io ulr_render PRIVATE nlohmann_json::nlohmann_json ${OpenCV_LIBS}

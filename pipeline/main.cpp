@@ -10,6 +10,7 @@
 #include "io/core/format.h"
 #include "io/image/image.h"
 #include "pipeline/eval/bench.h"
+#include "pipeline/web/web_export.h"
 #include "pipeline/eval/eval.h"
 #include "pipeline/eval/pose_comparison.h"
 #include "pipeline/import/import_colmap.h"
@@ -225,6 +226,30 @@ void AddBenchCommand(CLI::App& app, BenchArgs& a) {
   AddBlendOptions(cmd, a.blend, a.options.blend, a.options.load);
 }
 
+struct ExportWebArgs {
+  ulr::WebExportOptions options;
+  bool serve = false;  // preview the folder on 127.0.0.1 once written
+  int port = 8000;
+};
+
+void AddExportWebCommand(CLI::App& app, ExportWebArgs& a) {
+  CLI::App* cmd = app.add_subcommand(
+      "export-web", "Write the lumigraph as a static web page (WebGL2) any web server can host, sized to a "
+                    "download and GPU-memory budget by held-out PSNR.");
+  cmd->add_option("bundle", a.options.bundle, "Bundle directory")->required();
+  cmd->add_option("output", a.options.output, "Folder to create (index.html and what it loads)")->required();
+  cmd->add_flag("--force", a.options.force, "Replace an earlier `ulr export-web` output");
+  cmd->add_option("--budget-mb", a.options.budget_mb, "Download budget, megabytes (10^6 bytes)")->capture_default_str();
+  cmd->add_option("--gpu-memory", a.options.gpu_memory_mb, "GPU memory the page may take, MiB")->capture_default_str();
+  cmd->add_option("--max-texture-size", a.options.max_texture_size, "Largest side of a view the budget may choose")
+      ->capture_default_str();
+  cmd->add_option("--texture-size", a.options.texture_size, "Use this texture size (default: the budget chooses)");
+  cmd->add_option("--view-stride", a.options.view_stride, "Keep every Nth view (default: the budget chooses)");
+  cmd->add_option("--jpeg-quality", a.options.jpeg_quality, "Use this JPEG quality, 1..100 (default: the budget chooses)");
+  cmd->add_flag("--serve", a.serve, "Then serve the folder on http://127.0.0.1:PORT/ (this machine only) until Ctrl-C");
+  cmd->add_option("--port", a.port, "Port for --serve")->capture_default_str();
+}
+
 struct ViewArgs {
   ulr::ViewerOptions options;
   BlendArgs blend;
@@ -389,6 +414,8 @@ int main(int argc, char** argv) {
   AddBenchCommand(app, bench);
   ViewArgs view;
   AddViewCommand(app, view);
+  ExportWebArgs export_web;
+  AddExportWebCommand(app, export_web);
   ulr::ImportColmapOptions import_colmap;
   AddImportColmapCommand(app, import_colmap);
   ulr::ReconstructOptions reconstruct;
@@ -431,6 +458,11 @@ int main(int argc, char** argv) {
       if ((bench.options.budget_ms > 0 || bench.options.budget_mb > 0) && report.picked < 0) {
         throw ulr::Error("bench: no setting fits --budget-ms / --budget-mb");
       }
+    } else if (app.got_subcommand("export-web")) {
+      if (export_web.port < 1 || export_web.port > 65535) throw ulr::Error("--port: 1..65535");
+      const ulr::WebExportReport report = ulr::RunWebExport(export_web.options);
+      std::cout << ulr::FormatWebExportReport(report) << std::flush;
+      if (export_web.serve) ulr::ServeFolder(report.output, export_web.port);
     } else if (app.got_subcommand("eval")) {
       eval.blend.Apply(eval.options.blend);
       if (!eval.options.poses.empty()) {

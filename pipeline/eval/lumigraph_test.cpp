@@ -15,6 +15,7 @@
 #include "pipeline/synth/synth.h"
 #include "render/context/headless_context.h"
 #include "render/lumigraph/lumigraph_renderer.h"
+#include "tests/mask_interior.h"
 #include "tests/shared_scene.h"
 #include "tests/temp_dir.h"
 
@@ -60,22 +61,7 @@ TempDir* LumigraphTest::tmp_ = nullptr;
 fs::path* LumigraphTest::dense_ = nullptr;
 fs::path* LumigraphTest::sparse_ = nullptr;
 
-// The object mask less its one-pixel silhouette band. Photo pixels there mix object
-// and background (anti-aliasing); the proxy covers a pixel or not, so no renderer
-// that draws the proxy can match them. Everything inside is compared.
-Image Interior(const Image& mask) {
-  Image out(mask.width, mask.height, 1);
-  for (int y = 1; y + 1 < mask.height; ++y) {
-    for (int x = 1; x + 1 < mask.width; ++x) {
-      bool inside = true;
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) inside = inside && mask.at(x + dx, y + dy, 0) > 0.5f;
-      }
-      out.at(x, y, 0) = inside ? 1.0f : 0.0f;
-    }
-  }
-  return out;
-}
+using testkit::Interior;
 
 Image Mask(const fs::path& bundle_dir, const BundleView& v) {
   return Interior(ReadImage(bundle_dir / v.mask));

@@ -66,6 +66,9 @@ double AutoAlpha(const std::vector<Eigen::Vector3d>& centers, const Eigen::Vecto
   // c^alpha = 1/2 at c = cos(theta): alpha = ln 2 / -ln cos(theta), with
   // -ln cos(theta) = -log1p(-(1 - cos theta)) and 1 - cos theta = 2 sin^2(theta / 2).
   const double h = 2.0 * std::pow(std::sin(0.5 * theta), 2.0);
+  // Neighbours 90 degrees or more apart (a handful of views round the object): c <= 0
+  // has no such alpha (log1p(-h) would be NaN); the flattest weight is the limit.
+  if (h >= 1.0) return 1.0;
   const double alpha = std::log(2.0) / -std::log1p(-h);
   return std::clamp(alpha, 1.0, 10000.0);
 }

@@ -87,6 +87,10 @@ TEST(BlendWeights, AutoAlphaFollowsTheCaptureDensity) {
   EXPECT_NEAR(std::pow(std::cos(std::numbers::pi / 6), sparse), 0.5, 1e-9);
   EXPECT_EQ(AutoAlpha({Eigen::Vector3d(1, 0, 0)}, Eigen::Vector3d::Zero()), 16.0);
   EXPECT_LE(AutoAlpha(ring(100000 / 10), Eigen::Vector3d::Zero()), 10000.0);
+  // Three or two views round the object (neighbours 120 and 180 degrees apart: c < 0,
+  // no alpha halves the weight there): the flattest weight, never NaN.
+  EXPECT_EQ(AutoAlpha(ring(3), Eigen::Vector3d::Zero()), 1.0);
+  EXPECT_EQ(AutoAlpha(ring(2), Eigen::Vector3d::Zero()), 1.0);
 }
 
 }  // namespace

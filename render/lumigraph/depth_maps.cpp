@@ -9,6 +9,21 @@
 
 namespace ulr {
 
+Eigen::Matrix4d DepthMapClip(const BundleView& view, const Eigen::Vector3d& origin, double radius,
+                             Eigen::Vector2i content, int lw, int lh) {
+  // The view's camera at layer resolution, drawn into the layer's top-left content.
+  PinholeCamera layer_camera = view.camera;
+  const double sx = static_cast<double>(content.x()) / layer_camera.width;
+  const double sy = static_cast<double>(content.y()) / layer_camera.height;
+  layer_camera.fx *= sx;
+  layer_camera.cx *= sx;
+  layer_camera.fy *= sy;
+  layer_camera.cy *= sy;
+  layer_camera.width = lw;
+  layer_camera.height = lh;
+  return ClipAroundSphere(layer_camera, CamFromLocal(view.cam_from_local, origin), radius, kDepthMapMargin);
+}
+
 DepthMaps::DepthMaps(const std::vector<BundleView>& views, const GpuMesh& mesh, const Eigen::Vector3d& origin,
                      double radius, int texture_size, int lw, int lh)
     : texture_(gl::CreateTexture(GL_TEXTURE_2D_ARRAY)) {
@@ -44,18 +59,8 @@ DepthMaps::DepthMaps(const std::vector<BundleView>& views, const GpuMesh& mesh, 
     glClearBufferfv(GL_COLOR, 0, nothing);
     glClearDepth(1.0);
     glClear(GL_DEPTH_BUFFER_BIT);
-    // The view's camera at layer resolution, drawn into the layer's top-left content.
-    PinholeCamera layer_camera = views[i].camera;
-    const double sx = static_cast<double>(content.x()) / layer_camera.width;
-    const double sy = static_cast<double>(content.y()) / layer_camera.height;
-    layer_camera.fx *= sx;
-    layer_camera.cx *= sx;
-    layer_camera.fy *= sy;
-    layer_camera.cy *= sy;
-    layer_camera.width = lw;
-    layer_camera.height = lh;
+    const Eigen::Matrix4f clip = ToFloat(DepthMapClip(views[i], origin, radius, content, lw, lh));
     const Rigid3 cam_from_gpu = CamFromLocal(views[i].cam_from_local, origin);
-    const Eigen::Matrix4f clip = ToFloat(ClipAroundSphere(layer_camera, cam_from_gpu, radius, 4.0));
     const Eigen::Matrix4f cam = ToFloat(cam_from_gpu.Matrix());
     glUniformMatrix4fv(glGetUniformLocation(program, "u_clip_from_local"), 1, GL_FALSE, clip.data());
     glUniformMatrix4fv(glGetUniformLocation(program, "u_cam_from_local"), 1, GL_FALSE, cam.data());

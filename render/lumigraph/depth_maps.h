@@ -13,6 +13,15 @@
 
 namespace ulr {
 
+// Scene radii either side of the scene centre's depth that a depth map's range spans.
+inline constexpr double kDepthMapMargin = 4.0;
+
+// Clip space of view's depth map: its camera scaled to the layer's content (at the
+// layer's top-left), near and far round the scene's sphere; the web viewer draws its
+// depth maps with the same matrices.
+Eigen::Matrix4d DepthMapClip(const BundleView& view, const Eigen::Vector3d& origin, double radius,
+                             Eigen::Vector2i content, int layer_width, int layer_height);
+
 class DepthMaps {
  public:
   // Renders `mesh` (already re-centred on `origin`) from every view; `radius` bounds the

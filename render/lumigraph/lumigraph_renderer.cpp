@@ -54,6 +54,11 @@ std::string WithWeights(std::string_view fragment_source) {
   return std::string(ShaderSource("lumigraph_weights.glsl")) + "\n" + std::string(fragment_source);
 }
 
+std::string LumigraphFragmentSource(std::string_view platform_file, bool selection, bool buehler) {
+  return StrCat("#define ULR_SELECTION ", selection ? 1 : 0, "\n#define ULR_BUEHLER ", buehler ? 1 : 0, "\n",
+                WithWeights(ShaderSource("lumigraph_blend.glsl")), "\n", ShaderSource(platform_file));
+}
+
 GpuMemoryEstimate EstimateGpuMemory(const std::vector<BundleView>& views, int texture_size) {
   int layer_width = 1, layer_height = 1;
   for (const BundleView& v : views) {
@@ -116,11 +121,10 @@ struct LumigraphRenderer::Gpu {
   const BlendVariant& Blend(bool with_selection, bool with_buehler) {
     BlendVariant& v = blend[with_selection ? 1 : 0][with_buehler ? 1 : 0];
     if (!v.program) {
-      const std::string defines = StrCat("#define ULR_SELECTION ", with_selection ? 1 : 0,
-                                         "\n#define ULR_BUEHLER ", with_buehler ? 1 : 0, "\n");
-      const std::string source = defines + WithWeights(ShaderSource("lumigraph.frag"));
-      v.program = gl::LinkProgram({{GL_VERTEX_SHADER, "fullscreen.vert", ShaderSource("fullscreen.vert")},
-                                   {GL_FRAGMENT_SHADER, "lumigraph_weights.glsl + lumigraph.frag", source}});
+      const std::string source = LumigraphFragmentSource("lumigraph.frag", with_selection, with_buehler);
+      v.program =
+          gl::LinkProgram({{GL_VERTEX_SHADER, "fullscreen.vert", ShaderSource("fullscreen.vert")},
+                           {GL_FRAGMENT_SHADER, "lumigraph_weights.glsl + lumigraph_blend.glsl + lumigraph.frag", source}});
       v.uniforms.emplace(v.program.id());
     }
     return v;
@@ -167,7 +171,7 @@ LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem
   gpu_ = std::make_unique<Gpu>(GpuMesh(RecentredMesh(bundle.mesh, gpu_origin_)), count);
   gpu_->Blend(true, false);  // the default's program: a shader error shows at load
 
-  gpu_->layers.emplace(views, directory, gpu_origin_, texture_size_, lw, lh);
+  gpu_->layers.emplace(views, directory, gpu_origin_, texture_size_, lw, lh, options.layer_filter);
   std::vector<Eigen::Vector3d> centers;
   std::vector<SelectionView> selection_views;
   for (const BundleView& v : views) {
@@ -187,7 +191,8 @@ LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem
   gpu_->prepass_clip = Uniform(gpu_->prepass.id(), "u_clip_from_local");
   gpu_->frusta.emplace(views, gpu_origin_, 0.25 * bundle.scene.radius);
   gpu_->present = gl::LinkProgram({{GL_VERTEX_SHADER, "fullscreen.vert", ShaderSource("fullscreen.vert")},
-                                   {GL_FRAGMENT_SHADER, "present.frag", ShaderSource("present.frag")}});
+                                   {GL_FRAGMENT_SHADER, "srgb_encode.glsl + present.frag",
+                                    StrCat(ShaderSource("srgb_encode.glsl"), "\n", ShaderSource("present.frag"))}});
   gpu_->empty_vertex_array = gl::CreateVertexArray();
   gl::CheckErrors("loading the lumigraph");
 }

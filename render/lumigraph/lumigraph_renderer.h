@@ -13,6 +13,7 @@
 
 #include "io/bundle/bundle.h"
 #include "io/image/image.h"
+#include "render/lumigraph/view_layers.h"
 
 namespace ulr {
 
@@ -54,6 +55,9 @@ struct LumigraphLoadOptions {
   // Load every Nth of the bundle's views (1: all): a sparser light field for less memory
   // and time; the automatic alpha follows the sparser capture.
   int view_stride = 1;
+  // Applied to each view's layer before upload; empty: none. `ulr export-web` passes
+  // the JPEG round trip of what it ships, to measure what a browser will show.
+  LayerFilter layer_filter;
 };
 
 // GPU memory the views take at a texture size: RGBA8 with mipmaps plus R32F depth.
@@ -75,6 +79,10 @@ std::vector<BundleView> EveryNthView(const std::vector<BundleView>& views, int s
 
 // `fragment_source` with the weight functions (lumigraph_weights.glsl) prepended.
 std::string WithWeights(std::string_view fragment_source);
+// The blend's fragment shader (without #version): the variant's defines, the weights,
+// the shared blend (lumigraph_blend.glsl) and a platform file — "lumigraph.frag" (GL
+// 4.5) or "lumigraph_web.frag" (GLSL ES 3.00, which the web viewer assembles the same way).
+std::string LumigraphFragmentSource(std::string_view platform_file, bool selection, bool buehler);
 
 class LumigraphRenderer {
  public:

@@ -6,10 +6,7 @@ uniform sampler2D u_image;
 uniform vec2 u_window;  // the window's framebuffer size, pixels
 out vec4 o_color;
 
-float EncodeSrgb(float v) {
-  v = clamp(v, 0.0, 1.0);
-  return v <= 0.0031308 ? 12.92 * v : 1.055 * pow(v, 1.0 / 2.4) - 0.055;
-}
+// EncodeSrgb comes from srgb_encode.glsl, prepended at link.
 
 void main() {
   ivec2 size = textureSize(u_image, 0);
