@@ -148,7 +148,8 @@ struct ViewBytes {
   double mask = 0.0;
 };
 
-std::map<int, ViewBytes> SampleViewBytes(const Bundle& bundle, const fs::path& dir, const std::vector<int>& sizes) {
+std::map<int, ViewBytes> SampleViewBytes(const Bundle& bundle, const fs::path& dir, const std::vector<int>& sizes,
+                                         const std::vector<int>& qualities) {
   std::vector<size_t> picks;
   const size_t n = bundle.views.size();
   for (size_t k = 0; k < std::min(kSampleViews, n); ++k) picks.push_back(k * n / std::min(kSampleViews, n));
@@ -165,7 +166,7 @@ std::map<int, ViewBytes> SampleViewBytes(const Bundle& bundle, const fs::path& d
       const Image8 rgb = ContentChannels(layer, content, content.x(), 0, 3);
       const Image8 alpha = ContentChannels(layer, content, content.x(), 3, 1);
       ViewBytes& b = out[size];
-      for (const int q : kJpegQualities) b.jpeg[q] += static_cast<double>(EncodeJpeg(rgb, q, v.name).size()) / static_cast<double>(picks.size());
+      for (const int q : qualities) b.jpeg[q] += static_cast<double>(EncodeJpeg(rgb, q, v.name).size()) / static_cast<double>(picks.size());
       if (!AllOpaque(alpha)) b.mask += static_cast<double>(EncodePng(alpha, v.name).size()) / static_cast<double>(picks.size());
     }
     progress.Advance();
@@ -222,58 +223,222 @@ void WebExportOptions::Check() const {
   if (jpeg_quality != 0 && (jpeg_quality < 1 || jpeg_quality > 100)) throw Error("--jpeg-quality: 1..100");
 }
 
+namespace {
+
+// What every setting is scored against, and the full bundle's own score.
+struct Scoring {
+  std::vector<Reference> references;
+  std::vector<Image> full_renders;  // the full bundle (every view, full size) at each reference
+  std::string scored_against;
+};
+
+// The bundle's held-out photos or, without any, the full bundle's renders at four of its
+// views (scored where the proxy is drawn).
+Scoring ScoringReferences(const Bundle& bundle, const fs::path& dir, int largest_side) {
+  LumigraphLoadOptions full_load;
+  full_load.texture_size = largest_side;
+  full_load.gpu_memory_mib = 1e9;
+  LumigraphRenderer full(bundle, dir, full_load);
+  Scoring s;
+  if (!bundle.heldout_views.empty()) {
+    s.scored_against = "held-out photos";
+    for (const ReferenceView& r : ReferenceViews(dir, "", bundle, nullptr)) {
+      s.references.push_back({r.camera, ReadImage(r.image), r.mask.empty() ? Image() : ReadImage(r.mask)});
+    }
+    s.full_renders = RenderAll(full, s.references);
+    return s;
+  }
+  s.scored_against = "the full bundle's renders";
+  const size_t n = bundle.views.size(), picks = std::min<size_t>(4, n);
+  for (size_t k = 0; k < picks; ++k) {
+    const BundleView& v = bundle.views[k * n / picks];
+    const Image rgba = full.Render(v.camera, v.cam_from_local, BlendSettings{});
+    Image coverage(rgba.width, rgba.height, 1, 0.0f);
+    for (int y = 0; y < rgba.height; ++y) {
+      for (int x = 0; x < rgba.width; ++x) coverage.at(x, y, 0) = rgba.at(x, y, 3);
+    }
+    s.references.push_back({{v.name, v.camera, v.cam_from_local}, EncodeSrgb(rgba), coverage});
+    s.full_renders.push_back(s.references.back().image);
+  }
+  return s;
+}
+
+// Every setting the options allow, its download estimated from a few views encoded at
+// each texture size and quality, its GPU memory from the layer layout.
+std::vector<WebSetting> EstimatedSettings(const Bundle& bundle, const fs::path& dir, const WebExportOptions& options,
+                                          int largest_side, double fixed_bytes) {
+  std::vector<int> sizes = CandidateTextureSizes(largest_side, options.max_texture_size);
+  if (options.texture_size > 0) sizes = {std::min(options.texture_size, largest_side)};
+  std::vector<int> strides = CandidateViewStrides(bundle.views.size());
+  if (options.view_stride > 0) strides = {options.view_stride};
+  std::vector<int> qualities(kJpegQualities.begin(), kJpegQualities.end());
+  if (options.jpeg_quality > 0) qualities = {options.jpeg_quality};
+  const std::map<int, ViewBytes> sampled = SampleViewBytes(bundle, dir, sizes, qualities);
+  std::vector<WebSetting> estimated;
+  for (const int stride : strides) {
+    const std::vector<BundleView> kept = EveryNthView(bundle.views, stride);
+    for (const int size : sizes) {
+      const double gpu = EstimateGpuMemory(kept, size).total_bytes();
+      const ViewBytes& b = sampled.at(size);
+      for (const int q : qualities) {
+        const double per_view = b.jpeg.at(q) + b.mask + kJsonBytesPerView;
+        estimated.push_back({size, stride, q, kept.size(), fixed_bytes + per_view * static_cast<double>(kept.size()),
+                             gpu, 0.0});
+      }
+    }
+  }
+  return estimated;
+}
+
+// The best setting measured, with what writing it needs.
+struct Chosen {
+  WebSetting setting;
+  ShippedViews views;
+  double auto_alpha = 0.0;
+  std::vector<Image> renders;
+  int layer_width = 0;
+  int layer_height = 0;
+};
+
+// Each setting worth it rendered as the browser will see it (its JPEGs decoded) and
+// scored; fewest dropped views first, thinning given up once a sparser light field falls
+// kGiveUpDb below the best. Fills report.measured; throws when none fits once encoded.
+Chosen MeasureAndChoose(const Bundle& web_bundle, const fs::path& dir, const std::vector<WebSetting>& worth,
+                        const Scoring& scoring, double fixed_bytes, const WebBudget& budget,
+                        WebExportReport& report) {
+  constexpr double kGiveUpDb = 2.0;
+  Progress progress("export-web: measuring settings", worth.size());
+  Chosen chosen;
+  int best = -1;
+  for (const WebSetting& candidate : worth) {
+    const bool thinner = !report.measured.empty() && report.measured.back().view_stride < candidate.view_stride;
+    if (best >= 0 && thinner && report.measured.back().psnr_db < chosen.setting.psnr_db - kGiveUpDb) break;
+    ShippedViews shipped;
+    LumigraphLoadOptions load;
+    load.texture_size = candidate.texture_size;
+    load.view_stride = candidate.view_stride;
+    load.gpu_memory_mib = 1e9;  // the budget was checked; the renderer must not shrink the textures
+    load.layer_filter = JpegRoundTrip(candidate.jpeg_quality, &shipped);
+    LumigraphRenderer renderer(web_bundle, dir, load);
+    std::vector<Image> renders = RenderAll(renderer, scoring.references);
+    WebSetting measured = candidate;
+    measured.psnr_db = MeanPsnr(scoring.references, renders);
+    measured.download_bytes = fixed_bytes + shipped.bytes() + kJsonBytesPerView * static_cast<double>(candidate.views);
+    report.measured.push_back(measured);
+    progress.Advance();
+    if (measured.download_bytes > budget.download_bytes) continue;  // the estimate was low: it does not fit
+    if (best >= 0 && BestMeasured({chosen.setting, measured}) != 1) continue;
+    best = static_cast<int>(report.measured.size()) - 1;
+    chosen = {measured, std::move(shipped), renderer.auto_alpha(), std::move(renders),
+              renderer.gpu_memory().layer_width, renderer.gpu_memory().layer_height};
+  }
+  if (best < 0) throw Error("--budget-mb: no setting fits once its views are encoded; try a smaller budget");
+  return chosen;
+}
+
+// lumigraph.json's row for view i, its files written into `staging`.
+nlohmann::ordered_json WriteView(const fs::path& staging, size_t i, const BundleView& v, const Chosen& chosen,
+                                 const Eigen::Vector3d& origin, double radius) {
+  const std::string stem = StrCat("views/", std::string(4 - std::min<size_t>(4, std::to_string(i).size()), '0'), i);
+  WriteFileAtomically(staging / (stem + ".jpg"), chosen.views.jpegs.at(i));
+  const bool masked = !chosen.views.masks.at(i).empty();
+  if (masked) WriteFileAtomically(staging / (stem + ".mask.png"), chosen.views.masks[i]);
+  const int lw = chosen.layer_width, lh = chosen.layer_height;
+  const Eigen::Vector2i content = LayerContentSize(v.camera, chosen.setting.texture_size);
+  const Eigen::Vector3d center = CameraCenter(CamFromLocal(v.cam_from_local, origin));
+  const Eigen::Matrix4f clip = ToFloat(DepthMapClip(v, origin, radius, content, lw, lh));
+  return {{"name", v.name},
+          {"image", stem + ".jpg"},
+          {"mask", masked ? nlohmann::ordered_json(stem + ".mask.png") : nlohmann::ordered_json(nullptr)},
+          {"content", {content.x(), content.y()}},
+          {"width", v.camera.width},
+          {"height", v.camera.height},
+          {"fy", v.camera.fy},
+          {"center", {center.x(), center.y(), center.z()}},
+          {"table", TableJson(MakeViewTableRow(v, origin, content, lw, lh))},
+          {"depth_clip", Floats(clip.data(), 16)}};
+}
+
+double FolderBytes(const fs::path& folder, bool page_itself) {
+  double bytes = 0.0;
+  for (const auto& entry : fs::recursive_directory_iterator(folder)) {
+    const std::string ext = entry.path().extension().string();
+    const bool page = ext == ".html" || ext == ".css" || ext == ".js";
+    if (entry.is_regular_file() && (page_itself || !page)) bytes += static_cast<double>(entry.file_size());
+  }
+  return bytes;
+}
+
+// The folder: the page, the shaders, the proxy, the views and lumigraph.json.
+void WriteWebFolder(const fs::path& staging, const WebExportOptions& options, const Bundle& bundle,
+                    const std::string& glb, const Scoring& scoring, const Chosen& chosen,
+                    const WebExportReport& report) {
+  fs::create_directories(staging / "views");
+  fs::create_directories(staging / "shaders");
+  for (const std::string_view f : kWebSiteFiles) WriteFileAtomically(staging / f, WebSiteFile(f));
+  for (const std::string_view f : kWebShaderFiles) WriteFileAtomically(staging / "shaders" / f, ShaderSource(f));
+  WriteFileAtomically(staging / "proxy.glb", glb);
+  const Eigen::Vector3d origin = bundle.scene.center;  // the renderer's GPU frame
+  const std::vector<BundleView> kept = EveryNthView(bundle.views, chosen.setting.view_stride);
+  nlohmann::ordered_json views = nlohmann::ordered_json::array();
+  double depth_far = 0.0;  // beyond every depth a map holds: the clip's far plane and then some
+  for (size_t i = 0; i < kept.size(); ++i) {
+    views.push_back(WriteView(staging, i, kept[i], chosen, origin, bundle.scene.radius));
+    const double distance = CameraCenter(CamFromLocal(kept[i].cam_from_local, origin)).norm();
+    depth_far = std::max(depth_far, distance + (kDepthMapMargin + 1.0) * bundle.scene.radius);
+  }
+  nlohmann::ordered_json tests = nlohmann::ordered_json::array();
+  for (const Reference& r : scoring.references) {
+    tests.push_back(PoseJson(r.camera.camera, CamFromLocal(r.camera.cam_from_local, origin), r.camera.name));
+  }
+  const BlendSettings blend;
+  const Eigen::Vector3d up = bundle.scene.up, world = bundle.origin + origin;
+  const fs::path bundle_dir = fs::absolute(options.bundle).lexically_normal();
+  const WebSetting& s = chosen.setting;
+  const nlohmann::ordered_json manifest = {
+      {"format", "ulr-web"},
+      {"version", 1},
+      {"title", (bundle_dir.parent_path().filename() / bundle_dir.filename()).string()},
+      {"about", About(bundle, report)},
+      {"scene", {{"radius", bundle.scene.radius}, {"up", {up.x(), up.y(), up.z()}},
+                 {"center_world", {world.x(), world.y(), world.z()}}}},
+      {"mesh", "proxy.glb"},
+      {"shaders", std::vector<std::string>(kWebShaderFiles.begin(), kWebShaderFiles.end())},
+      {"layer", {{"width", chosen.layer_width}, {"height", chosen.layer_height}}},
+      {"auto_alpha", chosen.auto_alpha},
+      {"blend", {{"k", blend.k}, {"occlusion", blend.occlusion}, {"depth_epsilon", blend.depth_epsilon},
+                 {"border_fade", blend.border_fade}, {"fallback", static_cast<int>(blend.fallback)}}},
+      {"depth_far", depth_far},
+      {"download_bytes", FolderBytes(staging, false)},  // what the loading bar counts
+      {"views", views},
+      {"test_cameras", tests},
+      {"export", {{"texture_size", s.texture_size}, {"view_stride", s.view_stride},
+                  {"jpeg_quality", s.jpeg_quality}, {"views", kept.size()}, {"bundle_views", bundle.views.size()},
+                  {"mesh_faces", report.mesh_faces}, {"bundle_mesh_faces", report.bundle_mesh_faces},
+                  {"gpu_mib", s.gpu_bytes / (1024.0 * 1024.0)}, {"psnr_db", s.psnr_db},
+                  {"full_psnr_db", report.full_psnr_db}, {"vs_full_psnr_db", report.chosen_vs_full_psnr_db},
+                  {"scored_against", report.scored_against}}}};
+  WriteFileAtomically(staging / "lumigraph.json", manifest.dump(1) + "\n");
+}
+
+}  // namespace
+
 WebExportReport RunWebExport(const WebExportOptions& options) {
   options.Check();
   ThrowIfMisplaced({{"the output", options.output}}, {{"the bundle", options.bundle}});
   const Bundle bundle = ReadBundle(options.bundle);
   AtomicDirectory out(options.output, {options.force, {"lumigraph.json"}});
   HeadlessContext context;
-
-  // The references every setting is scored against: held-out photos, or (none in the
-  // bundle) the full bundle's own renders at a few of its views.
   WebExportReport report;
   report.output = options.output;
   report.bundle_views = bundle.views.size();
   int largest = 16;
   for (const BundleView& v : bundle.views) largest = std::max({largest, v.camera.width, v.camera.height});
-  LumigraphLoadOptions full_load;
-  full_load.texture_size = largest;
-  full_load.gpu_memory_mib = 1e9;
-  std::vector<Reference> references;
-  std::vector<Image> full_renders;
-  {
-    LumigraphRenderer full(bundle, options.bundle, full_load);
-    if (!bundle.heldout_views.empty()) {
-      report.scored_against = "held-out photos";
-      for (const ReferenceView& r : ReferenceViews(options.bundle, "", bundle, nullptr)) {
-        references.push_back({r.camera, ReadImage(r.image), r.mask.empty() ? Image() : ReadImage(r.mask)});
-      }
-      full_renders = RenderAll(full, references);
-    } else {
-      report.scored_against = "the full bundle's renders";
-      const size_t n = bundle.views.size();
-      for (size_t k = 0; k < std::min<size_t>(4, n); ++k) {
-        const BundleView& v = bundle.views[k * n / std::min<size_t>(4, n)];
-        const Image rgba = full.Render(v.camera, v.cam_from_local, BlendSettings{});
-        Image coverage(rgba.width, rgba.height, 1, 0.0f);  // scored where the proxy is drawn
-        for (int y = 0; y < rgba.height; ++y) {
-          for (int x = 0; x < rgba.width; ++x) coverage.at(x, y, 0) = rgba.at(x, y, 3);
-        }
-        references.push_back({{v.name, v.camera, v.cam_from_local}, EncodeSrgb(rgba), coverage});
-        full_renders.push_back(references.back().image);
-      }
-    }
-  }
-  report.full_psnr_db = MeanPsnr(references, full_renders);
 
-  // Every setting's size, estimated from a few views encoded at each texture size.
-  std::vector<int> sizes = CandidateTextureSizes(largest, options.max_texture_size);
-  if (options.texture_size > 0) sizes = {std::min(options.texture_size, largest)};
-  std::vector<int> strides = CandidateViewStrides(bundle.views.size());
-  if (options.view_stride > 0) strides = {options.view_stride};
-  std::vector<int> qualities(kJpegQualities.begin(), kJpegQualities.end());
-  if (options.jpeg_quality > 0) qualities = {options.jpeg_quality};
-  const std::map<int, ViewBytes> sampled = SampleViewBytes(bundle, options.bundle, sizes);
+  const Scoring scoring = ScoringReferences(bundle, options.bundle, largest);
+  report.scored_against = scoring.scored_against;
+  report.full_psnr_db = MeanPsnr(scoring.references, scoring.full_renders);
+
   // What the page ships: the views as they are, the proxy perhaps simplified.
   Bundle web_bundle = bundle;
   web_bundle.mesh = MeshWithin(bundle.mesh, bundle.scene.center, kMeshShareOfBudget * options.budget_mb * 1e6);
@@ -281,18 +446,8 @@ WebExportReport RunWebExport(const WebExportOptions& options) {
   report.bundle_mesh_faces = bundle.mesh.faces.size();
   const std::string glb = GlbBytes(web_bundle.mesh, bundle.scene.center);
   const double fixed_bytes = SiteBytes() + static_cast<double>(glb.size()) + 4000.0;
-  std::vector<WebSetting> estimated;
-  for (const int stride : strides) {
-    const std::vector<BundleView> kept = EveryNthView(bundle.views, stride);
-    for (const int size : sizes) {
-      const double gpu = EstimateGpuMemory(kept, size).total_bytes();
-      for (const int q : qualities) {
-        const ViewBytes& b = sampled.at(size);
-        const double per_view = (b.jpeg.count(q) ? b.jpeg.at(q) : b.jpeg.begin()->second) + b.mask + kJsonBytesPerView;
-        estimated.push_back({size, stride, q, kept.size(), fixed_bytes + per_view * static_cast<double>(kept.size()), gpu, 0.0});
-      }
-    }
-  }
+
+  const std::vector<WebSetting> estimated = EstimatedSettings(bundle, options.bundle, options, largest, fixed_bytes);
   const WebBudget budget{options.budget_mb * 1e6, options.gpu_memory_mb * 1024.0 * 1024.0};
   const std::vector<WebSetting> worth =
       SettingsWorthMeasuring(estimated, {budget.download_bytes * kEstimateMargin, budget.gpu_bytes});
@@ -305,135 +460,22 @@ WebExportReport RunWebExport(const WebExportOptions& options) {
                        "): it needs about ", Fixed(smallest->download_bytes / 1e6, 2), " MB to download and ",
                        Fixed(smallest->gpu_bytes / (1024.0 * 1024.0), 2), " MiB of GPU memory"));
   }
-
-  // Each setting worth it rendered as the browser will see it (its JPEGs decoded), scored.
-  Progress progress("export-web: measuring settings", worth.size());
-  ShippedViews best_views;
-  int best = -1;
-  double best_auto_alpha = 0.0;
-  std::vector<Image> best_renders;
-  constexpr double kGiveUpDb = 2.0;  // a sparser light field this far below the best: stop thinning
-  for (const WebSetting& candidate : worth) {
-    if (best >= 0 && candidate.view_stride > report.chosen.view_stride &&
-        !report.measured.empty() && report.measured.back().view_stride < candidate.view_stride &&
-        report.measured.back().psnr_db < report.measured[static_cast<size_t>(best)].psnr_db - kGiveUpDb) {
-      break;
-    }
-    ShippedViews shipped;
-    LumigraphLoadOptions load;
-    load.texture_size = candidate.texture_size;
-    load.view_stride = candidate.view_stride;
-    load.gpu_memory_mib = 1e9;  // the budget was checked above; the renderer must not shrink it
-    load.layer_filter = JpegRoundTrip(candidate.jpeg_quality, &shipped);
-    LumigraphRenderer renderer(web_bundle, options.bundle, load);
-    std::vector<Image> renders = RenderAll(renderer, references);
-    WebSetting measured = candidate;
-    measured.psnr_db = MeanPsnr(references, renders);
-    measured.download_bytes = fixed_bytes + shipped.bytes() + kJsonBytesPerView * static_cast<double>(candidate.views);
-    report.measured.push_back(measured);
-    progress.Advance();
-    if (measured.download_bytes > budget.download_bytes) continue;  // the estimate was low: it does not fit
-    const int now_best = BestMeasured(report.measured);
-    if (now_best == static_cast<int>(report.measured.size()) - 1) {
-      best = now_best;
-      report.chosen = measured;
-      best_views = std::move(shipped);
-      best_auto_alpha = renderer.auto_alpha();
-      best_renders = std::move(renders);
-      report.layer_width = renderer.gpu_memory().layer_width;
-      report.layer_height = renderer.gpu_memory().layer_height;
-    }
-  }
-  if (best < 0) throw Error(StrCat("--budget-mb ", options.budget_mb, ": no setting fits once its views are encoded"));
-  report.chosen = report.measured[static_cast<size_t>(best)];
-  report.chosen_vs_full_psnr_db = 0.0;
-  for (size_t i = 0; i < best_renders.size(); ++i) {
-    report.chosen_vs_full_psnr_db += ScoreImage(full_renders[i], best_renders[i], references[i].mask).psnr_db /
-                                      static_cast<double>(best_renders.size());
+  const Chosen chosen = MeasureAndChoose(web_bundle, options.bundle, worth, scoring, fixed_bytes, budget, report);
+  report.chosen = chosen.setting;
+  report.layer_width = chosen.layer_width;
+  report.layer_height = chosen.layer_height;
+  for (size_t i = 0; i < chosen.renders.size(); ++i) {
+    report.chosen_vs_full_psnr_db +=
+        ScoreImage(scoring.full_renders[i], chosen.renders[i], scoring.references[i].mask).psnr_db /
+        static_cast<double>(chosen.renders.size());
   }
 
-  // The folder.
-  const fs::path staging = out.staging();
-  fs::create_directories(staging / "views");
-  fs::create_directories(staging / "shaders");
-  for (const std::string_view f : kWebSiteFiles) WriteFileAtomically(staging / f, WebSiteFile(f));
-  for (const std::string_view f : kWebShaderFiles) WriteFileAtomically(staging / "shaders" / f, ShaderSource(f));
-  const Eigen::Vector3d origin = bundle.scene.center;  // the renderer's GPU frame
-  WriteFileAtomically(staging / "proxy.glb", glb);
-  const std::vector<BundleView> kept = EveryNthView(bundle.views, report.chosen.view_stride);
-  const int lw = report.layer_width, lh = report.layer_height;
-  nlohmann::ordered_json views = nlohmann::ordered_json::array();
-  double depth_far = 0.0;
-  for (size_t i = 0; i < kept.size(); ++i) {
-    const BundleView& v = kept[i];
-    const std::string stem = StrCat("views/", std::string(4 - std::min<size_t>(4, std::to_string(i).size()), '0'), i);
-    WriteFileAtomically(staging / (stem + ".jpg"), best_views.jpegs.at(i));
-    const bool masked = !best_views.masks.at(i).empty();
-    if (masked) WriteFileAtomically(staging / (stem + ".mask.png"), best_views.masks[i]);
-    const Eigen::Vector2i content = LayerContentSize(v.camera, report.chosen.texture_size);
-    const Rigid3 cam_from_gpu = CamFromLocal(v.cam_from_local, origin);
-    const Eigen::Vector3d center = CameraCenter(cam_from_gpu);
-    depth_far = std::max(depth_far, center.norm() + (kDepthMapMargin + 1.0) * bundle.scene.radius);
-    const Eigen::Matrix4f clip = ToFloat(DepthMapClip(v, origin, bundle.scene.radius, content, lw, lh));
-    views.push_back({{"name", v.name},
-                     {"image", stem + ".jpg"},
-                     {"mask", masked ? nlohmann::ordered_json(stem + ".mask.png") : nlohmann::ordered_json(nullptr)},
-                     {"content", {content.x(), content.y()}},
-                     {"width", v.camera.width},
-                     {"height", v.camera.height},
-                     {"fy", v.camera.fy},
-                     {"center", {center.x(), center.y(), center.z()}},
-                     {"table", TableJson(MakeViewTableRow(v, origin, content, lw, lh))},
-                     {"depth_clip", Floats(clip.data(), 16)}});
-  }
-  nlohmann::ordered_json tests = nlohmann::ordered_json::array();
-  for (const Reference& r : references) {
-    tests.push_back(PoseJson(r.camera.camera, CamFromLocal(r.camera.cam_from_local, origin), r.camera.name));
-  }
-  const BlendSettings blend;
-  double download = 0.0;
-  for (const auto& entry : fs::recursive_directory_iterator(staging)) {
-    if (entry.is_regular_file() && entry.path().extension() != ".html" && entry.path().extension() != ".css" &&
-        entry.path().extension() != ".js") {
-      download += static_cast<double>(entry.file_size());
-    }
-  }
-  const Eigen::Vector3d up = bundle.scene.up;
-  nlohmann::ordered_json scene = {
-      {"format", "ulr-web"},
-      {"version", 1},
-      {"title", fs::absolute(options.bundle).lexically_normal().parent_path().filename().string() + "/" +
-                    fs::absolute(options.bundle).lexically_normal().filename().string()},
-      {"about", About(bundle, report)},
-      {"scene", {{"radius", bundle.scene.radius}, {"up", {up.x(), up.y(), up.z()}},
-                 {"center_world", {bundle.origin.x() + origin.x(), bundle.origin.y() + origin.y(),
-                                   bundle.origin.z() + origin.z()}}}},
-      {"mesh", "proxy.glb"},
-      {"shaders", std::vector<std::string>(kWebShaderFiles.begin(), kWebShaderFiles.end())},
-      {"layer", {{"width", lw}, {"height", lh}}},
-      {"auto_alpha", best_auto_alpha},
-      {"blend", {{"k", blend.k}, {"occlusion", blend.occlusion}, {"depth_epsilon", blend.depth_epsilon},
-                 {"border_fade", blend.border_fade}, {"fallback", static_cast<int>(blend.fallback)}}},
-      {"depth_far", depth_far},
-      {"download_bytes", download},
-      {"views", views},
-      {"test_cameras", tests},
-      {"export", {{"texture_size", report.chosen.texture_size}, {"view_stride", report.chosen.view_stride},
-                  {"jpeg_quality", report.chosen.jpeg_quality}, {"views", kept.size()},
-                  {"bundle_views", bundle.views.size()}, {"mesh_faces", report.mesh_faces},
-                  {"bundle_mesh_faces", report.bundle_mesh_faces},
-                  {"gpu_mib", report.chosen.gpu_bytes / (1024.0 * 1024.0)}, {"psnr_db", report.chosen.psnr_db},
-                  {"full_psnr_db", report.full_psnr_db}, {"vs_full_psnr_db", report.chosen_vs_full_psnr_db},
-                  {"scored_against", report.scored_against}}}};
-  WriteFileAtomically(staging / "lumigraph.json", scene.dump(1) + "\n");
-  double folder = 0.0;
-  for (const auto& entry : fs::recursive_directory_iterator(staging)) {
-    if (entry.is_regular_file()) folder += static_cast<double>(entry.file_size());
-  }
-  report.chosen.download_bytes = folder;
-  if (folder > budget.download_bytes) {
-    throw Error(StrCat("--budget-mb ", options.budget_mb, ": the export came to ", Fixed(folder / 1e6, 2),
-                       " MB, over the budget (the estimate was low); try a smaller budget"));
+  WriteWebFolder(out.staging(), options, bundle, glb, scoring, chosen, report);
+  report.chosen.download_bytes = FolderBytes(out.staging(), true);
+  if (report.chosen.download_bytes > budget.download_bytes) {
+    throw Error(StrCat("--budget-mb ", options.budget_mb, ": the export came to ",
+                       Fixed(report.chosen.download_bytes / 1e6, 2), " MB, over the budget (the estimate was low); ",
+                       "try a smaller budget"));
   }
   out.Commit();
   return report;
