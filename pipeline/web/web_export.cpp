@@ -157,8 +157,15 @@ std::map<int, ViewBytes> SampleViewBytes(const Bundle& bundle, const fs::path& d
   Progress progress("export-web: sizing views", picks.size());
   for (const size_t i : picks) {
     const BundleView& v = bundle.views[i];
-    const Image photo = ReadImage(dir / v.image);
-    const Image mask = v.mask.empty() ? Image() : ReadImage(dir / v.mask);
+    // Brought down to the largest size once (a 40 MP photo resized a dozen times is
+    // minutes); the smaller sizes from that: close enough to count bytes.
+    Image photo = ReadImage(dir / v.image);
+    Image mask = v.mask.empty() ? Image() : ReadImage(dir / v.mask);
+    const Eigen::Vector2i top = LayerContentSize(v.camera, sizes.front());
+    if (top.x() < photo.width) {
+      photo = ResizeImage(photo, top.x(), top.y());
+      if (!mask.empty()) mask = ResizeImage(mask, top.x(), top.y());
+    }
     for (const int size : sizes) {
       const Eigen::Vector2i content = LayerContentSize(v.camera, size);
       const std::vector<uint8_t> layer =
@@ -492,8 +499,13 @@ std::string FormatWebExportReport(const WebExportReport& r) {
                  Fixed(r.chosen.gpu_bytes / (1024.0 * 1024.0), 1), " MiB, layers ", r.layer_width, "x", r.layer_height,
                  "\n");
   text += StrCat("  proxy ", r.mesh_faces, " faces", r.mesh_faces < r.bundle_mesh_faces ? StrCat(" (simplified from ", r.bundle_mesh_faces, ")") : std::string(), "\n");
-  text += StrCat("  held-out PSNR ", Fixed(r.chosen.psnr_db, 2), " dB (the full bundle: ", Fixed(r.full_psnr_db, 2),
-                 " dB); against the full bundle's renders ", Fixed(r.chosen_vs_full_psnr_db, 2), " dB\n");
+  if (r.scored_against == "held-out photos") {
+    text += StrCat("  held-out PSNR ", Fixed(r.chosen.psnr_db, 2), " dB (the full bundle: ", Fixed(r.full_psnr_db, 2),
+                   " dB); against the full bundle's renders ", Fixed(r.chosen_vs_full_psnr_db, 2), " dB\n");
+  } else {
+    text += StrCat("  PSNR against the full bundle's renders at ", "its views (no held-out views): ",
+                   Fixed(r.chosen_vs_full_psnr_db, 2), " dB\n");
+  }
   text += StrCat("written: ", r.output.string(), "  (preview: ulr export-web ... --serve, or python3 -m http.server ",
                  "--bind 127.0.0.1 --directory ", r.output.string(), ")\n");
   return text;

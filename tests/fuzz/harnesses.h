@@ -20,6 +20,7 @@ int ColmapBinary(const uint8_t* data, size_t size);  // the same as .bin
 int BundleJson(const uint8_t* data, size_t size);    // bundle.json in a bundle directory
 int CameraPath(const uint8_t* data, size_t size);    // a camera path file
 int ImageFile(const uint8_t* data, size_t size);     // photos and masks: headers, EXIF, pixels (byte 0: extension)
+int Glb(const uint8_t* data, size_t size);           // the proxy as binary glTF (what export-web writes)
 
 struct Harness {
   const char* name;  // its corpus: tests/fuzz/corpus/NAME/
@@ -35,7 +36,8 @@ inline std::vector<Harness> Harnesses() {
           {"colmap_binary", ColmapBinary},
           {"bundle_json", BundleJson},
           {"camera_path", CameraPath},
-          {"image", ImageFile}};
+          {"image", ImageFile},
+          {"glb", Glb}};
 }
 
 }  // namespace ulr::fuzz
