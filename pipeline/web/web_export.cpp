@@ -235,16 +235,17 @@ namespace {
 // What every setting is scored against, and the full bundle's own score.
 struct Scoring {
   std::vector<Reference> references;
-  std::vector<Image> full_renders;  // the full bundle (every view, full size) at each reference
+  std::vector<Image> full_renders;  // the full bundle (every view, as `ulr render` loads it) at each reference
   std::string scored_against;
 };
 
 // The bundle's held-out photos or, without any, the full bundle's renders at four of its
-// views (scored where the proxy is drawn).
-Scoring ScoringReferences(const Bundle& bundle, const fs::path& dir, int largest_side) {
+// views (scored where the proxy is drawn). The full bundle is every view as `ulr render`
+// loads it (within its default GPU memory: a 45 MP capture at full size would not fit),
+// at the largest texture size the export may choose, or the default if that is larger.
+Scoring ScoringReferences(const Bundle& bundle, const fs::path& dir, int largest_texture) {
   LumigraphLoadOptions full_load;
-  full_load.texture_size = largest_side;
-  full_load.gpu_memory_mib = 1e9;
+  full_load.texture_size = std::max(full_load.texture_size, largest_texture);
   LumigraphRenderer full(bundle, dir, full_load);
   Scoring s;
   if (!bundle.heldout_views.empty()) {
@@ -442,7 +443,8 @@ WebExportReport RunWebExport(const WebExportOptions& options) {
   int largest = 16;
   for (const BundleView& v : bundle.views) largest = std::max({largest, v.camera.width, v.camera.height});
 
-  const Scoring scoring = ScoringReferences(bundle, options.bundle, largest);
+  const Scoring scoring =
+      ScoringReferences(bundle, options.bundle, std::min(largest, std::max(options.max_texture_size, options.texture_size)));
   report.scored_against = scoring.scored_against;
   report.full_psnr_db = MeanPsnr(scoring.references, scoring.full_renders);
 
@@ -489,7 +491,9 @@ WebExportReport RunWebExport(const WebExportOptions& options) {
 }
 
 std::string FormatWebExportReport(const WebExportReport& r) {
-  std::string text = StrCat("settings measured (held-out PSNR against ", r.scored_against, "):\n");
+  const bool heldout = r.scored_against == "held-out photos";
+  std::string text = StrCat("settings measured (", heldout ? "held-out PSNR" : "PSNR", " against ", r.scored_against,
+                            "):\n");
   for (const WebSetting& s : r.measured) {
     text += StrCat("  ", DescribeWebSetting(s, r.bundle_views), ": ", Fixed(s.psnr_db, 2), " dB, ",
                    Fixed(s.download_bytes / 1e6, 2), " MB, ", Fixed(s.gpu_bytes / (1024.0 * 1024.0), 1), " MiB GPU\n");
@@ -499,7 +503,7 @@ std::string FormatWebExportReport(const WebExportReport& r) {
                  Fixed(r.chosen.gpu_bytes / (1024.0 * 1024.0), 1), " MiB, layers ", r.layer_width, "x", r.layer_height,
                  "\n");
   text += StrCat("  proxy ", r.mesh_faces, " faces", r.mesh_faces < r.bundle_mesh_faces ? StrCat(" (simplified from ", r.bundle_mesh_faces, ")") : std::string(), "\n");
-  if (r.scored_against == "held-out photos") {
+  if (heldout) {
     text += StrCat("  held-out PSNR ", Fixed(r.chosen.psnr_db, 2), " dB (the full bundle: ", Fixed(r.full_psnr_db, 2),
                    " dB); against the full bundle's renders ", Fixed(r.chosen_vs_full_psnr_db, 2), " dB\n");
   } else {

@@ -30,7 +30,7 @@ struct WebExportReport {
   WebSetting chosen;                     // download_bytes: the folder as written
   std::vector<WebSetting> measured;      // every setting rendered to choose
   size_t bundle_views = 0;
-  double full_psnr_db = 0.0;             // the full bundle (every view, full size), same references
+  double full_psnr_db = 0.0;             // the full bundle (every view, as `ulr render` loads it), same references
   double chosen_vs_full_psnr_db = 0.0;   // the chosen setting's renders against the full bundle's
   std::string scored_against;            // "held-out photos" or "the full bundle's renders"
   int layer_width = 0;
