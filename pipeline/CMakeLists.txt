@@ -20,6 +20,17 @@ find_package(Ceres REQUIRED)
 target_link_libraries(ulr_pipeline PUBLIC ulr_io ulr_render PRIVATE nlohmann_json::nlohmann_json ${OpenCV_LIBS}
                       Ceres::ceres)
 target_include_directories(ulr_pipeline PRIVATE ${OpenCV_INCLUDE_DIRS})
+# The proxy from visibility: CGAL's Delaunay triangulation (header-only, GMP/MPFR for its
+# exact predicates) and Boost Graph's max-flow (header-only). CGAL's headers stay in the one
+# file that needs them, compiled on its own.
+find_package(CGAL REQUIRED)
+find_package(Boost REQUIRED)
+target_link_libraries(ulr_pipeline PRIVATE CGAL::CGAL Boost::boost)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/proxy/visibility_cut.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/eval/depth_agreement.cpp PROPERTIES
+                            SKIP_UNITY_BUILD_INCLUSION ON SKIP_PRECOMPILE_HEADERS ON
+                            # GCC 12 misreads Boost Graph's optional edge iterators (a false positive)
+                            COMPILE_OPTIONS -Wno-maybe-uninitialized)
 ulr_precompile_headers(ulr_pipeline <nlohmann/json.hpp>)
 
 add_executable(ulr main.cpp)

@@ -189,7 +189,9 @@ void AddEvalCommand(CLI::App& app, EvalArgs& a) {
   cmd->add_flag("--force", a.options.force, "Replace an earlier eval report (--json) or pictures directory (nothing else)");
   cmd->add_option("--poses", a.options.poses,
                   "Instead of rendering: compare the bundle's camera poses with a reference bundle or "
-                  "COLMAP model (by image name) after a similarity alignment");
+                  "COLMAP model (by image name) after a similarity alignment; a reference bundle's mesh with "
+                  "the proxy (chamfer, and per view the share of the mask whose proxy depth is wrong, at the "
+                  "--reference views in the reference's frame or else the bundle's held-out views)");
   cmd->add_option("--align-to", a.options.align_to,
                   "The --reference views are in this bundle's or COLMAP model's frame (e.g. ulr synth's OUT/bundle "
                   "for OUT/test): carry them into the bundle's by the similarity that aligns the cameras");
@@ -297,6 +299,19 @@ void AddImportColmapCommand(CLI::App& app, ulr::ImportColmapOptions& o) {
   cmd->add_flag("--force", o.force, "Replace an existing bundle");
 }
 
+// The surface a proxy from sparse points takes (proxy/sparse_proxy.h), for reconstruct
+// and import-psz alike.
+void AddSurfaceOption(CLI::App* cmd, std::string& surface) {
+  cmd->add_option("--surface", surface,
+                  "The proxy's surface from sparse points: poisson (poisson_mesher over the points and the "
+                  "visual hull's fill), visibility (where the free space the photos' rays prove ends: the points' "
+                  "Delaunay tetrahedra cut by their rays, within the hull; for thin shells and polished surfaces "
+                  "with few points) or visibility-poisson (Poisson, with that cut's surface where neither points "
+                  "nor hull say anything)")
+      ->check(CLI::IsMember({"poisson", "visibility", "visibility-poisson"}))
+      ->capture_default_str();
+}
+
 void AddImportPszCommand(CLI::App& app, ulr::ImportPszOptions& o) {
   CLI::App* cmd = app.add_subcommand(
       "import-psz", "Make a lumigraph bundle from an Agisoft PhotoScan/Metashape project (.psz, .psx, or a "
@@ -310,6 +325,7 @@ void AddImportPszCommand(CLI::App& app, ulr::ImportPszOptions& o) {
   cmd->add_option("output", o.output, "Bundle directory to create (must not exist, unless --force)")->required();
   cmd->add_option("--chunk", o.chunk, "Chunk id (-1, the default: the active chunk)");
   cmd->add_option("--photos", o.photos, "Also look for photos by file name in this folder");
+  AddSurfaceOption(cmd, o.surface);
   cmd->add_option("--estimate-masks", o.estimate_masks,
                   "Without masks in the project and with a proxy from points: estimate object masks from the "
                   "photos (GrabCut seeded by the points where the cameras look, as reconstruct does) for the "
@@ -375,6 +391,7 @@ void AddReconstructCommand(CLI::App& app, ulr::ReconstructOptions& o) {
   cmd->add_option("--proxy", o.proxy,
                   "Proxy points: auto (dense stereo where COLMAP has CUDA, else sparse), sparse or dense")
       ->capture_default_str();
+  AddSurfaceOption(cmd, o.surface);
   cmd->add_option("--max-reprojection-error", o.max_reprojection_error,
                   "Pixels of the working size: the mapper drops observations beyond this")->capture_default_str();
   cmd->add_flag("--skip-bad-photos", o.skip_bad_photos,
@@ -466,7 +483,7 @@ int main(int argc, char** argv) {
     } else if (app.got_subcommand("eval")) {
       eval.blend.Apply(eval.options.blend);
       if (!eval.options.poses.empty()) {
-        std::cout << ulr::FormatGeometryComparison(ulr::CompareGeometry(eval.options.bundle, eval.options.poses));
+        std::cout << ulr::FormatGeometryComparison(ulr::RunGeometryComparison(eval.options));
         return 0;
       }
       const ulr::EvalReport report = ulr::RunEval(eval.options);

@@ -25,6 +25,7 @@
 #include "tests/noise_image.h"
 #include "tests/run_ulr.h"
 #include "tests/temp_dir.h"
+#include "tests/text_files.h"
 
 namespace {
 
@@ -73,8 +74,8 @@ TEST(Cli, HelpExplainsEveryCommandAndOption) {
       {"view", {"--mode", "--alpha"}},
       {"import-colmap", {"--masks", "--holdout-every", "--force"}},
       {"reconstruct", {"--masks", "--mesh", "--workspace", "--camera-model", "--matcher", "--working-size",
-                       "--max-size", "--force"}},
-      {"import-psz", {"--photos", "--mesh", "--chunk", "--allow-missing-photos", "--force"}},
+                       "--max-size", "--surface", "--force"}},
+      {"import-psz", {"--photos", "--mesh", "--chunk", "--allow-missing-photos", "--surface", "--force"}},
   };
   for (const auto& [command, options] : commands) {
     EXPECT_NE(help.output.find("  " + command + " "), std::string::npos) << command << " missing from --help";
@@ -121,6 +122,21 @@ TEST(Cli, SynthInfoPreviewChainHeadless) {
   const CommandResult itself = Ulr("eval " + scene + "/bundle --poses " + scene + "/bundle");
   ASSERT_EQ(itself.exit_code, 0) << itself.output;
   EXPECT_NE(itself.output.find("proxy:    chamfer 0.000% of the scene radius"), std::string::npos) << itself.output;
+  // ... and seen from its held-out view, no pixel of the mask has its depth wrong.
+  EXPECT_NE(itself.output.find("on at most 0.00% of a view's mask"), std::string::npos) << itself.output;
+  // At the test views, in the reference's frame, with the JSON beside it.
+  const std::string json = (tmp / "geometry.json").string();
+  const CommandResult at_tests =
+      Ulr("eval " + scene + "/bundle --poses " + scene + "/bundle --reference " + scene + "/test --json " + json);
+  ASSERT_EQ(at_tests.exit_code, 0) << at_tests.output;
+  const nlohmann::json geometry = nlohmann::json::parse(ReadText(json));
+  ASSERT_EQ(geometry["depth"]["views"].size(), 1u) << geometry.dump();
+  EXPECT_GT(geometry["depth"]["views"][0]["scored_pixels"].get<int>(), 100);
+  EXPECT_EQ(geometry["depth"]["views"][0]["depth_wrong_share"].get<double>(), 0.0);
+  EXPECT_LT(geometry["proxy_chamfer_share"].get<double>(), 1e-9);
+  // An existing report is replaced only with --force.
+  EXPECT_EQ(Ulr("eval " + scene + "/bundle --poses " + scene + "/bundle --json " + json).exit_code, 1);
+  EXPECT_EQ(Ulr("-q eval " + scene + "/bundle --poses " + scene + "/bundle --json " + json + " --force").exit_code, 0);
 
   const CommandResult info_json = Ulr("info --json " + scene + "/bundle");
   EXPECT_EQ(info_json.exit_code, 0);

@@ -11,7 +11,8 @@ set(ULR_TESTS_GL
   "ImportColmapTest.*" "ImportPszTest.*" "WebExport.*" "ImportPszTriangulation.*" "ImportPszRealData.C4040z*" "EvalTest.*" "Cli.*" "BadInput.*")
 set(ULR_TESTS_COLMAP "ColmapCli.*" "CameraModelSelection.*" "DenseStereo.*"
   "Reconstruct.*" "Cli.Reconstruct*" "ImportPszRealData.C4040z*" "ImportPszTriangulation.*" "PoissonMeshing.*")
-set(ULR_TESTS_SLOW "Reconstruct.LensCapture*" "Reconstruct.MiddleburyTempleRingAgainstItsMeasuredCameras")
+set(ULR_TESTS_SLOW "Reconstruct.LensCapture*" "Reconstruct.CollarVisibilitySurfaceAgainstPoisson"
+    "Reconstruct.MiddleburyTempleRingAgainstItsMeasuredCameras")
 # Slow tests that start from what another one made (CTest fixtures: ctest runs the first
 # before the others, which it then runs side by side): "FIXTURE SETUP USER...".
 set(ULR_TESTS_SLOW_FIXTURES

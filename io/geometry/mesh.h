@@ -59,6 +59,14 @@ inline Aabb BoundingBox(const TriangleMesh& mesh) {
   return box;
 }
 
+// Appends vertex `i` of `from` to `to` (a point cloud being gathered): its position, and
+// its normal and colour where `from` has them.
+inline void AppendVertex(const TriangleMesh& from, size_t i, TriangleMesh& to) {
+  to.vertices.push_back(from.vertices[i]);
+  if (!from.normals.empty()) to.normals.push_back(from.normals[i]);
+  if (!from.colors.empty()) to.colors.push_back(from.colors[i]);
+}
+
 // Per-vertex normals: the sum of the incident faces' cross products (whose length is
 // twice the face area, so large faces weigh more), normalized. A vertex without any
 // incident area (isolated, or only on degenerate faces) gets +z, so the result is always

@@ -29,7 +29,8 @@ namespace {
 bool IsEvalReport(const fs::path& file) {
   std::ifstream in(file);
   const nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
-  return report.is_object() && report.contains("mean_psnr_db") && report.contains("views");
+  return report.is_object() && ((report.contains("mean_psnr_db") && report.contains("views")) ||
+                                 (report.contains("poses") && report.contains("depth")));
 }
 
 // The outputs checked before anything renders: none inside an input (the bundle, the
@@ -222,21 +223,80 @@ std::string FormatEvalReport(const EvalReport& report) {
   return out.str();
 }
 
-GeometryComparison CompareGeometry(const fs::path& bundle, const fs::path& reference) {
+GeometryComparison CompareGeometry(const fs::path& bundle, const fs::path& reference, const fs::path& views) {
   const CameraPoses model = ReadCameraPoses(bundle);
   const CameraPoses truth = ReadCameraPoses(reference);
   GeometryComparison out;
   out.poses = ComparePoses(model.cam_from_world, truth.cam_from_world);
   const Similarity3& s = out.poses.reference_from_model;
   out.reference_radius = truth.scene_radius > 0 ? truth.scene_radius : model.scene_radius * s.scale;
-  if (fs::exists(reference / kBundleFileName) && fs::exists(bundle / kBundleFileName)) {
-    const Bundle ours = ReadBundle(bundle), theirs = ReadBundle(reference);
-    TriangleMesh proxy = ours.mesh, truth_mesh = theirs.mesh;
-    for (Eigen::Vector3d& v : proxy.vertices) v = s.Apply(v + ours.origin);
-    for (Eigen::Vector3d& v : truth_mesh.vertices) v += theirs.origin;
-    out.proxy = MeasureChamfer(proxy, truth_mesh);
+  if (!fs::exists(reference / kBundleFileName) || !fs::exists(bundle / kBundleFileName)) return out;
+  const Bundle ours = ReadBundle(bundle), theirs = ReadBundle(reference);
+  // Both meshes in the reference's local frame (re-centred on its origin, in double).
+  TriangleMesh proxy = ours.mesh;
+  for (Eigen::Vector3d& v : proxy.vertices) v = s.Apply(v + ours.origin) - theirs.origin;
+  out.proxy = MeasureChamfer(proxy, theirs.mesh);
+  // The views, posed in the reference's local frame.
+  std::vector<ReferenceView> seen;
+  if (!views.empty()) {
+    seen = ReferenceViews(reference, views, theirs, nullptr);
+  } else {
+    for (const BundleView& v : ours.heldout_views) {
+      const Rigid3 cam_from_theirs = s.CamFromReference(CamFromWorld(v.cam_from_local, ours.origin));
+      seen.push_back({{v.name, v.camera, CamFromLocal(cam_from_theirs, theirs.origin)},
+                      {},
+                      v.mask.empty() ? fs::path() : bundle / v.mask});
+    }
+  }
+  if (seen.empty()) return out;
+  const MeshRayCaster proxy_rays(proxy), truth_rays(theirs.mesh);
+  DepthAgreementOptions depth;
+  depth.tolerance = out.depth_tolerance_share * (out.reference_radius > 0 ? out.reference_radius : theirs.scene.radius);
+  Progress progress("eval: proxy depth", seen.size());
+  for (const ReferenceView& v : seen) {
+    const Image mask = v.mask.empty() ? Image() : ReadImage(v.mask);
+    out.depth.push_back({v.camera.name, MeasureDepthAgreement(proxy_rays, truth_rays, v.camera.camera,
+                                                              v.camera.cam_from_local, mask, depth)});
+    progress.Advance();
   }
   return out;
+}
+
+double GeometryComparison::WorstDepthWrongShare() const {
+  double worst = 0.0;
+  for (const ViewDepth& v : depth) worst = std::max(worst, v.depth.WrongShare());
+  return worst;
+}
+
+GeometryComparison RunGeometryComparison(const EvalOptions& options) {
+  CheckEvalOutputs(options);
+  const GeometryComparison comparison = CompareGeometry(options.bundle, options.poses, options.reference);
+  if (!options.json.empty()) WriteFileAtomically(options.json, GeometryComparisonJson(comparison) + "\n");
+  return comparison;
+}
+
+std::string GeometryComparisonJson(const GeometryComparison& c) {
+  const double unit = c.reference_radius > 0 ? c.reference_radius : 1.0;
+  nlohmann::ordered_json poses{{"cameras", c.poses.views.size()},
+                               {"median_rotation_deg", c.poses.median_rotation_deg},
+                               {"worst_rotation_deg", c.poses.worst_rotation_deg},
+                               {"median_center_error_share", c.poses.median_center_error / unit},
+                               {"worst_center_error_share", c.poses.worst_center_error / unit}};
+  nlohmann::ordered_json json{{"reference_radius", c.reference_radius}, {"poses", poses}};
+  if (c.proxy) {
+    json["proxy_chamfer_share"] = c.proxy->Symmetric() / unit;
+  }
+  nlohmann::ordered_json views = nlohmann::ordered_json::array();
+  for (const ViewDepth& v : c.depth) {
+    views.push_back({{"name", v.name},
+                     {"scored_pixels", v.depth.scored},
+                     {"depth_wrong_share", v.depth.WrongShare()},
+                     {"no_proxy_share", v.depth.scored ? static_cast<double>(v.depth.missing) / static_cast<double>(v.depth.scored) : 0.0}});
+  }
+  json["depth"] = {{"tolerance_share_of_radius", c.depth_tolerance_share},
+                   {"worst_depth_wrong_share", c.WorstDepthWrongShare()},
+                   {"views", views}};
+  return json.dump(2);
 }
 
 std::string FormatGeometryComparison(const GeometryComparison& c) {
@@ -247,6 +307,15 @@ std::string FormatGeometryComparison(const GeometryComparison& c) {
     s += StrCat("  proxy:    chamfer ", percent(c.proxy->Symmetric()), " of the scene radius (proxy to reference ",
                 percent(c.proxy->a_to_b), ", 90% within ", percent(c.proxy->a_to_b_p90), "; reference to proxy ",
                 percent(c.proxy->b_to_a), ", 90% within ", percent(c.proxy->b_to_a_p90), ")\n");
+  }
+  if (!c.depth.empty()) {
+    s += StrCat("  depth:    wrong (off the reference by more than ", Fixed(100.0 * c.depth_tolerance_share, 1),
+                "% of the radius, or no proxy) on at most ", Fixed(100.0 * c.WorstDepthWrongShare(), 2),
+                "% of a view's mask (edges aside)\n");
+    for (const ViewDepth& v : c.depth) {
+      s += StrCat("    ", v.name, "  depth wrong ", Fixed(100.0 * v.depth.WrongShare(), 2), "% of ", v.depth.scored,
+                  " pixels", v.depth.missing ? StrCat(" (", v.depth.missing, " without proxy)") : "", "\n");
+    }
   }
   return s;
 }

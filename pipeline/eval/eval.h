@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "io/geometry/surface_distance.h"
+#include "pipeline/eval/depth_agreement.h"
 #include "pipeline/eval/image_metrics.h"
 #include "pipeline/eval/pose_comparison.h"
 #include "render/lumigraph/lumigraph_renderer.h"
@@ -75,14 +76,32 @@ EvalReport RunEval(const EvalOptions& options);
 
 // `ulr eval BUNDLE --poses REFERENCE`: the bundle's cameras against the reference's and,
 // where the reference is a bundle (e.g. `ulr synth`'s ground truth), its proxy mesh
-// against the reference mesh, carried through the same similarity.
+// against the reference mesh, carried through the same similarity: as surfaces (chamfer)
+// and as each view sees them (the share of its mask whose proxy depth is wrong).
+struct ViewDepth {
+  std::string name;
+  DepthAgreement depth;
+};
 struct GeometryComparison {
   PoseComparison poses;
   double reference_radius = 0.0;         // errors are reported relative to this
   std::optional<ChamferDistance> proxy;  // reference units
+  // Proxy depth off the reference mesh's by more than this share of the reference radius
+  // (or no proxy) is wrong.
+  double depth_tolerance_share = 0.01;
+  std::vector<ViewDepth> depth;          // per view, where the reference has a mesh
+  double WorstDepthWrongShare() const;   // the largest share of a view's mask that is depth-wrong (0: no views)
 };
-GeometryComparison CompareGeometry(const std::filesystem::path& bundle, const std::filesystem::path& reference);
+// `views`: reference views in the reference's frame (a directory as for --reference, e.g.
+// `ulr synth`'s OUT/test beside OUT/bundle); empty: the bundle's held-out views, carried
+// into the reference by the similarity (no views, no depth check).
+GeometryComparison CompareGeometry(const std::filesystem::path& bundle, const std::filesystem::path& reference,
+                                   const std::filesystem::path& views = {});
 std::string FormatGeometryComparison(const GeometryComparison& comparison);
+std::string GeometryComparisonJson(const GeometryComparison& comparison);
+// `ulr eval --poses`: the comparison, and with `options.json` its JSON (the same output
+// rules as a rendered report).
+GeometryComparison RunGeometryComparison(const EvalOptions& options);
 std::string EvalReportJson(const EvalReport& report);
 std::string FormatEvalReport(const EvalReport& report);
 

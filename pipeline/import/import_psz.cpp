@@ -41,6 +41,7 @@ void ImportPszOptions::Check() const {
   if (estimate_masks != "auto" && estimate_masks != "always" && estimate_masks != "never") {
     throw Error(StrCat("--estimate-masks: '", estimate_masks, "' (choose auto, always or never)"));
   }
+  ParseProxySurface(surface);
 }
 
 namespace {
@@ -361,6 +362,7 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
   proxy_inputs.threads = std::stoi(threads);
   proxy_inputs.workspace = workspace.Path();
   proxy_inputs.command = "import-psz";
+  proxy_inputs.surface = ParseProxySurface(options.surface);
   const bool every_view_masked =
       !project.masks.empty() && std::all_of(undistorted.views.begin(), undistorted.views.end(), [&](const BundleView& v) {
         return project.masks.count(camera_of_view.at(v.name)) > 0;

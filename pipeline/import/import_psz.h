@@ -55,6 +55,9 @@ struct ImportPszOptions {
   // filling its photos: held-out 25.5 dB alone, 16.0 dB with estimated masks).
   // "always", "never".
   std::string estimate_masks = "auto";
+  // A proxy from points: poisson, visibility or visibility-poisson, as for reconstruct
+  // (proxy/sparse_proxy.h)
+  std::string surface = "poisson";
   void Check() const;
 };
 

@@ -91,9 +91,7 @@ bool CropToWhereCamerasLook(const ColmapModel& model, TriangleMesh& cloud, std::
   TriangleMesh kept;
   for (size_t i = 0; i < cloud.vertices.size(); ++i) {
     if ((cloud.vertices[i] - ball->center).norm() > ball->radius) continue;
-    kept.vertices.push_back(cloud.vertices[i]);
-    kept.normals.push_back(cloud.normals[i]);
-    if (!cloud.colors.empty()) kept.colors.push_back(cloud.colors[i]);
+    AppendVertex(cloud, i, kept);
   }
   *note += StrCat("; ", kept.vertices.size(), " of ", cloud.vertices.size(),
                   " within the median camera distance of where the cameras look");
@@ -169,9 +167,7 @@ VisualHull AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& 
   TriangleMesh kept;
   for (size_t i = 0; i < cloud.vertices.size(); ++i) {
     if (!hull.Near(cloud.vertices[i], 1)) continue;
-    kept.vertices.push_back(cloud.vertices[i]);
-    kept.normals.push_back(cloud.normals[i]);
-    kept.colors.push_back(cloud.colors[i]);
+    AppendVertex(cloud, i, kept);
     const Eigen::Vector3i v = hull.CellOf(cloud.vertices[i]);
     if (hull.Contains(v.x(), v.y(), v.z())) sparse.occupied[sparse.Index(v.x(), v.y(), v.z())] = 1;
   }
@@ -187,9 +183,7 @@ VisualHull AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& 
     // held-out masks' coverage; a wider one still leaves thin parts (the jug's handle) to
     // too few points (docs/benchmarks.md, "Issue 12" and the proxy table).
     if (sparse.Near(samples.vertices[i], 0)) continue;
-    kept.vertices.push_back(samples.vertices[i]);
-    kept.normals.push_back(samples.normals[i]);
-    kept.colors.push_back(samples.colors[i]);
+    AppendVertex(samples, i, kept);
     ++filled;
   }
   *note += StrCat("; visual hull ", hull.size.x(), "x", hull.size.y(), "x", hull.size.z(),

@@ -4,13 +4,17 @@
 #include <cmath>
 #include <cstdio>
 #include <iterator>
+#include <set>
 
 #include "io/core/error.h"
 #include "io/core/format.h"
+#include "io/geometry/mesh_topology.h"
+#include "io/geometry/voxel_grid.h"
 #include "pipeline/progress.h"
 #include "pipeline/proxy/floor_plane.h"
 #include "pipeline/proxy/inner_walls.h"
 #include "pipeline/proxy/proxy_points.h"
+#include "pipeline/proxy/visibility_cut.h"
 #include "pipeline/proxy/visual_hull.h"
 
 namespace ulr {
@@ -60,7 +64,90 @@ std::optional<FloorPlane> TakeOutTheFloor(const ColmapModel& model, const std::v
   return floor;
 }
 
+// What the hull says of a place: inside its voxels, or outside by more than one voxel
+// (its outline wobbles by about that much); between, nothing.
+SpaceTest HullRegion(const VisualHull& hull) {
+  return [&hull](const std::vector<Eigen::Vector3d>& points) {
+    std::vector<SpaceEvidence> out(points.size(), SpaceEvidence::kUnknown);
+    for (size_t i = 0; i < points.size(); ++i) {
+      const Eigen::Vector3i v = hull.grid.CellOf(points[i]);
+      if (hull.grid.Occupied(v.x(), v.y(), v.z())) {
+        out[i] = SpaceEvidence::kInside;
+      } else if (!hull.grid.Near(points[i], 1)) {
+        out[i] = SpaceEvidence::kOutside;
+      }
+    }
+    return out;
+  };
+}
+
+// Oriented samples of a surface, about `spacing` apart (at least one a face; more on
+// large faces, on a grid of barycentric steps), each with its face's normal.
+TriangleMesh SamplesOfSurface(const TriangleMesh& mesh, double spacing) {
+  TriangleMesh out;
+  for (const auto& f : mesh.faces) {
+    const Eigen::Vector3d &a = mesh.vertices[f[0]], &b = mesh.vertices[f[1]], &c = mesh.vertices[f[2]];
+    const Eigen::Vector3d area_normal = (b - a).cross(c - a);
+    const double area = 0.5 * area_normal.norm();
+    if (!(area > 0.0)) continue;
+    const Eigen::Vector3d normal = area_normal.normalized();
+    // n steps along two sides give n(n+1)/2 samples: about one per spacing^2 of area.
+    const int n = std::clamp(static_cast<int>(std::ceil(std::sqrt(2.0 * area) / spacing)), 1, 64);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; i + j < n; ++j) {
+        const double u = (i + 1.0 / 3.0) / n, v = (j + 1.0 / 3.0) / n;
+        out.vertices.push_back(a + u * (b - a) + v * (c - a));
+        out.normals.push_back(normal);
+        out.colors.push_back({128, 128, 128});
+      }
+  }
+  return out;
+}
+
+// The surface where the rays' free space ends: the measured points with their rays, the
+// hull's fill samples (the rest of `cloud`) without rays, and the hull as the region.
+// Points the hull dropped stay out.
+PointProxy CutProxy(const ColmapModel& model, const std::vector<uint64_t>& ids, const TriangleMesh& cloud,
+                    const VisualHull* hull) {
+  VisibilityCutInputs cut_in;
+  std::set<std::array<double, 3>> measured;
+  for (SeenPoint& p : SeenPoints(model, ids)) {
+    if (hull != nullptr && !hull->grid.Near(p.xyz, 1)) continue;
+    measured.insert({p.xyz.x(), p.xyz.y(), p.xyz.z()});
+    cut_in.points.push_back(std::move(p));
+  }
+  for (const Eigen::Vector3d& v : cloud.vertices) {
+    if (!measured.count({v.x(), v.y(), v.z()})) cut_in.unseen_points.push_back(v);
+  }
+  if (hull != nullptr) cut_in.region = HullRegion(*hull);
+  const VisibilityCut cut = CutByVisibility(cut_in);
+  PointProxy out;
+  out.mesh = cut.mesh;
+  out.ran = true;
+  const TopologyReport topology = CleanTopology(out.mesh);
+  out.mesh.normals = VertexNormals(out.mesh);
+  out.route = StrCat(cut.Describe(), " over ", cut_in.points.size(), " points and ", cut_in.unseen_points.size(),
+                     " hull samples", hull != nullptr ? " within the hull" : "", "; ", topology.Describe());
+  return out;
+}
+
 }  // namespace
+
+const char* ProxySurfaceName(ProxySurface surface) {
+  switch (surface) {
+    case ProxySurface::kVisibility: return "visibility";
+    case ProxySurface::kVisibilityPoisson: return "visibility-poisson";
+    case ProxySurface::kPoisson: break;
+  }
+  return "poisson";
+}
+
+ProxySurface ParseProxySurface(const std::string& name) {
+  for (const ProxySurface s : {ProxySurface::kPoisson, ProxySurface::kVisibility, ProxySurface::kVisibilityPoisson}) {
+    if (name == ProxySurfaceName(s)) return s;
+  }
+  throw Error(StrCat("--surface: unknown '", name, "' (poisson, visibility or visibility-poisson)"));
+}
 
 PointProxy MeshProxyFromPoints(const ColmapInstallation& colmap, const PointProxyInputs& in) {
   if (in.model == nullptr) throw Error("MeshProxyFromPoints: no model");
@@ -107,6 +194,31 @@ PointProxy MeshProxyFromPoints(const ColmapInstallation& colmap, const PointProx
     hull = AddVisualHull(model, ids, outside_masks, floor ? &*floor : nullptr, masks, std::stoi(threads), cloud,
                          &selection, voting, offsets);
     WarnOfOverruledMasks(*hull, in.command);
+  }
+  if (!dense && in.surface == ProxySurface::kVisibility) {
+    PointProxy out = CutProxy(model, ids, cloud, hull ? &*hull : nullptr);
+    out.route = StrCat("points (", selection, ") + ", out.route);
+    return out;
+  }
+  if (!dense && in.surface == ProxySurface::kVisibilityPoisson && hull) {
+    // Where neither the points nor the hull's fill say anything (no sample within two
+    // voxels), the cut's surface does: Poisson then closes those openings where free
+    // space ends instead of bridging them as it likes.
+    const PointProxy cut = CutProxy(model, ids, cloud, &*hull);
+    VoxelGrid held = hull->grid;
+    std::fill(held.occupied.begin(), held.occupied.end(), 0);
+    for (const Eigen::Vector3d& v : cloud.vertices) {
+      const Eigen::Vector3i c = held.CellOf(v);
+      if (held.Contains(c.x(), c.y(), c.z())) held.occupied[held.Index(c.x(), c.y(), c.z())] = 1;
+    }
+    const TriangleMesh samples = SamplesOfSurface(cut.mesh, hull->grid.cell_size);
+    size_t added = 0;
+    for (size_t i = 0; i < samples.vertices.size(); ++i) {
+      if (held.Near(samples.vertices[i], 2)) continue;
+      AppendVertex(samples, i, cloud);
+      ++added;
+    }
+    selection += StrCat("; ", cut.route, ": ", added, " samples of it where nothing else is");
   }
   // With masks, faces must lie inside every silhouette, to 1.5 voxels: the Poisson
   // surface wanders about half a percent of the radius around the true one, so a

@@ -2,7 +2,8 @@
 // shares: reliable sparse points (inside the masks, where there are masks; else where the
 // cameras look), or fused dense points; with masks, the visual hull voted from them fills
 // what the points leave open and clips the surface to the silhouettes; poisson_mesher;
-// then, for sparse points, the inner wall of an open shell.
+// then, for sparse points, the inner wall of an open shell. Or, for sparse points, the
+// surface where the rays' free space ends (visibility_cut.h), within the hull.
 #pragma once
 
 #include <filesystem>
@@ -14,6 +15,17 @@
 #include "pipeline/colmap/colmap_cli.h"
 
 namespace ulr {
+
+// How the surface is made from the points.
+enum class ProxySurface {
+  kPoisson,     // poisson_mesher over the points and the hull's fill, clipped to the hull, inner walls added
+  kVisibility,  // a Delaunay tetrahedralization of the points labelled by the rays that saw them (and the hull)
+  // Poisson's route, with samples of the visibility cut's surface where neither the
+  // points nor the hull's fill are: the cut closes openings, Poisson keeps its smoothness
+  kVisibilityPoisson,
+};
+const char* ProxySurfaceName(ProxySurface surface);       // "poisson", "visibility", "visibility-poisson"
+ProxySurface ParseProxySurface(const std::string& name);  // throws ulr::Error naming the choices
 
 struct PointProxyInputs {
   const ColmapModel* model = nullptr;   // the cameras, and the sparse points with their tracks
@@ -27,6 +39,8 @@ struct PointProxyInputs {
   std::filesystem::path workspace;      // poisson_mesher's files
   bool reuse = false;                   // meshes an earlier run left in `workspace` may serve (same points)
   std::string command = "reconstruct";  // names the warnings and errors
+  // The surface from the points; dense points (no tracks, so no rays) always take Poisson.
+  ProxySurface surface = ProxySurface::kPoisson;
 };
 
 struct PointProxy {

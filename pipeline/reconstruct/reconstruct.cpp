@@ -307,6 +307,7 @@ void ReconstructOptions::Check() const {
   if (proxy != "auto" && proxy != "sparse" && proxy != "dense") {
     throw Error(StrCat("--proxy: '", proxy, "' (choose auto, sparse or dense)"));
   }
+  ParseProxySurface(surface);
   if (matcher != "auto" && matcher != "exhaustive" && matcher != "plan" && matcher != "vocab-tree") {
     throw Error(StrCat("--matcher: '", matcher, "' (choose auto, exhaustive, plan or vocab-tree)"));
   }
@@ -554,7 +555,8 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
 
   // Proxy mesh.
   const std::string proxy_inputs = options.mesh.empty()
-                                       ? StrCat("poisson\n", proxy_masks.key, "\n", options.proxy)
+                                       ? StrCat("poisson\n", proxy_masks.key, "\n", options.proxy,
+                                                options.surface == "poisson" ? "" : "\n" + options.surface)
                                        : "mesh " + fs::absolute(options.mesh).lexically_normal().string();
   WorkspaceStage proxy(workspace, "proxy", proxy_inputs, &intrinsics, summary.stages);
   TriangleMesh mesh;
@@ -575,6 +577,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
     in.threads = std::stoi(threads);
     in.workspace = workspace;
     in.reuse = proxy.Done();
+    in.surface = ParseProxySurface(options.surface);
     PointProxy point_proxy = MeshProxyFromPoints(colmap, in);
     proxy_reused = !point_proxy.ran;
     mesh = std::move(point_proxy.mesh);

@@ -70,6 +70,9 @@ struct ReconstructOptions {
   int max_size = 0;                 // longest side of the bundle's undistorted photos (0: keep)
   // Proxy points: auto = dense stereo where COLMAP has CUDA, else sparse; or by name
   std::string proxy = "auto";
+  // The surface from sparse points: poisson (poisson_mesher over the points and the hull's
+  // fill) or visibility (where the rays' free space ends: visibility_cut.h)
+  std::string surface = "poisson";
   // Photo-consistent refinement of the proxy (photo_refinement.h): its time budget in
   // seconds; 0 = off. Not applied to --mesh. Off by default: on the CI scene it brings
   // the proxy closer to the truth but costs held-out PSNR at the outlines

@@ -120,7 +120,7 @@ TEST(Reconstruct, LensCaptureCamerasProxyAndHeldOutViews) {
   EXPECT_GE(summary.registered * 100, summary.photos * 95);
 
   // Cameras and proxy against the truth after a similarity alignment (`ulr eval --poses`).
-  const GeometryComparison geometry = CompareGeometry(tmp / "bundle", scene / "bundle");
+  const GeometryComparison geometry = CompareGeometry(tmp / "bundle", scene / "bundle", scene / "test");
   const PoseComparison& poses = geometry.poses;
   std::cout << "camera model " << summary.camera_model << "\n" << FormatGeometryComparison(geometry);
   // The targets are 0.2 degrees and 0.5% of the radius. COLMAP's mapper is not
@@ -143,6 +143,13 @@ TEST(Reconstruct, LensCaptureCamerasProxyAndHeldOutViews) {
   ASSERT_TRUE(geometry.proxy.has_value());
   std::cout << "proxy: " << rec.mesh.faces.size() << " triangles\n";
   EXPECT_LE(geometry.proxy->Symmetric() / truth.scene.radius, 0.016);
+  // Seen from the test views: the share of each mask whose proxy depth is more than 1% of
+  // the radius off the truth's (along its normal), or missing. The aim is 1%; the proxy's
+  // wander of 0.6-1.1% of the radius and the alignment's put 0.2-14.9% of the views'
+  // masks past it (docs/benchmarks.md, "Issue 31"); a hole that showed the far side of
+  // the jug would add its whole area.
+  ASSERT_EQ(geometry.depth.size(), 8u);
+  EXPECT_LE(geometry.WorstDepthWrongShare(), 0.25);
 
   const HeldOutScores scores = ScoreAgainstTheTruth(scene, tmp / "bundle", "reconstructed");
   const EvalReport& report = scores.report;
@@ -323,6 +330,47 @@ std::map<std::string, Rigid3> ReadMiddleburyPoses(const fs::path& file) {
     poses[fs::path(name).stem().string()] = pose;
   }
   return poses;
+}
+
+// The collar (synth --object collar): a thin open shell of polished gold between engraved
+// bands, so the sparse points are few (about 900 at this size) and missing on the polish,
+// with masks as people draw them. Poisson over the points and the hull's fill, and the
+// surface where the rays' free space ends, from one SfM (the proxy stage alone reruns).
+TEST(Reconstruct, CollarVisibilitySurfaceAgainstPoisson) {
+  if (!HaveColmap()) GTEST_SKIP() << "colmap is not installed (Debian package colmap)";
+  Progress::SetQuiet(true);
+  testkit::TempDir tmp;
+  SynthOptions synth;
+  synth.preset = "ci";
+  synth.object = "collar";
+  synth.photo_masks = "realistic";
+  const fs::path scene = testkit::SharedScene("reconstruct-collar", synth);
+  ReconstructOptions options;
+  options.photos = scene / "photos";
+  options.masks = scene / "photo_masks";
+  options.output = tmp / "poisson";
+  options.workspace = tmp / "workspace";
+  const ReconstructSummary poisson = RunReconstruct(options);
+  EXPECT_GE(poisson.registered * 100, poisson.photos * 80) << "glossy: SfM keeps most photos";
+  options.output = tmp / "visibility";
+  options.surface = "visibility";
+  const ReconstructSummary visibility = RunReconstruct(options);
+  for (const StageTime& s : visibility.stages) {
+    if (s.stage != "inputs" && s.stage != "proxy" && s.stage != "bundle") {
+      EXPECT_TRUE(s.reused) << s.stage;
+    }
+  }
+  EXPECT_NE(visibility.proxy_route.find("visibility cut"), std::string::npos) << visibility.proxy_route;
+  const HeldOutScores ours = ScoreAgainstTheTruth(scene, tmp / "visibility", "visibility cut");
+  const HeldOutScores theirs = ScoreAgainstTheTruth(scene, tmp / "poisson", "poisson");
+  const GeometryComparison cut = CompareGeometry(tmp / "visibility", scene / "bundle", scene / "test");
+  std::cout << "visibility: " << visibility.proxy_route << "\n" << FormatGeometryComparison(cut) << "poisson:\n"
+            << FormatGeometryComparison(CompareGeometry(tmp / "poisson", scene / "bundle", scene / "test"));
+  // Measured: truth 21.24 dB, Poisson 17.96 dB (the cavity under the collar filled with a
+  // sheet), the cut 18.81 dB, 100% covered (docs/benchmarks.md, "Issue 31").
+  EXPECT_GT(ours.report.mean_psnr_db, theirs.report.mean_psnr_db + 0.3);
+  EXPECT_GE(ours.report.min_coverage, 0.995);
+  EXPECT_EQ(cut.depth.size(), 8u);
 }
 
 // A real capture with measured cameras: 47 photos (640x480) on a ring around a plaster

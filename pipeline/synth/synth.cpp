@@ -241,7 +241,7 @@ void SynthOptions::Check() const {
   FindCapturePreset(preset);
   const std::vector<std::string> objects = SyntheticObjectNames();
   if (std::find(objects.begin(), objects.end(), object) == objects.end()) {
-    throw Error(StrCat("--object: unknown synthetic object '", object, "' (jug, stone or bowl)"));
+    throw Error(StrCat("--object: unknown synthetic object '", object, "' (jug, stone, bowl or collar)"));
   }
   if (mode != "orbit" && mode != "turntable") {
     throw Error(StrCat("--mode: unknown capture mode '", mode, "' (orbit or turntable)"));
@@ -301,7 +301,12 @@ SynthSummary RunSynth(const SynthOptions& options) {
   look.seed = static_cast<uint32_t>(MixSeed(options.seed, 1, 0));
   look.material = !options.fiducials.empty() ? SyntheticMaterial::kFiducials
                   : options.object == "stone"  ? SyntheticMaterial::kMatteStone
+                  : options.object == "collar" ? SyntheticMaterial::kReliefGold
                                                : SyntheticMaterial::kPatinatedMetal;
+  if (look.material == SyntheticMaterial::kReliefGold) {
+    look.roughness = 0.12;  // polished
+    look.metal_f0 = Eigen::Vector3d(1.00, 0.78, 0.34);  // gold
+  }
   look.texture_scale = 3.0 / frame.radius;
   const double camera_distance = kCameraDistanceInRadii * frame.radius;
   const TriangleMesh support = MakeSyntheticSupport(options.object);
@@ -458,6 +463,7 @@ SynthSummary RunSynth(const SynthOptions& options) {
        {{"name", options.object},
         {"material", look.material == SyntheticMaterial::kPatinatedMetal ? "patinated_metal"
                      : look.material == SyntheticMaterial::kMatteStone   ? "matte_stone"
+                     : look.material == SyntheticMaterial::kReliefGold   ? "relief_gold"
                                                                          : "fiducials"},
         {"vertices", object.vertices.size()},
         {"triangles", object.faces.size()},

@@ -22,9 +22,10 @@ namespace ulr {
 struct SynthOptions {
   std::filesystem::path output;      // directory to create (refused if it exists, unless force)
   std::string preset = "ci";         // capture preset: paper, ci, sparse, tiny
-  std::string object = "jug";        // jug (glossy bronze, handle, concavities), stone (matte) or
+  std::string object = "jug";        // jug (glossy bronze, handle, concavities), stone (matte),
                                      // bowl (a thin glossy shell with a wavy rim, on a stand
-                                     // that the masks leave out)
+                                     // that the masks leave out) or collar (an open thin shell of
+                                     // polished gold between engraved bands: few points on the polish)
   std::string mode = "orbit";        // orbit: camera moves, lights fixed (a true light field);
                                      // turntable: object turns, lights stay with the camera
   uint64_t seed = 1;                 // everything random (texture, test views, noise) follows it

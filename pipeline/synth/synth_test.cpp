@@ -21,6 +21,7 @@
 #include "pipeline/synth/capture_pattern.h"
 #include "pipeline/synth/synthetic_objects.h"
 #include "tests/temp_dir.h"
+#include "tests/text_files.h"
 
 namespace ulr {
 namespace {
@@ -219,6 +220,47 @@ TEST_F(SynthTest, TheBowlIsAThinShellOnAStandOutsideItsMasks) {
   }
   EXPECT_GT(stand_pixels, 9u * 20) << "the stand shows in the photos, outside the masks";
   EXPECT_EQ(ReadPly(tmp / "scene/mesh_gt.ply").faces.size(), bowl.faces.size()) << "the truth is the bowl alone";
+}
+
+// The collar: a thin shell open at both ends (its inner wall seen through the neck and
+// the hem), whose polished bands show almost no pattern and whose engraved ones do.
+TEST_F(SynthTest, TheCollarIsAnOpenThinShellWithPolishedAndEngravedBands) {
+  const TriangleMesh collar = MakeCollar();
+  EXPECT_EQ(ConnectedComponents(collar).area.size(), 1u);
+  EXPECT_TRUE(BoundaryLoops(collar).empty()) << "a closed surface: the wall has two sides and two rims";
+  double volume = 0;
+  for (const auto& f : collar.faces) {
+    volume += collar.vertices[f[0]].dot(collar.vertices[f[1]].cross(collar.vertices[f[2]])) / 6.0;
+  }
+  EXPECT_GT(volume, 0.0) << "faces turn outwards";
+  EXPECT_LT(volume, 0.25) << "thin: the space it arches over holds about 1.5";
+  // Open at the neck: nothing of it within 0.36 of the axis.
+  for (const Eigen::Vector3d& v : collar.vertices) ASSERT_GT(std::hypot(v.x(), v.y()), 0.36);
+
+  TempDir tmp;
+  SynthOptions o = TinyOptions(tmp / "scene");
+  o.object = "collar";
+  o.width = 256;
+  RunSynth(o);
+  // Texture where the bands are engraved, next to none where they are polished: the
+  // photos' local contrast (mean absolute difference of neighbouring pixels) inside the
+  // mask, by the distance from the axis of the surface a pixel shows (from the side, the
+  // lower band r > 0.94 shows below the polished band 0.80-0.94).
+  const Image photo = ReadImage(tmp / "scene/photos/photo_002.png");
+  const Image mask = ReadImage(tmp / "scene/photo_masks/photo_002.png");
+  double texture = 0.0;
+  size_t pixels = 0;
+  for (int y = 0; y + 1 < photo.height; ++y)
+    for (int x = 0; x + 1 < photo.width; ++x) {
+      if (mask.at(x, y, 0) < 0.5f || mask.at(x + 1, y, 0) < 0.5f) continue;
+      texture += std::abs(photo.at(x + 1, y, 1) - photo.at(x, y, 1));
+      ++pixels;
+    }
+  ASSERT_GT(pixels, 500u);
+  EXPECT_GT(texture / static_cast<double>(pixels), 0.005) << "the engraved bands give SIFT something";
+  const nlohmann::json scene = nlohmann::json::parse(testkit::ReadText(tmp / "scene/scene.json"));
+  EXPECT_EQ(scene["object"]["material"], "relief_gold");
+  EXPECT_EQ(scene["object"]["support"], "a stand, outside the masks");
 }
 
 TEST_F(SynthTest, JpegPhotosKeepALosslessBundle) {

@@ -112,6 +112,29 @@ void AddTube(const std::array<Vector3d, 4>& control, double radius, int along, i
   }
 }
 
+// Revolves a closed profile loop (r, z), none of it on the axis, about the z axis: a
+// ring-shaped solid such as a shell's wall. Oriented like AddLathe's: outward when the
+// loop runs up the outside.
+void AddRing(const std::vector<Vector2d>& loop, int segments, TriangleMesh& mesh) {
+  const uint32_t base = static_cast<uint32_t>(mesh.vertices.size());
+  const int rows = static_cast<int>(loop.size());
+  for (const Vector2d& p : loop) {
+    for (int s = 0; s < segments; ++s) {
+      const double phi = 2.0 * kPi * s / segments;
+      mesh.vertices.emplace_back(p.x() * std::cos(phi), p.x() * std::sin(phi), p.y());
+    }
+  }
+  const auto index = [&](int r, int s) {
+    return base + static_cast<uint32_t>((r % rows) * segments + s % segments);
+  };
+  for (int r = 0; r < rows; ++r) {
+    for (int s = 0; s < segments; ++s) {
+      mesh.faces.push_back({index(r, s), index(r, s + 1), index(r + 1, s + 1)});
+      mesh.faces.push_back({index(r, s), index(r + 1, s + 1), index(r + 1, s)});
+    }
+  }
+}
+
 }  // namespace
 
 TriangleMesh MakeJug() {
@@ -147,6 +170,30 @@ TriangleMesh MakeBowl() {
     // walls move together, so the shell keeps its thickness.
     const double r = std::hypot(v.x(), v.y()), phi = std::atan2(v.y(), v.x());
     v.z() += kBowlStandHeight + 0.12 * std::sin(3.0 * phi) * std::pow(r, 4.0);
+  }
+  mesh.normals = VertexNormals(mesh);
+  return mesh;
+}
+
+TriangleMesh MakeCollar() {
+  // The outer wall from the hem up to the neck: (r, z).
+  const std::vector<Vector2d> control = {{1.00, 0.00}, {0.985, 0.18}, {0.92, 0.38}, {0.80, 0.55},
+                                         {0.64, 0.68}, {0.50, 0.76},  {0.42, 0.83}, {0.40, 0.90}};
+  const std::vector<Vector2d> outer = CatmullRom(control, 12);
+  constexpr double kThickness = 0.035;
+  // The inner wall: the outer one moved inwards along its normal, walked back down; the
+  // loop closes across the neck's lip and the hem's.
+  std::vector<Vector2d> loop = outer;
+  for (size_t i = outer.size(); i-- > 0;) {
+    const Vector2d tangent = (outer[std::min(i + 1, outer.size() - 1)] - outer[i == 0 ? 0 : i - 1]).normalized();
+    const Vector2d inward(-tangent.y(), tangent.x());  // left of the upward tangent: towards the axis
+    loop.push_back(outer[i] + kThickness * inward);
+  }
+  TriangleMesh mesh;
+  AddRing(loop, 160, mesh);
+  for (Vector3d& v : mesh.vertices) {
+    const double r = std::hypot(v.x(), v.y()), phi = std::atan2(v.y(), v.x());
+    v.z() += kBowlStandHeight + 0.02 + 0.06 * std::sin(3.0 * phi) * std::pow(r, 4.0);
   }
   mesh.normals = VertexNormals(mesh);
   return mesh;
@@ -195,17 +242,18 @@ TriangleMesh MakeStone() {
   return mesh;
 }
 
-std::vector<std::string> SyntheticObjectNames() { return {"jug", "stone", "bowl"}; }
+std::vector<std::string> SyntheticObjectNames() { return {"jug", "stone", "bowl", "collar"}; }
 
 TriangleMesh MakeSyntheticObject(const std::string& name) {
   if (name == "jug") return MakeJug();
   if (name == "stone") return MakeStone();
   if (name == "bowl") return MakeBowl();
-  throw Error(StrCat("unknown synthetic object '", name, "' (choose jug, stone or bowl)"));
+  if (name == "collar") return MakeCollar();
+  throw Error(StrCat("unknown synthetic object '", name, "' (choose jug, stone, bowl or collar)"));
 }
 
 TriangleMesh MakeSyntheticSupport(const std::string& name) {
-  return name == "bowl" ? MakeBowlStand() : TriangleMesh{};
+  return name == "bowl" || name == "collar" ? MakeBowlStand() : TriangleMesh{};
 }
 
 }  // namespace ulr

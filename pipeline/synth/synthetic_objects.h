@@ -23,7 +23,13 @@ TriangleMesh MakeStone();
 TriangleMesh MakeBowl();
 TriangleMesh MakeBowlStand();
 
-// "jug", "stone" or "bowl"; throws ulr::Error naming the choices for anything else.
+// An open collar, a thin shell like a cape: a curved band about 2 units across from a
+// hem of radius 1 up round a neck opening of radius 0.4, its wall 3.5% of the radius
+// thick, its hem rising and falling; open at the neck and at the hem, so its inner wall
+// shows through both; hovering on the bowl's stand, which is not part of the object.
+TriangleMesh MakeCollar();
+
+// "jug", "stone", "bowl" or "collar"; throws ulr::Error naming the choices for anything else.
 TriangleMesh MakeSyntheticObject(const std::string& name);
 // What the object stands on, outside its masks (empty: it stands on nothing drawn).
 TriangleMesh MakeSyntheticSupport(const std::string& name);

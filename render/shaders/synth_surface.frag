@@ -3,7 +3,10 @@
 // Materials (u_material): 0 patinated metal — polished bronze showing through a
 // mottled matte patina, so highlights move with the viewer; 1 matte stone —
 // Lambertian, for contrast; 2 fiducials — unlit white dots on black, for tests that
-// locate known 3-D points in the photos. u_surface 1 draws the cluttered backdrop.
+// locate known 3-D points in the photos; 3 relief gold — the collar's bands (by
+// distance from its axis, object units): polished smooth gold, which SIFT finds almost
+// nothing on, between bands of a fine engraved relief that it finds plenty on. u_surface 1
+// draws the cluttered backdrop.
 // Textures are procedural in the object frame, seeded, so SIFT finds stable blobs
 // and corners at several scales.
 in vec3 v_position;
@@ -111,6 +114,28 @@ Surface PatinatedMetal(vec3 p) {
   return s;
 }
 
+// The collar's bands: engraved relief at 0.40-0.52, 0.70-0.80 and beyond 0.94 from the
+// axis, polished between (its neck is at 0.4, its hem at 1.0).
+float ReliefBand(vec3 p) {
+  float r = length(p.xy);
+  float edge = max(fwidth(r), 1e-4);
+  float band = 1.0 - smoothstep(0.52 - edge, 0.52 + edge, r);
+  band += smoothstep(0.70 - edge, 0.70 + edge, r) * (1.0 - smoothstep(0.80 - edge, 0.80 + edge, r));
+  band += smoothstep(0.94 - edge, 0.94 + edge, r);
+  return clamp(band, 0.0, 1.0);
+}
+
+// Relief bands: the patinated metal's engraved pattern in gold and dark niello (its
+// features are what SIFT matches on the jug); polished bands: bare gold, which mirrors
+// the room and has no pattern of its own.
+Surface ReliefGold(vec3 p) {
+  Surface s = PatinatedMetal(p);
+  float tone = dot(s.albedo, vec3(0.9, 0.9, 1.2));
+  s.albedo = tone * vec3(1.5, 1.05, 0.42);
+  s.metal = mix(1.0, s.metal, ReliefBand(p));
+  return s;
+}
+
 Surface MatteStone(vec3 p) {
   vec3 q = p * u_texture_scale;
   vec3 code;
@@ -185,12 +210,13 @@ void main() {
   if (dot(n, v) < 0.0) n = -n;  // two-sided: insides of concavities seen from above
   bool support = u_surface == 2;
   int material = support ? 1 : u_material;  // the stand is matte stone, whatever the object
-  Surface s = material == 0 ? PatinatedMetal(v_position) : MatteStone(v_position);
+  Surface s = material == 0 ? PatinatedMetal(v_position) : material == 3 ? ReliefGold(v_position) : MatteStone(v_position);
+  bool metallic = material == 0 || material == 3;
   float alpha = max(u_roughness * u_roughness, 1e-3);
   float n_dot_v = max(dot(n, v), 1e-4);
 
   vec3 radiance = u_ambient * s.albedo * (1.0 - s.metal);
-  if (material == 0) {
+  if (metallic) {
     radiance += s.metal * F_Schlick(u_metal_f0, n_dot_v) * Environment(reflect(-v, n));
   }
   for (int i = 0; i < u_light_count; ++i) {
@@ -203,7 +229,7 @@ void main() {
     vec3 h = normalize(l + v);
     vec3 diffuse = s.albedo * (1.0 - s.metal) / kPi;
     vec3 specular = vec3(0.0);
-    if (material == 0) {
+    if (metallic) {
       vec3 f0 = mix(vec3(0.04), u_metal_f0, s.metal);
       float a = mix(0.6, alpha, s.metal);  // patina: a rough dielectric sheen
       specular = D_Ggx(max(dot(n, h), 0.0), a) * V_SmithGgxCorrelated(n_dot_v, n_dot_l, a) *

@@ -20,6 +20,7 @@ enum class SyntheticMaterial : int {
   kPatinatedMetal = 0,  // glossy bronze under a worn patina: specular highlights
   kMatteStone = 1,      // Lambertian, no highlights
   kFiducials = 2,       // unlit white dots at known points on black (tests)
+  kReliefGold = 3,      // the collar: polished gold bands between engraved ones (few SIFT points on the polish)
 };
 
 struct SyntheticLook {
