@@ -1,6 +1,7 @@
 #include "io/colmap/colmap_database.h"
 
 #include <memory>
+#include <vector>
 
 #include <sqlite3.h>
 
@@ -97,6 +98,66 @@ void ClearColmapMatches(const fs::path& file) {
     sqlite3_free(error);
     ThrowIn(file, StrCat("cannot clear the matches (not a COLMAP database?): ", what));
   }
+}
+
+size_t KeepCoarsestFeatures(const fs::path& file, const std::map<std::string, int>& cap) {
+  const Database db = Open(file, SQLITE_OPEN_READWRITE);
+  const auto run = [&](const char* sql) {
+    char* error = nullptr;
+    if (sqlite3_exec(db.get(), sql, nullptr, nullptr, &error) != SQLITE_OK) {
+      const std::string what = error ? error : "unknown error";
+      sqlite3_free(error);
+      ThrowIn(file, StrCat("cannot cut the features (not a COLMAP database?): ", what));
+    }
+  };
+  struct Cut {
+    int64_t image_id;
+    int keep;
+  };
+  std::vector<Cut> cuts;
+  ForEachRow(db.get(), file, "SELECT images.image_id, images.name, keypoints.rows FROM images JOIN keypoints "
+                             "ON images.image_id = keypoints.image_id",
+             [&](sqlite3_stmt* s) {
+               const auto limit = cap.find(Text(s, 1));
+               if (limit != cap.end() && limit->second > 0 && sqlite3_column_int(s, 2) > limit->second) {
+                 cuts.push_back({sqlite3_column_int64(s, 0), limit->second});
+               }
+             });
+  if (cuts.empty()) return 0;
+  run("BEGIN");
+  for (const char* table : {"keypoints", "descriptors"}) {
+    for (const Cut& cut : cuts) {
+      // The blob is rows x cols values (float32 keypoints, uint8 descriptors), row-major:
+      // the last `keep` rows are a tail of it.
+      sqlite3_stmt* raw = nullptr;
+      const std::string select = StrCat("SELECT rows, cols, data FROM ", table, " WHERE image_id = ?");
+      if (sqlite3_prepare_v2(db.get(), select.c_str(), -1, &raw, nullptr) != SQLITE_OK) {
+        ThrowIn(file, StrCat("not a COLMAP database (", sqlite3_errmsg(db.get()), ")"));
+      }
+      Statement read(raw);
+      sqlite3_bind_int64(read.get(), 1, cut.image_id);
+      if (sqlite3_step(read.get()) != SQLITE_ROW) continue;
+      const int64_t rows = sqlite3_column_int64(read.get(), 0), cols = sqlite3_column_int64(read.get(), 1);
+      const int64_t bytes = sqlite3_column_bytes(read.get(), 2);
+      if (rows <= cut.keep || rows <= 0 || cols <= 0 || bytes % (rows * cols) != 0) continue;
+      const int64_t row_bytes = bytes / rows;
+      const auto* data = static_cast<const unsigned char*>(sqlite3_column_blob(read.get(), 2));
+      const std::vector<unsigned char> tail(data + (rows - cut.keep) * row_bytes, data + bytes);
+      const std::string update = StrCat("UPDATE ", table, " SET rows = ?, data = ? WHERE image_id = ?");
+      if (sqlite3_prepare_v2(db.get(), update.c_str(), -1, &raw, nullptr) != SQLITE_OK) {
+        ThrowIn(file, StrCat("cannot cut the features: ", sqlite3_errmsg(db.get())));
+      }
+      Statement write(raw);
+      sqlite3_bind_int64(write.get(), 1, cut.keep);
+      sqlite3_bind_blob(write.get(), 2, tail.data(), static_cast<int>(tail.size()), SQLITE_TRANSIENT);
+      sqlite3_bind_int64(write.get(), 3, cut.image_id);
+      if (sqlite3_step(write.get()) != SQLITE_DONE) {
+        ThrowIn(file, StrCat("cannot cut the features: ", sqlite3_errmsg(db.get())));
+      }
+    }
+  }
+  run("COMMIT");
+  return cuts.size();
 }
 
 }  // namespace ulr

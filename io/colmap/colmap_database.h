@@ -46,4 +46,12 @@ ColmapViewGraph ReadColmapViewGraph(const std::filesystem::path& database);
 // options (or pairs) must start from none. Throws ulr::Error naming the file.
 void ClearColmapMatches(const std::filesystem::path& database);
 
+// COLMAP's SIFT keeps whole scale levels, coarsest first, until their keypoints pass its
+// max_num_features, and then every orientation of them: 1.5x the cap and more. This
+// keeps at most `cap` (by image name) of each image's features, the coarsest (the last
+// rows, as COLMAP stores them), keypoints and descriptors alike. Images not named keep
+// theirs. Before matching only (matches index the features). Returns how many images
+// were cut.
+size_t KeepCoarsestFeatures(const std::filesystem::path& database, const std::map<std::string, int>& cap);
+
 }  // namespace ulr

@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <vector>
 
 #include "io/core/error.h"
 #include "tests/temp_dir.h"
@@ -81,6 +82,63 @@ TEST(ColmapDatabase, ClearingTheMatchesKeepsTheFeatures) {
   sqlite3_close(db);
   EXPECT_EQ(matches, 0);
   EXPECT_THROW(ClearColmapMatches(tmp / "missing.db"), Error);
+}
+
+// Features as COLMAP stores them: row r of image 1's keypoints holds r in every float,
+// its descriptor r in every byte; 10 of each.
+TEST(ColmapDatabase, AFeatureCapKeepsTheCoarsestRowsOfKeypointsAndDescriptors) {
+  testkit::TempDir tmp;
+  const fs::path file = tmp / "database.db";
+  MakeDatabase(file, "CREATE TABLE descriptors (image_id INTEGER PRIMARY KEY NOT NULL, rows INTEGER NOT NULL, "
+                     "cols INTEGER NOT NULL, data BLOB);");
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
+  std::vector<float> keypoints;
+  std::vector<unsigned char> descriptors;
+  for (int r = 0; r < 10; ++r) {
+    keypoints.insert(keypoints.end(), 6, static_cast<float>(r));
+    descriptors.insert(descriptors.end(), 128, static_cast<unsigned char>(r));
+  }
+  const auto put = [&](const char* sql, const void* data, int bytes) {
+    sqlite3_stmt* statement = nullptr;
+    ASSERT_EQ(sqlite3_prepare_v2(db, sql, -1, &statement, nullptr), SQLITE_OK);
+    sqlite3_bind_blob(statement, 1, data, bytes, SQLITE_TRANSIENT);
+    ASSERT_EQ(sqlite3_step(statement), SQLITE_DONE);
+    sqlite3_finalize(statement);
+  };
+  sqlite3_exec(db, "DELETE FROM keypoints", nullptr, nullptr, nullptr);
+  for (const int id : {1, 2}) {
+    put(("INSERT INTO keypoints VALUES (" + std::to_string(id) + ", 10, 6, ?)").c_str(), keypoints.data(),
+        static_cast<int>(keypoints.size() * sizeof(float)));
+    put(("INSERT INTO descriptors VALUES (" + std::to_string(id) + ", 10, 128, ?)").c_str(), descriptors.data(),
+        static_cast<int>(descriptors.size()));
+  }
+  sqlite3_close(db);
+
+  EXPECT_EQ(KeepCoarsestFeatures(file, {{"a.jpg", 4}, {"b.jpg", 20}}), 1u) << "b.jpg is within its cap";
+  EXPECT_EQ(ReadColmapViewGraph(file).features.at("a.jpg"), 4);
+  EXPECT_EQ(ReadColmapViewGraph(file).features.at("b.jpg"), 10);
+  ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* statement = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT k.rows, k.data, d.rows, d.data FROM keypoints k JOIN descriptors d "
+                                   "ON k.image_id = d.image_id WHERE k.image_id = 1",
+                               -1, &statement, nullptr),
+            SQLITE_OK);
+  ASSERT_EQ(sqlite3_step(statement), SQLITE_ROW);
+  EXPECT_EQ(sqlite3_column_int(statement, 0), 4);
+  EXPECT_EQ(sqlite3_column_int(statement, 2), 4);
+  ASSERT_EQ(sqlite3_column_bytes(statement, 1), static_cast<int>(4 * 6 * sizeof(float)));
+  ASSERT_EQ(sqlite3_column_bytes(statement, 3), 4 * 128);
+  const auto* kept = static_cast<const float*>(sqlite3_column_blob(statement, 1));
+  const auto* kept_descriptors = static_cast<const unsigned char*>(sqlite3_column_blob(statement, 3));
+  for (int r = 0; r < 4; ++r) {
+    EXPECT_EQ(kept[6 * r], static_cast<float>(6 + r)) << "the last rows: the coarsest scale levels";
+    EXPECT_EQ(kept_descriptors[128 * r + 127], 6 + r);
+  }
+  sqlite3_finalize(statement);
+  sqlite3_close(db);
+  EXPECT_EQ(KeepCoarsestFeatures(file, {{"a.jpg", 4}}), 0u) << "nothing more to cut";
+  EXPECT_THROW(KeepCoarsestFeatures(tmp / "missing.db", {{"a.jpg", 4}}), Error);
 }
 
 TEST(ColmapDatabase, WhatIsNotAColmapDatabaseIsNamed) {

@@ -69,24 +69,55 @@ TEST(MatchingPlan, CaptureOrderAddsWhatTheFirstPassMissed) {
   EXPECT_GT(plan.from_order, 0);
 }
 
-TEST(MatchingPlan, APhotoTheFirstPassCouldNotPlaceIsMatchedWithEveryPhoto) {
+// Photo 10 has no first-pass partner, only weak pairs (glossy: a few inliers each): it
+// gets a second look, its weak pairs and six capture neighbours either side at full
+// features, not every photo. Only if that finds too few partners too, every photo.
+TEST(MatchingPlan, APhotoTheFirstPassCouldNotPlaceGetsASecondLookBeforeEveryPhoto) {
   std::vector<std::string> photos;
   ColmapViewGraph graph;
-  for (int i = 0; i < 20; ++i) photos.push_back(Name(i));
-  for (int i = 0; i < 19; ++i) {
-    if (i == 9 || i == 10) continue;  // photo 10 has no partner
-    for (int d = 1; d <= 3 && i + d < 20; ++d) {
-      if (i + d != 10) graph.pairs.push_back({Name(i), Name(i + d), 200});
+  const int n = 40;
+  for (int i = 0; i < n; ++i) photos.push_back(Name(i));
+  for (int i = 0; i + 1 < n; ++i) {
+    for (int d = 1; d <= 3 && i + d < n; ++d) {
+      if (i != 10 && i + d != 10) graph.pairs.push_back({Name(i), Name(i + d), 200});
     }
   }
-  const MatchingPlan plan = PlanMatchingPairs(photos, graph);
+  graph.pairs.push_back({Name(10), Name(25), 9});  // weak, across the ring (another elevation)
+  graph.pairs.push_back({Name(10), Name(31), 4});
+  MatchingPlan plan = PlanMatchingPairs(photos, graph);
+  ASSERT_EQ(plan.second_look, std::vector<std::string>{Name(10)});
+  EXPECT_TRUE(Has(plan, Name(10), Name(25)));
+  EXPECT_TRUE(Has(plan, Name(10), Name(31)));
+  for (int d = 1; d <= 6; ++d) {
+    EXPECT_TRUE(Has(plan, Name(10), Name(10 + d))) << d;
+    EXPECT_TRUE(Has(plan, Name(10), Name(10 - d))) << d;
+  }
+  EXPECT_FALSE(Has(plan, Name(10), Name(20))) << "not every photo yet";
+  EXPECT_EQ(plan.isolated_photos, 0);
+
+  // The full features found it partners: nothing more to match.
+  ColmapViewGraph found;
+  for (const int j : {9, 11, 25}) found.pairs.push_back({Name(10), Name(j), 80});
+  MatchingPlan placed = plan;
+  EXPECT_TRUE(EveryPairForTheStillStarved(photos, found, placed).empty());
+  EXPECT_EQ(placed.isolated_photos, 0);
+  // They found two, under min_partners: now every photo, each pair once.
+  found.pairs.pop_back();
+  const size_t before = plan.pairs.size();
+  const auto added = EveryPairForTheStillStarved(photos, found, plan);
   EXPECT_EQ(plan.isolated_photos, 1);
-  for (int j = 0; j < 20; ++j) {
+  EXPECT_EQ(plan.pairs.size(), before + added.size());
+  for (int j = 0; j < n; ++j) {
     if (j != 10) {
       EXPECT_TRUE(Has(plan, Name(10), Name(j))) << j;
     }
   }
-  EXPECT_NE(plan.Describe(photos.size()).find("1 photos with every photo"), std::string::npos);
+  std::set<std::pair<std::string, std::string>> unique;
+  for (const auto& [a, b] : plan.pairs) EXPECT_TRUE(unique.insert({std::min(a, b), std::max(a, b)}).second) << a << " " << b;
+  EXPECT_NE(plan.Describe(photos.size()).find("1 photos with too few first-pass partners given a second look (1 of them "
+                                              "then with every photo)"),
+            std::string::npos)
+      << plan.Describe(photos.size());
   const std::string list = PairListText(plan);
   EXPECT_EQ(std::count(list.begin(), list.end(), '\n'), static_cast<long>(plan.pairs.size()));
 }

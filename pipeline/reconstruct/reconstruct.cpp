@@ -131,11 +131,16 @@ void ExtractFeatures(const ColmapInstallation& colmap, const std::vector<Feature
                      const fs::path& log, const char* stage) {
   // COLMAP would add to an old database; SQLite would replay an old journal into a new one.
   for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(database.string() + suffix);
+  std::map<std::string, int> cap;
   for (const FeatureRun& run : runs) {
     LogProgress progress = FeatureExtractionProgress(run.group->photos.size());
     progress.stage = stage;
     RunColmap(colmap, "feature_extractor", run.Args(), log, &progress);
+    for (const std::string& name : run.group->photos) cap[name] = run.budget.max_features;
   }
+  // COLMAP passes its cap by a scale level and the orientations: held here, so that the
+  // budget is what the summary says and what matching pays for.
+  KeepCoarsestFeatures(database, cap);
 }
 
 // Full-resolution pixels per working-size pixel (the largest over the camera groups).
@@ -220,8 +225,9 @@ size_t VocabularyTreeWords(const fs::path& database, size_t photos) {
 // pairs only. With feature masks the first pass uses them too: on a turntable the room
 // is the same in every photo and would link every pair. Returns the summary line.
 std::string MatchByPlan(const ColmapInstallation& colmap, const PhotoSurvey& survey, const ReconstructOptions& options,
-                        const fs::path& workspace, const fs::path& feature_masks, const fs::path& pair_list,
-                        const std::vector<std::string>& match_args, const std::string& threads) {
+                        const fs::path& workspace, const fs::path& database, const fs::path& feature_masks,
+                        const fs::path& pair_list, const std::vector<std::string>& match_args,
+                        const std::string& threads) {
   const fs::path first_db = workspace / "first_pass.db";
   const std::vector<FeatureRun> runs = PlanFeatureRuns(survey, options, first_db, workspace, "first_pass_",
                                                        feature_masks, kFirstPassWorkingSize, kFirstPassFeatures,
@@ -237,11 +243,20 @@ std::string MatchByPlan(const ColmapInstallation& colmap, const PhotoSurvey& sur
             {"--database_path", first_db.string(), "--SiftMatching.use_gpu", "0", "--SiftMatching.num_threads",
              threads, "--ExhaustiveMatching.block_size", "25"},
             workspace / "first_pass_matcher.log", &first);
-  const MatchingPlan plan = PlanMatchingPairs(survey.capture_order, ReadColmapViewGraph(first_db));
-  WriteFileAtomically(pair_list, PairListText(plan));
+  MatchingPlan plan = PlanMatchingPairs(survey.capture_order, ReadColmapViewGraph(first_db));
   const fs::path log = workspace / "matches_importer.log";
   fs::remove(log);
   MatchListedPairs(colmap, plan.pairs, match_args, workspace, log, "matching (planned pairs)");
+  // The second look was the full features with the weak partners: photos it left with too
+  // few partners are matched with every photo now, and only they.
+  if (!plan.second_look.empty()) {
+    const std::vector<std::pair<std::string, std::string>> last_resort =
+        EveryPairForTheStillStarved(survey.capture_order, ReadColmapViewGraph(database), plan);
+    if (!last_resort.empty()) {
+      MatchListedPairs(colmap, last_resort, match_args, workspace, log, "matching (still without partners: every photo)");
+    }
+  }
+  WriteFileAtomically(pair_list, PairListText(plan));
   return StrCat("plan: ", plan.Describe(n), ", guided; capture order from ", survey.capture_order_source);
 }
 
@@ -345,6 +360,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
   // a mask reruns the proxy, not the whole reconstruction.
   std::string feature_inputs = options.mask_features ? summary.masks + "\n" : std::string("\n");
   for (const FeatureRun& run : feature_runs) feature_inputs += Join(run.Args()) + Join(run.group->photos);
+  feature_inputs += "\nthe cap held (KeepCoarsestFeatures)";  // features of earlier versions passed it
   const std::string tool = StrCat("colmap ", colmap.version, colmap.cuda ? " CUDA" : "", "\n");
   WorkspaceStage features(workspace, "features", tool + feature_inputs, nullptr, summary.stages);
   const bool features_done = features.Done() && fs::exists(database);
@@ -425,7 +441,8 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
       RunColmap(colmap, "exhaustive_matcher", match_args, workspace / "exhaustive_matcher.log", &progress);
     } else if (route == "plan") {
       if (options.mask_features && !fs::is_directory(feature_masks)) WriteFeatureMasks(survey, options, workspace);
-      summary.matcher = MatchByPlan(colmap, survey, options, workspace, feature_masks, pair_list, match_args, threads);
+      summary.matcher =
+          MatchByPlan(colmap, survey, options, workspace, database, feature_masks, pair_list, match_args, threads);
       WriteFileAtomically(workspace / "matching_plan.txt", summary.matcher + "\n");
     } else {
       RunColmap(colmap, "vocab_tree_builder",
