@@ -46,7 +46,6 @@ MeshRayCaster::MeshRayCaster(const TriangleMesh& mesh) : tree_(std::make_unique<
     if (!t.is_degenerate()) tree_->triangles.push_back(t);
   }
   tree_->tree.insert(tree_->triangles.cbegin(), tree_->triangles.cend());
-  tree_->tree.accelerate_distance_queries();
 }
 
 MeshRayCaster::~MeshRayCaster() = default;

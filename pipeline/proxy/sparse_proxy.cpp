@@ -219,6 +219,8 @@ PointProxy MeshProxyFromPoints(const ColmapInstallation& colmap, const PointProx
       ++added;
     }
     selection += StrCat("; ", cut.route, ": ", added, " samples of it where nothing else is");
+  } else if (!dense && in.surface == ProxySurface::kVisibilityPoisson) {
+    selection += "; visibility-poisson needs masks (the hull's voxels say where nothing else is): Poisson alone";
   }
   // With masks, faces must lie inside every silhouette, to 1.5 voxels: the Poisson
   // surface wanders about half a percent of the radius around the true one, so a
