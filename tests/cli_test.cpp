@@ -370,6 +370,11 @@ TEST(Cli, EvalNamesAMaskOfTheWrongSize) {
   EXPECT_NE(r.output.find(mask.string() + ": is " + std::to_string(image.width / 2) + "x" +
                           std::to_string(image.height / 2) + " but its image"),
             std::string::npos) << r.output;
+  // The depth check reads the same masks: named there too.
+  const CommandResult depth = Ulr("-q eval " + scene + "/bundle --poses " + scene + "/bundle --reference " + scene + "/test");
+  EXPECT_EQ(depth.exit_code, 1);
+  EXPECT_NE(depth.output.find(mask.string() + ": is " + std::to_string(image.width / 2) + "x"), std::string::npos)
+      << depth.output;
 }
 
 // Numbers out of range, NaN and infinity are refused before anything renders, naming

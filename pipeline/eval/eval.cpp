@@ -255,6 +255,10 @@ GeometryComparison CompareGeometry(const fs::path& bundle, const fs::path& refer
   Progress progress("eval: proxy depth", seen.size());
   for (const ReferenceView& v : seen) {
     const Image mask = v.mask.empty() ? Image() : ReadImage(v.mask);
+    if (!mask.empty() && (mask.width != v.camera.camera.width || mask.height != v.camera.camera.height)) {
+      ThrowIn(v.mask, StrCat("is ", mask.width, "x", mask.height, " but its camera is ", v.camera.camera.width, "x",
+                             v.camera.camera.height));
+    }
     out.depth.push_back({v.camera.name, MeasureDepthAgreement(proxy_rays, truth_rays, v.camera.camera,
                                                               v.camera.cam_from_local, mask, depth)});
     progress.Advance();
