@@ -366,10 +366,13 @@ TEST(Reconstruct, CollarVisibilitySurfaceAgainstPoisson) {
   const GeometryComparison cut = CompareGeometry(tmp / "visibility", scene / "bundle", scene / "test");
   std::cout << "visibility: " << visibility.proxy_route << "\n" << FormatGeometryComparison(cut) << "poisson:\n"
             << FormatGeometryComparison(CompareGeometry(tmp / "poisson", scene / "bundle", scene / "test"));
-  // Measured: truth 21.24 dB, Poisson 17.96 dB (the cavity under the collar filled with a
-  // sheet), the cut 18.81 dB, 100% covered (docs/benchmarks.md, "Issue 31").
+  // Measured: truth 21.24 dB; Poisson 17.90-18.08 dB (the cavity under the collar filled
+  // with a sheet), the cut 18.81-18.92 dB, both 99.8-100% covered, in four SfMs; in a
+  // fifth, whose mapper first placed 41 of the 66 photos, 15.21 against 15.71 dB, both
+  // 94-95% covered (docs/benchmarks.md, "Issue 31"). The SfM sets the coverage; the cut
+  // must reach what Poisson reaches.
   EXPECT_GT(ours.report.mean_psnr_db, theirs.report.mean_psnr_db + 0.3);
-  EXPECT_GE(ours.report.min_coverage, 0.995);
+  EXPECT_GE(ours.report.min_coverage, theirs.report.min_coverage - 0.005);
   EXPECT_EQ(cut.depth.size(), 8u);
 }
 
