@@ -303,12 +303,14 @@ void AddImportColmapCommand(CLI::App& app, ulr::ImportColmapOptions& o) {
 // and import-psz alike.
 void AddSurfaceOption(CLI::App* cmd, std::string& surface) {
   cmd->add_option("--surface", surface,
-                  "The proxy's surface from sparse points: poisson (poisson_mesher over the points and the "
+                  "The proxy's surface from sparse points: auto (poisson and visibility both, keeping the one "
+                  "that renders every 6th photo better from the others, by at least 0.2 dB; else poisson), "
+                  "poisson (poisson_mesher over the points and the "
                   "visual hull's fill), visibility (where the free space the photos' rays prove ends: the points' "
                   "Delaunay tetrahedra cut by their rays, within the hull; for thin shells and polished surfaces "
                   "with few points) or visibility-poisson (Poisson, with that cut's surface where neither points "
                   "nor hull say anything)")
-      ->check(CLI::IsMember({"poisson", "visibility", "visibility-poisson"}))
+      ->check(CLI::IsMember({"auto", "poisson", "visibility", "visibility-poisson"}))
       ->capture_default_str();
 }
 
@@ -497,6 +499,7 @@ int main(int argc, char** argv) {
                 << s.tracks << "\n  features: "
                 << s.features << "\n  matching: " << s.matcher << "\n";
       if (!s.masks.empty()) std::cout << "  masks: " << s.masks << "\n";
+      if (!s.surface_choice.empty()) std::cout << "  surface: " << s.surface_choice << "\n";
       std::cout << "  refinement: " << s.refinement << "\n";
       for (const ulr::StageTime& t : s.stages) {
         std::cout << "  " << t.stage << ": " << t.seconds << " s" << (t.reused ? " (reused)" : "") << "\n";
@@ -508,6 +511,7 @@ int main(int argc, char** argv) {
                 << " disabled, " << s.missing_photos.size() << " without photos) in " << s.seconds << " s; proxy: "
                 << s.proxy_route << "\n";
       for (const std::string& p : s.proxy_passed_over) std::cout << "  not used: " << p << "\n";
+      if (!s.surface_choice.empty()) std::cout << "  surface: " << s.surface_choice << "\n";
       if (!s.masks.empty()) std::cout << "  masks: " << s.masks << "\n";
       for (const std::string& n : s.notes) std::cout << "  note: " << n << "\n";
     } else if (app.got_subcommand("import-colmap")) {

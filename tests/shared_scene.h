@@ -86,4 +86,16 @@ inline std::filesystem::path SharedScene(const std::string& name, SynthOptions o
   });
 }
 
+// The glossy jug on the paper's five rings (CI steps), 160 px photos without noise: the
+// scene the lumigraph, proxy-choice and web tests share (one name, one set of options).
+inline SynthOptions DenseJugOptions() {
+  SynthOptions dense;
+  dense.preset = "ci";
+  dense.width = 160;
+  dense.supersampling = 2;
+  dense.noise = 0.0;
+  return dense;
+}
+inline std::filesystem::path DenseJugScene() { return SharedScene("lumigraph-dense", DenseJugOptions()); }
+
 }  // namespace ulr::testkit

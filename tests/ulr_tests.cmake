@@ -8,7 +8,7 @@
 # A test is `unit` unless a pattern below claims it; a pattern is a GoogleTest filter.
 set(ULR_TESTS_GL
   "LumigraphTest.*" "BlendWeights.*OnTheGpu" "HeadlessContext.*" "Projection.*" "SynthTest.*"
-  "ImportColmapTest.*" "ImportPszTest.*" "WebExport.*" "ImportPszTriangulation.*" "ImportPszRealData.C4040z*" "EvalTest.*" "Cli.*" "BadInput.*")
+  "ImportColmapTest.*" "ImportPszTest.*" "WebExport.*" "ImportPszTriangulation.*" "ImportPszRealData.C4040z*" "EvalTest.*" "Cli.*" "BadInput.*" "ProxyChoice.*")
 set(ULR_TESTS_COLMAP "ColmapCli.*" "CameraModelSelection.*" "DenseStereo.*"
   "Reconstruct.*" "Cli.Reconstruct*" "ImportPszRealData.C4040z*" "ImportPszTriangulation.*" "PoissonMeshing.*")
 set(ULR_TESTS_SLOW "Reconstruct.LensCapture*" "Reconstruct.CollarVisibilitySurfaceAgainstPoisson"

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "io/bundle/bundle.h"
+#include "io/core/error.h"
 #include "io/image/image.h"
 #include "pipeline/eval/eval.h"
 #include "pipeline/eval/image_metrics.h"
@@ -30,15 +31,9 @@ class LumigraphTest : public ::testing::Test {
   static void SetUpTestSuite() {
     Progress::SetQuiet(true);
     tmp_ = new TempDir();
-    // The glossy jug on the paper's five rings (CI steps), small photos.
-    SynthOptions dense;
-    dense.preset = "ci";
-    dense.width = 160;
-    dense.supersampling = 2;
-    dense.noise = 0.0;
-    dense_ = new fs::path(testkit::SharedScene("lumigraph-dense", dense));
+    dense_ = new fs::path(testkit::DenseJugScene());
     // One ring of 12: a sparse light field.
-    SynthOptions sparse = dense;
+    SynthOptions sparse = testkit::DenseJugOptions();
     sparse.preset = "sparse";
     sparse.width = 128;
     sparse_ = new fs::path(testkit::SharedScene("lumigraph-sparse", sparse));
@@ -101,6 +96,29 @@ TEST_F(LumigraphTest, SourceViewsReproduceTheirPhotos) {
     EXPECT_GE(psnr, 45.0) << v.name;
   }
   std::cout << "source views: worst PSNR " << worst << " dB inside the mask (less its silhouette band)\n";
+}
+
+// A proxy replaced after loading draws what a renderer loaded with it draws, bit for bit
+// (its depth maps made again), and a different proxy draws something else.
+TEST_F(LumigraphTest, AReplacedProxyDrawsAsIfLoadedWithIt) {
+  const fs::path dir = Dense() / "bundle";
+  Bundle bundle = ReadBundle(dir);
+  const TriangleMesh truth = bundle.mesh;
+  TriangleMesh shrunk = truth;
+  for (Eigen::Vector3d& v : shrunk.vertices) v *= 0.9;
+  LumigraphRenderer replaced(bundle, dir, {});
+  const BundleView& v = bundle.heldout_views.empty() ? bundle.views[3] : bundle.heldout_views.front();
+  const Image with_truth = replaced.Render(v.camera, v.cam_from_local, {});
+  replaced.ReplaceProxy(shrunk);
+  const Image after = replaced.Render(v.camera, v.cam_from_local, {});
+  bundle.mesh = shrunk;
+  LumigraphRenderer loaded(bundle, dir, {});
+  const Image direct = loaded.Render(v.camera, v.cam_from_local, {});
+  EXPECT_EQ(after.data, direct.data);
+  EXPECT_NE(after.data, with_truth.data);
+  replaced.ReplaceProxy(truth);
+  EXPECT_EQ(replaced.Render(v.camera, v.cam_from_local, {}).data, with_truth.data);
+  EXPECT_THROW(replaced.ReplaceProxy(TriangleMesh{}), Error);
 }
 
 TEST_F(LumigraphTest, HeldOutViewsImprovedBeatsDiffuseAndOcclusionHelps) {

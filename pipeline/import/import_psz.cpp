@@ -22,6 +22,7 @@
 #include "io/core/format.h"
 #include "io/geometry/mesh_simplification.h"
 #include "io/geometry/surface_distance.h"
+#include "pipeline/eval/proxy_choice.h"
 #include "io/image/mask.h"
 #include "pipeline/import/known_pose_points.h"
 #include "pipeline/import/photo_bundle.h"
@@ -350,6 +351,7 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
   // Proxy: --mesh, else the project's model, else its tie points, else points
   // triangulated from the photos; whatever is passed over is said, with why.
   TriangleMesh mesh;
+  std::optional<ProxyAlternative> cut;  // --surface auto, from points: the visibility cut's, to choose from
   const size_t tie_points = project.tie_points.size();
   const auto passed_over = [&](const std::string& what) { summary.proxy_passed_over.push_back(what); };
   const std::string threads = std::to_string(WorkerThreads(options.threads));
@@ -406,8 +408,9 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
       }
       PointProxy proxy = MeshProxyFromPoints(FindColmap(), in);
       mesh = std::move(proxy.mesh);
-      summary.proxy_route = StrCat("the project's tie points (", project.tie_points_source, ": ", tie_points, ") as ",
-                                   proxy.route);
+      const std::string from = StrCat("the project's tie points (", project.tie_points_source, ": ", tie_points, ") as ");
+      summary.proxy_route = from + proxy.route;
+      if (proxy.cut) cut = ProxyAlternative{"visibility", std::move(*proxy.cut), from + proxy.cut_route};
     } else {
       passed_over(tie_points == 0 ? "no model and no tie points in the project"
                                   : StrCat("no model; the project's ", tie_points, " tie points: ", reliable,
@@ -434,8 +437,10 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
                                       "did not give enough (", e.what(), "); pass --mesh FILE (chunk coordinates)"));
     }
     mesh = std::move(proxy.mesh);
-    summary.proxy_route = StrCat("triangulated from the photos with the cameras held fixed (",
-                                 DescribeTriangulation(triangulated), ") as ", proxy.route);
+    const std::string from = StrCat("triangulated from the photos with the cameras held fixed (",
+                                    DescribeTriangulation(triangulated), ") as ");
+    summary.proxy_route = from + proxy.route;
+    if (proxy.cut) cut = ProxyAlternative{"visibility", std::move(*proxy.cut), from + proxy.cut_route};
   }
 
   Provenance provenance;
@@ -462,6 +467,9 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
                                            {"missing_photos", summary.missing_photos.size()}}
                                 .dump();
   const Bundle bundle = FinishBundle(undistorted, mesh, out.staging(), provenance);
+  if (cut) {
+    summary.surface_choice = KeepTheProxyThePhotosPrefer(out.staging(), "poisson", std::move(*cut), summary.proxy_route);
+  }
   out.Commit();
   summary.output = out.destination();
   summary.imported = static_cast<int>(bundle.views.size() + bundle.heldout_views.size());

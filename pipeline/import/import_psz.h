@@ -55,9 +55,9 @@ struct ImportPszOptions {
   // filling its photos: held-out 25.5 dB alone, 16.0 dB with estimated masks).
   // "always", "never".
   std::string estimate_masks = "auto";
-  // A proxy from points: poisson, visibility or visibility-poisson, as for reconstruct
-  // (proxy/sparse_proxy.h)
-  std::string surface = "poisson";
+  // A proxy from points: auto, poisson, visibility or visibility-poisson, as for
+  // reconstruct (proxy/sparse_proxy.h, eval/proxy_choice.h)
+  std::string surface = "auto";
   void Check() const;
 };
 
@@ -71,6 +71,7 @@ struct ImportPszSummary {
   int disabled = 0;                // skipped
   std::vector<std::string> missing_photos;  // skipped with --allow-missing-photos
   std::string proxy_route;                  // what the proxy was made from
+  std::string surface_choice;               // --surface auto from points: which surface and why; else empty
   std::vector<std::string> proxy_passed_over;  // the project's other sources, and why not used
   std::string masks;                        // "masks.zip: 66 of 66 cameras", or empty
   std::vector<std::string> notes;           // what the project names but lacks, which model was chosen

@@ -137,16 +137,18 @@ const char* ProxySurfaceName(ProxySurface surface) {
   switch (surface) {
     case ProxySurface::kVisibility: return "visibility";
     case ProxySurface::kVisibilityPoisson: return "visibility-poisson";
+    case ProxySurface::kAuto: return "auto";
     case ProxySurface::kPoisson: break;
   }
   return "poisson";
 }
 
 ProxySurface ParseProxySurface(const std::string& name) {
-  for (const ProxySurface s : {ProxySurface::kPoisson, ProxySurface::kVisibility, ProxySurface::kVisibilityPoisson}) {
+  for (const ProxySurface s : {ProxySurface::kPoisson, ProxySurface::kVisibility, ProxySurface::kVisibilityPoisson,
+                               ProxySurface::kAuto}) {
     if (name == ProxySurfaceName(s)) return s;
   }
-  throw Error(StrCat("--surface: unknown '", name, "' (poisson, visibility or visibility-poisson)"));
+  throw Error(StrCat("--surface: unknown '", name, "' (auto, poisson, visibility or visibility-poisson)"));
 }
 
 PointProxy MeshProxyFromPoints(const ColmapInstallation& colmap, const PointProxyInputs& in) {
@@ -200,6 +202,8 @@ PointProxy MeshProxyFromPoints(const ColmapInstallation& colmap, const PointProx
     out.route = StrCat("points (", selection, ") + ", out.route);
     return out;
   }
+  std::optional<PointProxy> alternative;
+  if (!dense && in.surface == ProxySurface::kAuto) alternative = CutProxy(model, ids, cloud, hull ? &*hull : nullptr);
   if (!dense && in.surface == ProxySurface::kVisibilityPoisson && hull) {
     // Where neither the points nor the hull's fill say anything (no sample within two
     // voxels), the cut's surface does: Poisson then closes those openings where free
@@ -256,6 +260,10 @@ PointProxy MeshProxyFromPoints(const ColmapInstallation& colmap, const PointProx
       };
     }
     out.route += "; " + AddInnerWalls(out.mesh, SeenPoints(model, ids), free_space).Describe();
+  }
+  if (alternative) {
+    out.cut = std::move(alternative->mesh);
+    out.cut_route = StrCat("points (", selection, ") + ", alternative->route);
   }
   return out;
 }

@@ -23,8 +23,11 @@ enum class ProxySurface {
   // Poisson's route, with samples of the visibility cut's surface where neither the
   // points nor the hull's fill are: the cut closes openings, Poisson keeps its smoothness
   kVisibilityPoisson,
+  // Poisson's and the cut's both (PointProxy::cut): the caller keeps the one the photos
+  // prefer (pipeline/eval/proxy_choice.h), since neither is better on every scene
+  kAuto,
 };
-const char* ProxySurfaceName(ProxySurface surface);       // "poisson", "visibility", "visibility-poisson"
+const char* ProxySurfaceName(ProxySurface surface);       // "poisson", "visibility", "visibility-poisson", "auto"
 ProxySurface ParseProxySurface(const std::string& name);  // throws ulr::Error naming the choices
 
 struct PointProxyInputs {
@@ -47,6 +50,10 @@ struct PointProxy {
   TriangleMesh mesh;
   std::string route;  // "points (sparse: 3653 reliable points, ...) + poisson_mesher (...); ..."
   bool ran = false;   // false: poisson_mesher's earlier meshes were reused
+  // With ProxySurface::kAuto and sparse points: the visibility cut's surface beside
+  // Poisson's (`mesh`), and its route.
+  std::optional<TriangleMesh> cut;
+  std::string cut_route;
 };
 
 // Throws ulr::Error (naming `command`) when fewer than 100 points remain.

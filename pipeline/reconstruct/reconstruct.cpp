@@ -32,6 +32,7 @@
 #include "pipeline/colmap/pair_matching.h"
 #include "pipeline/colmap/poisson_proxy.h"
 #include "pipeline/colmap/workspace.h"
+#include "pipeline/eval/proxy_choice.h"
 #include "pipeline/import/photo_bundle.h"
 #include "pipeline/progress.h"
 #include "pipeline/proxy/inner_walls.h"
@@ -577,6 +578,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
                                        : "mesh " + fs::absolute(options.mesh).lexically_normal().string();
   WorkspaceStage proxy(workspace, "proxy", proxy_inputs, &intrinsics, summary.stages);
   TriangleMesh mesh;
+  std::optional<ProxyAlternative> cut;       // --surface auto: the visibility cut's surface, to choose from
   bool proxy_reused = options.mesh.empty();  // until poisson_mesher has to run
   if (!options.mesh.empty()) {
     mesh = ReadPly(options.mesh);
@@ -599,6 +601,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
     proxy_reused = !point_proxy.ran;
     mesh = std::move(point_proxy.mesh);
     summary.proxy_route = point_proxy.route;
+    if (point_proxy.cut) cut = ProxyAlternative{"visibility", std::move(*point_proxy.cut), point_proxy.cut_route};
   }
   proxy.Finish(proxy_reused);
 
@@ -618,6 +621,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
                                            {"full_pixels_per_working_pixel", pixel_scale},
                                            {"cameras", survey.groups.size()},
                                            {"proxy", summary.proxy_route},
+                                           {"surface", options.surface},
                                            {"registered", summary.registered},
                                            {"photos", summary.photos},
                                            {"holdout_every", options.holdout_every}}
@@ -626,6 +630,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
   WriteBundleFromColmap({&model, options.photos, masks, mesh, options.holdout_every, options.max_size},
                         out.staging(),
                         provenance);
+  if (cut) summary.surface_choice = KeepTheProxyThePhotosPrefer(out.staging(), "poisson", std::move(*cut), summary.proxy_route);
   summary.refinement = "not run";
   if (options.refine_seconds > 0 && options.mesh.empty()) {
     // On the undistorted bundle: pinhole views, their masks, the re-centred frame.

@@ -71,8 +71,10 @@ struct ReconstructOptions {
   // Proxy points: auto = dense stereo where COLMAP has CUDA, else sparse; or by name
   std::string proxy = "auto";
   // The surface from sparse points: poisson (poisson_mesher over the points and the hull's
-  // fill) or visibility (where the rays' free space ends: visibility_cut.h)
-  std::string surface = "poisson";
+  // fill), visibility (where the rays' free space ends: visibility_cut.h), visibility-poisson,
+  // or auto: poisson and visibility both, the bundle keeping the one its own photos prefer
+  // (proxy_choice.h; poisson when they cannot tell them apart or nothing can render)
+  std::string surface = "auto";
   // Photo-consistent refinement of the proxy (photo_refinement.h): its time budget in
   // seconds; 0 = off. Not applied to --mesh. Off by default: on the CI scene it brings
   // the proxy closer to the truth but costs held-out PSNR at the outlines
@@ -91,6 +93,7 @@ struct ReconstructSummary {
   int registered = 0;
   std::vector<std::string> unregistered;  // photo names COLMAP left out
   std::string proxy_route;                // "sparse points + poisson_mesher (trim 5)" or "--mesh"
+  std::string surface_choice;             // --surface auto: which surface and why; else empty
   std::string colmap_version;
   std::string camera_model;               // chosen model and why (RMS of each tried)
   std::string tracks;                     // what the track filter dropped before the last adjustment

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -13,6 +14,7 @@
 #include "io/bundle/bundle.h"
 #include "io/colmap/colmap_model.h"
 #include "io/core/error.h"
+#include "io/geometry/surface_distance.h"
 #include "io/image/image.h"
 #include "io/ply/ply.h"
 #include "pipeline/eval/eval.h"
@@ -350,7 +352,9 @@ TEST(Reconstruct, CollarVisibilitySurfaceAgainstPoisson) {
   options.masks = scene / "photo_masks";
   options.output = tmp / "poisson";
   options.workspace = tmp / "workspace";
+  options.surface = "poisson";
   const ReconstructSummary poisson = RunReconstruct(options);
+  EXPECT_TRUE(poisson.surface_choice.empty()) << poisson.surface_choice;
   EXPECT_GE(poisson.registered * 100, poisson.photos * 80) << "glossy: SfM keeps most photos";
   options.output = tmp / "visibility";
   options.surface = "visibility";
@@ -374,6 +378,30 @@ TEST(Reconstruct, CollarVisibilitySurfaceAgainstPoisson) {
   EXPECT_GT(ours.report.mean_psnr_db, theirs.report.mean_psnr_db + 0.3);
   EXPECT_GE(ours.report.min_coverage, theirs.report.min_coverage - 0.005);
   EXPECT_EQ(cut.depth.size(), 8u);
+
+  // auto makes both and keeps one of them as it was, whichever its photos prefer.
+  options.output = tmp / "auto";
+  options.surface = "auto";
+  const ReconstructSummary chosen = RunReconstruct(options);
+  std::cout << "auto: " << chosen.surface_choice << "\n";
+  EXPECT_NE(chosen.surface_choice.find("of its own photos left out"), std::string::npos) << chosen.surface_choice;
+  const bool took_the_cut = chosen.surface_choice.rfind("visibility, by ", 0) == 0;
+  EXPECT_EQ(chosen.proxy_route, took_the_cut ? visibility.proxy_route : poisson.proxy_route);
+  // In the frame before re-centring (the origins may differ). poisson_mesher ran again
+  // for this run's stage, so Poisson's faces may come in another order: compared as surfaces.
+  const auto unrecentred = [](const Bundle& b) {
+    TriangleMesh mesh = b.mesh;
+    for (Eigen::Vector3d& v : mesh.vertices) v += b.origin;
+    return mesh;
+  };
+  const TriangleMesh kept = unrecentred(ReadBundle(tmp / "auto"));
+  const Bundle same = ReadBundle(tmp / (took_the_cut ? "visibility" : "poisson"));
+  const TriangleMesh other = unrecentred(ReadBundle(tmp / (took_the_cut ? "poisson" : "visibility")));
+  const double to_same = MeasureChamfer(kept, unrecentred(same)).Symmetric();
+  EXPECT_LT(to_same, 1e-4 * same.scene.radius);
+  EXPECT_LT(to_same, 0.01 * MeasureChamfer(kept, other).Symmetric());
+  const Bundle kept_bundle = ReadBundle(tmp / "auto");
+  EXPECT_EQ(nlohmann::json::parse(kept_bundle.provenance.options_json).at("surface_choice"), chosen.surface_choice);
 }
 
 // A real capture with measured cameras: 47 photos (640x480) on a ring around a plaster

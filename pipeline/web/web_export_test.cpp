@@ -34,15 +34,8 @@ namespace fs = std::filesystem;
 using testkit::TempDir;
 using testkit::Ulr;
 
-// The lumigraph tests' scene (the same name and options: made once per build).
-fs::path Scene() {
-  SynthOptions dense;
-  dense.preset = "ci";
-  dense.width = 160;
-  dense.supersampling = 2;
-  dense.noise = 0.0;
-  return testkit::SharedScene("lumigraph-dense", dense);
-}
+// The lumigraph tests' scene (made once per build).
+fs::path Scene() { return testkit::DenseJugScene(); }
 
 std::string ReadFile(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -132,6 +132,7 @@ struct LumigraphRenderer::Gpu {
 
   GpuMesh mesh;
   int view_count = 0;
+  std::vector<BundleView> views;  // the loaded ones (every view_stride-th), for new depth maps
   std::optional<ViewLayers> layers;
   std::optional<DepthMaps> depths;
   std::optional<CameraFrusta> frusta;
@@ -169,6 +170,7 @@ LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem
   const GLsizei count = static_cast<GLsizei>(views.size());
 
   gpu_ = std::make_unique<Gpu>(GpuMesh(RecentredMesh(bundle.mesh, gpu_origin_)), count);
+  gpu_->views = views;
   gpu_->Blend(true, false);  // the default's program: a shader error shows at load
 
   gpu_->layers.emplace(views, directory, gpu_origin_, texture_size_, lw, lh, options.layer_filter);
@@ -198,6 +200,15 @@ LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem
 }
 
 LumigraphRenderer::~LumigraphRenderer() = default;
+
+void LumigraphRenderer::ReplaceProxy(const TriangleMesh& mesh) {
+  if (mesh.faces.empty()) throw Error("lumigraph: the new proxy has no faces");
+  gpu_->mesh = GpuMesh(RecentredMesh(mesh, gpu_origin_));
+  gpu_->depths.reset();  // the old maps' textures go before the new ones are made
+  gpu_->depths.emplace(gpu_->views, gpu_->mesh, gpu_origin_, scene_.radius, texture_size_, memory_.layer_width,
+                       memory_.layer_height);
+  gl::CheckErrors("replacing the proxy");
+}
 
 Image LumigraphRenderer::Render(const PinholeCamera& camera, const Rigid3& cam_from_local,
                                 const BlendSettings& settings) {

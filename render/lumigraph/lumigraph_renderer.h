@@ -92,6 +92,10 @@ class LumigraphRenderer {
                     const LumigraphLoadOptions& options);
   ~LumigraphRenderer();
 
+  // Draws with another proxy (the bundle's local frame) from now on: its depth maps made
+  // again, the photos kept as loaded. Comparing proxies on the same views costs one load.
+  void ReplaceProxy(const TriangleMesh& mesh);
+
   // RGBA float of the camera's size: linear colour, alpha coverage of the proxy.
   // Draw() then ReadBack().
   Image Render(const PinholeCamera& camera, const Rigid3& cam_from_local,

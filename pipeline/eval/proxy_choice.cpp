@@ -1,0 +1,172 @@
+#include "pipeline/eval/proxy_choice.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <nlohmann/json.hpp>
+
+#include "io/bundle/bundle.h"
+#include "io/core/error.h"
+#include "io/core/format.h"
+#include "io/image/image.h"
+#include "pipeline/eval/image_metrics.h"
+#include "pipeline/progress.h"
+#include "render/context/headless_context.h"
+#include "render/lumigraph/lumigraph_renderer.h"
+
+namespace ulr {
+namespace fs = std::filesystem;
+namespace {
+
+// What a left-out view is scored against, at the size it is rendered.
+struct LeftOutPhoto {
+  BundleView view;  // camera scaled to the render size
+  Image photo;
+  Image mask;       // empty: the whole frame is scored
+};
+
+LeftOutPhoto ReadLeftOut(const BundleView& view, const fs::path& directory, int render_size) {
+  const int longest = std::max(view.camera.width, view.camera.height);
+  const double scale = longest > render_size ? static_cast<double>(render_size) / longest : 1.0;
+  LeftOutPhoto out{view, ReadImage(directory / view.image), Image()};
+  out.view.camera = ScaledCamera(view.camera, scale);
+  const auto at_render_size = [&](const Image& image, const fs::path& file) {
+    if (image.width != view.camera.width || image.height != view.camera.height) {
+      ThrowIn(file, StrCat("is ", image.width, "x", image.height, " but its camera is ", view.camera.width, "x",
+                           view.camera.height));
+    }
+    return scale == 1.0 ? image : ResizeImage(image, out.view.camera.width, out.view.camera.height);
+  };
+  out.photo = at_render_size(out.photo, directory / view.image);
+  if (!view.mask.empty()) out.mask = at_render_size(ReadImage(directory / view.mask), directory / view.mask);
+  return out;
+}
+
+std::string Percent(double share) { return StrCat(Fixed(100.0 * share, 1), "%"); }
+
+}  // namespace
+
+void ProxyChoiceOptions::Check() const {
+  if (every < 2) throw Error("proxy choice: every must be at least 2");
+  if (max_views < 1) throw Error("proxy choice: max_views must be at least 1");
+  if (texture_size < 16) throw Error("proxy choice: texture_size must be at least 16");
+  if (render_size < 16) throw Error("proxy choice: render_size must be at least 16");
+  if (!(margin_db >= 0 && std::isfinite(margin_db))) throw Error("proxy choice: margin_db must be >= 0");
+}
+
+std::string ProxyChoice::Describe() const {
+  if (scores.empty()) return "no candidates";
+  const Score& best = scores[chosen];
+  std::string text = StrCat(best.name, ", by ", views, " of its own photos left out: ", Fixed(best.mean_psnr_db, 2),
+                            " dB (covered ", Percent(best.min_coverage), ") against");
+  bool first = true;
+  for (size_t i = 0; i < scores.size(); ++i) {
+    if (i == chosen) continue;
+    text += StrCat(first ? " " : ", ", scores[i].name, " ", Fixed(scores[i].mean_psnr_db, 2), " dB (",
+                   Percent(scores[i].min_coverage), ")");
+    first = false;
+  }
+  return text + StrCat(", ", Fixed(seconds, 1), " s");
+}
+
+std::vector<size_t> LeftOutViews(size_t blend_views, const ProxyChoiceOptions& options) {
+  options.Check();
+  const size_t every = static_cast<size_t>(options.every);
+  if (blend_views < 2 * every) return {};
+  const size_t count = std::min<size_t>(options.max_views, blend_views / every);
+  std::vector<size_t> chosen;
+  // Evenly over the capture's order, half a step in: photos are usually taken in rings,
+  // so a stride samples every ring.
+  for (size_t i = 0; i < count; ++i) chosen.push_back((2 * i + 1) * blend_views / (2 * count));
+  return chosen;
+}
+
+ProxyChoice ChooseProxyBySourcePhotos(const Bundle& bundle, const fs::path& directory,
+                                      const std::vector<ProxyCandidate>& candidates,
+                                      const ProxyChoiceOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  if (candidates.empty()) throw Error("proxy choice: no candidate meshes");
+  const std::vector<size_t> left_out = LeftOutViews(bundle.views.size(), options);
+  if (left_out.empty()) {
+    throw Error(StrCat("proxy choice: ", bundle.views.size(), " views are too few to leave every ", options.every,
+                       "th out"));
+  }
+  // The blend set without the left-out views; the bundle's own held-out views stay out.
+  Bundle blend = bundle;
+  blend.views.clear();
+  blend.heldout_views.clear();
+  std::vector<LeftOutPhoto> photos;
+  for (size_t i = 0, next = 0; i < bundle.views.size(); ++i) {
+    if (next < left_out.size() && left_out[next] == i) {
+      photos.push_back(ReadLeftOut(bundle.views[i], directory, options.render_size));
+      ++next;
+    } else {
+      blend.views.push_back(bundle.views[i]);
+    }
+  }
+  HeadlessContext context;
+  LumigraphLoadOptions load;
+  load.texture_size = options.texture_size;
+  const BlendSettings settings;  // what `ulr render` and `ulr eval` draw by default
+  ProxyChoice choice;
+  choice.views = static_cast<int>(photos.size());
+  Progress progress("proxy choice: views", candidates.size() * photos.size());
+  for (const ProxyCandidate& candidate : candidates) {
+    if (candidate.mesh == nullptr) throw Error(StrCat("proxy choice: candidate ", candidate.name, " has no mesh"));
+  }
+  // The photos loaded once; each candidate brings its own depth maps.
+  blend.mesh = *candidates.front().mesh;
+  LumigraphRenderer renderer(blend, directory, load);
+  for (const ProxyCandidate& candidate : candidates) {
+    if (&candidate != &candidates.front()) renderer.ReplaceProxy(*candidate.mesh);
+    ProxyChoice::Score score{candidate.name};
+    for (const LeftOutPhoto& p : photos) {
+      const Image rgba = renderer.Render(p.view.camera, p.view.cam_from_local, settings);
+      score.mean_psnr_db += ScoreImage(p.photo, EncodeSrgb(rgba), p.mask).psnr_db / static_cast<double>(photos.size());
+      if (!p.mask.empty()) score.min_coverage = std::min(score.min_coverage, MaskCoverage(rgba, p.mask));
+      progress.Advance();
+    }
+    choice.scores.push_back(score);
+  }
+  for (size_t i = 1; i < choice.scores.size(); ++i) {
+    if (choice.scores[i].mean_psnr_db > choice.scores[choice.chosen].mean_psnr_db + options.margin_db) choice.chosen = i;
+  }
+  choice.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return choice;
+}
+
+std::string KeepTheProxyThePhotosPrefer(const fs::path& directory, const std::string& written,
+                                        ProxyAlternative alternative, std::string& route,
+                                        const ProxyChoiceOptions& options) {
+  Bundle bundle = ReadBundle(directory);
+  const TriangleMesh first = bundle.mesh;
+  for (Eigen::Vector3d& v : alternative.mesh.vertices) v -= bundle.origin;  // into the bundle's local frame
+  std::string described;
+  bool replace = false;
+  try {
+    const ProxyChoice choice = ChooseProxyBySourcePhotos(
+        bundle, directory, {{written, &first}, {alternative.name, &alternative.mesh}}, options);
+    replace = choice.chosen == 1;
+    described = choice.Describe();
+  } catch (const Error& e) {
+    described = StrCat(written, " (the photos could not choose: ", e.what(), ")");
+  }
+  nlohmann::json recorded = nlohmann::json::parse(bundle.provenance.options_json);
+  if (replace) {
+    bundle.mesh = std::move(alternative.mesh);
+    // The origin and the scene's centre stay (any point near the object re-centres as
+    // well); the scene's sphere about that centre is the new mesh's.
+    double radius = 0.0;
+    for (const Eigen::Vector3d& v : bundle.mesh.vertices) radius = std::max(radius, (v - bundle.scene.center).norm());
+    if (radius > 0.0) bundle.scene.radius = radius;
+    route = std::move(alternative.route);
+    recorded["proxy"] = route;
+  }
+  recorded["surface_choice"] = described;
+  bundle.provenance.options_json = recorded.dump();
+  WriteBundle(bundle, directory);
+  return described;
+}
+
+}  // namespace ulr
