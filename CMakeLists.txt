@@ -27,6 +27,18 @@ endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
+# Compiled objects from ccache's store where ccache is installed, so that a second clean
+# clone on the same machine (a developer's CI check, CI's rerun) does not compile again:
+# paths taken relative to the source tree, so another clone's objects serve; the
+# precompiled headers are cached only with the sloppiness ccache's manual asks for them.
+option(ULR_CCACHE "Compile through ccache when it is installed" ON)
+find_program(ULR_CCACHE_PROGRAM ccache)
+if(ULR_CCACHE AND ULR_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}
+      CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime ${ULR_CCACHE_PROGRAM})
+  message(STATUS "compiling through ${ULR_CCACHE_PROGRAM}")
+endif()
+
 # Most translation units parse the same standard, Eigen and GoogleTest headers; parsing
 # them once per target takes a clean build from 308 to 269 s on 2 cores
 # (docs/benchmarks.md, "The test suite"). Off, with ULR_UNITY_BUILD off too: every file
