@@ -14,6 +14,7 @@
 #include "io/core/error.h"
 #include "tests/file_size_limit.h"
 #include "tests/temp_dir.h"
+#include "tests/text_files.h"
 
 namespace ulr {
 namespace {
@@ -23,10 +24,7 @@ using testkit::TempDir;
 
 void Touch(const fs::path& p, const std::string& text = "x") { std::ofstream(p) << text; }
 
-std::string Read(const fs::path& p) {
-  std::ifstream in(p);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+using testkit::ReadText;
 
 int CountStaging(const fs::path& parent) {
   int n = 0;
@@ -59,7 +57,7 @@ TEST(AtomicDirectory, RefusesExistingWithoutForce) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("already exists; pass --force"), std::string::npos);
   }
-  EXPECT_EQ(Read(tmp / "out/bundle.json"), "old");
+  EXPECT_EQ(ReadText(tmp / "out/bundle.json"), "old");
 }
 
 // An earlier output: written through an AtomicDirectory, so its manifest lists it.
@@ -78,9 +76,9 @@ TEST(AtomicDirectory, ForceReplacesAnOutputAtomically) {
   EXPECT_TRUE(fs::exists(tmp / "out/.ulr-output.json"));
   AtomicDirectory dir(tmp / "out", {true, {"bundle.json"}});
   Touch(dir.staging() / "bundle.json", "new");
-  EXPECT_EQ(Read(tmp / "out/bundle.json"), "old");  // untouched until commit
+  EXPECT_EQ(ReadText(tmp / "out/bundle.json"), "old");  // untouched until commit
   dir.Commit();
-  EXPECT_EQ(Read(tmp / "out/bundle.json"), "new");
+  EXPECT_EQ(ReadText(tmp / "out/bundle.json"), "new");
   EXPECT_FALSE(fs::exists(tmp / "out/stale.txt"));
   EXPECT_EQ(CountStaging(tmp.path()), 0);
 }
@@ -116,8 +114,8 @@ TEST(AtomicDirectory, ForceReplacesOnlyWhatAnEarlierCommitWrote) {
   Touch(tmp / "out/images/mine.jpg", "precious");
   EXPECT_NE(refused(tmp / "out").find("holds images/mine.jpg, which ulr did not write there"), std::string::npos)
       << refused(tmp / "out");
-  EXPECT_EQ(Read(tmp / "notes/letter.txt"), "precious");
-  EXPECT_EQ(Read(tmp / "out/images/mine.jpg"), "precious");
+  EXPECT_EQ(ReadText(tmp / "notes/letter.txt"), "precious");
+  EXPECT_EQ(ReadText(tmp / "out/images/mine.jpg"), "precious");
   // Once the user's file is gone, the output is replaceable again.
   fs::remove(tmp / "out/images/mine.jpg");
   EXPECT_EQ(refused(tmp / "out"), "");

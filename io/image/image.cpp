@@ -229,6 +229,40 @@ void CheckImageDecodes(const std::filesystem::path& path) {
   input->close();
 }
 
+const std::vector<std::string>& PhotoExtensions() {
+  static const std::vector<std::string> extensions = [] {
+    std::vector<std::string> out;
+    for (const Reader& r : kReaders) {
+      if (std::string_view(r.format) != "openexr") out.emplace_back(r.extension);
+    }
+    return out;
+  }();
+  return extensions;
+}
+
+bool HasPhotoExtension(const std::filesystem::path& file) {
+  std::string extension = file.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::vector<std::string>& known = PhotoExtensions();
+  return std::find(known.begin(), known.end(), extension) != known.end();
+}
+
+std::vector<std::filesystem::path> WithEachPhotoExtension(const std::filesystem::path& base) {
+  std::vector<std::filesystem::path> out;
+  for (const std::string& lower : PhotoExtensions()) {
+    std::string upper = lower;
+    std::transform(upper.begin(), upper.end(), upper.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+    for (const std::string& extension : {lower, upper}) {
+      std::filesystem::path candidate = base;
+      candidate += extension;
+      out.push_back(std::move(candidate));
+    }
+  }
+  return out;
+}
+
 Image ReadImage(const std::filesystem::path& path) {
   auto input = OpenInput(path);
   const OIIO::ImageSpec& spec = input->spec();

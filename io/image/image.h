@@ -68,6 +68,15 @@ PhotoMetadata ReadPhotoMetadata(const std::filesystem::path& path);
 // them. Throws ulr::Error naming the file when it is not an image, corrupt or truncated.
 void CheckImageDecodes(const std::filesystem::path& path);
 
+// The extensions of the photo formats ulr reads (lower case, with the dot), in the order a
+// name without one is tried: .png .jpg .jpeg .tif .tiff .bmp. (OpenEXR, read too, holds
+// float images, not photos.)
+const std::vector<std::string>& PhotoExtensions();
+// Whether `file` ends in one of them, in any case.
+bool HasPhotoExtension(const std::filesystem::path& file);
+// `base` with each of them appended, lower then upper case: IMG_1.png, IMG_1.PNG, IMG_1.jpg, ...
+std::vector<std::filesystem::path> WithEachPhotoExtension(const std::filesystem::path& base);
+
 // Reads the whole image. Throws ulr::Error naming the file when it is missing,
 // unreadable or truncated.
 Image ReadImage(const std::filesystem::path& path);

@@ -127,6 +127,32 @@ TEST(Image, OnlyUlrsFormatsAreReadAndTheContentPicksAmongThem) {
   EXPECT_NE(foreign.find("pnm.pgm: is not an image ulr reads"), std::string::npos) << foreign;
 }
 
+// The photo extensions every photo- and mask-finding command shares are the reader's
+// (EXR aside), each one written and read back, in either case.
+TEST(Image, EveryPhotoExtensionIsOneTheReaderReads) {
+  testkit::TempDir tmp;
+  const std::vector<std::string>& extensions = PhotoExtensions();
+  ASSERT_EQ(extensions.size(), 6u);
+  EXPECT_EQ(extensions.front(), ".png");
+  for (const std::string& e : extensions) {
+    const fs::path file = tmp / ("photo" + e);
+    WriteImage(file, Gradient(8, 6, 3));
+    EXPECT_EQ(ReadImageInfo(file).width, 8) << e;
+    EXPECT_TRUE(HasPhotoExtension(file)) << e;
+  }
+  EXPECT_TRUE(HasPhotoExtension("IMG_1.JPG"));
+  EXPECT_TRUE(HasPhotoExtension("dir.d/IMG_1.TiFf"));
+  EXPECT_FALSE(HasPhotoExtension("depth.exr"));
+  EXPECT_FALSE(HasPhotoExtension("notes.txt"));
+  EXPECT_FALSE(HasPhotoExtension("png"));
+  const std::vector<fs::path> names = WithEachPhotoExtension("masks/IMG_1");
+  ASSERT_EQ(names.size(), 12u);
+  EXPECT_EQ(names[0], fs::path("masks/IMG_1.png"));
+  EXPECT_EQ(names[1], fs::path("masks/IMG_1.PNG"));
+  EXPECT_EQ(names[3], fs::path("masks/IMG_1.JPG"));
+  EXPECT_EQ(names.back(), fs::path("masks/IMG_1.BMP"));
+}
+
 // The OpenEXR header is walked before OpenEXR reads it: an attribute that declares more
 // bytes than the file has, a data window past the pixel limit, a header cut short.
 TEST(Image, AnExrHeaderIsCheckedBeforeOpenExrAllocatesWhatItDeclares) {

@@ -1,22 +1,16 @@
 #include "io/image/mask.h"
 
 #include <algorithm>
-#include <array>
 #include <cctype>
 #include <system_error>
 
 #include "io/core/error.h"
+#include "io/image/image.h"
 
 namespace ulr {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr std::array<const char*, 6> kMaskExtensions = {".png", ".jpg", ".jpeg", ".tif", ".tiff", ".bmp"};
-
-std::string Upper(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::toupper(c); });
-  return s;
-}
 
 bool SameFile(const fs::path& a, const fs::path& b) {
   std::error_code error;
@@ -25,12 +19,8 @@ bool SameFile(const fs::path& a, const fs::path& b) {
 
 // `base` + each image extension, lower then upper case: the first that exists.
 std::optional<fs::path> WithAnyImageExtension(const fs::path& base, const fs::path& photo) {
-  for (const char* ext : kMaskExtensions) {
-    for (const std::string& e : {std::string(ext), Upper(ext)}) {
-      fs::path candidate = base;
-      candidate += e;
-      if (fs::is_regular_file(candidate) && !SameFile(candidate, photo)) return candidate;
-    }
+  for (const fs::path& candidate : WithEachPhotoExtension(base)) {
+    if (fs::is_regular_file(candidate) && !SameFile(candidate, photo)) return candidate;
   }
   return std::nullopt;
 }

@@ -8,6 +8,7 @@
 #include "io/core/error.h"
 #include "tests/have_colmap.h"
 #include "tests/temp_dir.h"
+#include "tests/text_files.h"
 
 namespace ulr {
 namespace {
@@ -39,8 +40,7 @@ TEST(ColmapCli, AFailingCommandReportsItsLog) {
     EXPECT_NE(message.find("colmap mapper failed"), std::string::npos) << message;
     EXPECT_NE(message.find(log.string()), std::string::npos) << message;
   }
-  std::ifstream in(log);
-  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  const std::string text = testkit::ReadText(log);
   EXPECT_NE(text.find("$ "), std::string::npos);  // the command line heads its log
 }
 

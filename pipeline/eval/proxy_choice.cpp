@@ -4,14 +4,13 @@
 #include <chrono>
 #include <cmath>
 
-#include <nlohmann/json.hpp>
-
 #include "io/bundle/bundle.h"
 #include "io/core/error.h"
 #include "io/core/format.h"
 #include "io/image/image.h"
 #include "pipeline/eval/image_metrics.h"
 #include "pipeline/progress.h"
+#include "pipeline/provenance.h"
 #include "render/context/headless_context.h"
 #include "render/lumigraph/lumigraph_renderer.h"
 
@@ -152,7 +151,6 @@ std::string KeepTheProxyThePhotosPrefer(const fs::path& directory, const std::st
   } catch (const Error& e) {
     described = StrCat(written, " (the photos could not choose: ", e.what(), ")");
   }
-  nlohmann::json recorded = nlohmann::json::parse(bundle.provenance.options_json);
   if (replace) {
     bundle.mesh = std::move(alternative.mesh);
     // The origin and the scene's centre stay (any point near the object re-centres as
@@ -161,10 +159,9 @@ std::string KeepTheProxyThePhotosPrefer(const fs::path& directory, const std::st
     for (const Eigen::Vector3d& v : bundle.mesh.vertices) radius = std::max(radius, (v - bundle.scene.center).norm());
     if (radius > 0.0) bundle.scene.radius = radius;
     route = std::move(alternative.route);
-    recorded["proxy"] = route;
+    RecordOption(bundle.provenance, "proxy", route);
   }
-  recorded["surface_choice"] = described;
-  bundle.provenance.options_json = recorded.dump();
+  RecordOption(bundle.provenance, "surface_choice", described);
   WriteBundle(bundle, directory);
   return described;
 }

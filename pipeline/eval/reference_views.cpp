@@ -2,6 +2,7 @@
 
 #include "io/core/error.h"
 #include "io/core/format.h"
+#include "io/image/image.h"
 
 namespace ulr {
 namespace fs = std::filesystem;
@@ -25,8 +26,10 @@ std::vector<ReferenceView> ReferenceViews(const fs::path& bundle_dir, const fs::
                                                                    : reference;
   for (const NamedCamera& c : CamerasFromColmap(model, bundle, reference_from_world)) {
     ReferenceView v{c, {}, {}};
-    for (const char* ext : {".png", ".jpg", ".JPG", ".tif", ".exr"}) {
-      const fs::path candidate = reference / "images" / (c.name + ext);
+    // The last that exists: an EXR beside a PNG is the exact one.
+    std::vector<fs::path> candidates = WithEachPhotoExtension(reference / "images" / c.name);
+    candidates.push_back(reference / "images" / (c.name + ".exr"));
+    for (const fs::path& candidate : candidates) {
       if (fs::exists(candidate)) v.image = candidate;
     }
     if (v.image.empty()) {

@@ -11,6 +11,7 @@
 #include "io/core/paths.h"
 #include "io/ply/ply.h"
 #include "pipeline/import/photo_bundle.h"
+#include "pipeline/provenance.h"
 
 namespace ulr {
 namespace fs = std::filesystem;
@@ -42,14 +43,10 @@ ImportSummary RunImportColmap(const ImportColmapOptions& options) {
   ColmapBundleInputs inputs{&model, options.images, options.masks, ReadPly(options.mesh),
                             options.holdout_every, options.max_size};
   if (inputs.mesh.faces.empty()) ThrowIn(options.mesh, "mesh has no faces (a proxy surface is required)");
-  Provenance provenance;
-  provenance.command = "ulr import-colmap";
-  provenance.ulr_version = ULR_VERSION;
-  provenance.inputs = {options.sparse.string(), options.images.string(), options.mesh.string()};
-  provenance.options_json = nlohmann::json{{"holdout_every", options.holdout_every},
-                                           {"max_size", options.max_size},
-                                           {"masks", options.masks.string()}}
-                                .dump();
+  const Provenance provenance = CommandProvenance(
+      "ulr import-colmap", {options.sparse.string(), options.images.string(), options.mesh.string()},
+      nlohmann::json{{"holdout_every", options.holdout_every}, {"max_size", options.max_size},
+                     {"masks", options.masks.string()}}.dump());
   AtomicDirectory out(options.output, {options.force, {kBundleFileName}});
   const Bundle bundle = WriteBundleFromColmap(inputs, out.staging(), provenance);
   ImportSummary summary{out.destination(), static_cast<int>(bundle.views.size()),

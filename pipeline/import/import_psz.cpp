@@ -29,6 +29,7 @@
 #include "pipeline/proxy/mask_estimate.h"
 #include "pipeline/proxy/proxy_points.h"
 #include "pipeline/proxy/sparse_proxy.h"
+#include "pipeline/provenance.h"
 
 namespace ulr {
 namespace fs = std::filesystem;
@@ -63,9 +64,7 @@ fs::path FindPhoto(const AgisoftCamera& camera, const fs::path& base, const fs::
   for (const fs::path& folder : {project_folder, photos}) {
     if (folder.empty()) continue;
     candidates.push_back(folder / name);
-    for (const char* ext : {".jpg", ".JPG", ".jpeg", ".png", ".tif", ".tiff", ".JPEG", ".PNG", ".TIF"}) {
-      candidates.push_back(folder / (name + ext));
-    }
+    for (const fs::path& candidate : WithEachPhotoExtension(folder / name)) candidates.push_back(candidate);
   }
   for (const fs::path& c : candidates) {
     std::error_code ec;
@@ -206,17 +205,16 @@ std::string Plural(size_t n, const char* one, const char* many) { return StrCat(
 // cameras do not look at one place.
 void EstimateMasks(const ColmapModel& model, const fs::path& staging, const fs::path& workspace,
                    UndistortedPhotos& undistorted, PointProxyInputs& in, ImportPszSummary& summary) {
-  const std::optional<LookedAtBall> ball = WhereCamerasLook(model);
-  if (!ball) {
-    summary.masks = "none (the cameras do not converge on one place: no object to estimate masks of)";
-    return;
-  }
   const fs::path folder = workspace / "estimated_masks";
-  fs::remove_all(folder);
   MaskEstimateOptions estimate;
   estimate.threads = in.threads;
   const fs::path images = staging / undistorted.views.front().image.parent_path();
-  summary.masks = EstimateObjectMasksWhereCamerasLook(model, images, *ball, 2.0, folder, estimate).Describe();
+  const std::optional<EstimatedMasks> made = EstimateObjectMasksWhereCamerasLook(model, images, 2.0, folder, estimate);
+  if (!made) {
+    summary.masks = kNoObjectToMask;
+    return;
+  }
+  summary.masks = made->Describe();
   for (BundleView& view : undistorted.views) {
     Image mask = ReadMask(RequireMask(folder, view.image.filename().string()));
     if (!view.mask.empty()) {  // the lens's valid area: no photo there
@@ -443,10 +441,6 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
     if (proxy.cut) cut = ProxyAlternative{"visibility", std::move(*proxy.cut), from + proxy.cut_route};
   }
 
-  Provenance provenance;
-  provenance.command = "ulr import-psz";
-  provenance.ulr_version = ULR_VERSION;
-  provenance.inputs = {options.project.string()};
   nlohmann::json world = nullptr;
   if (project.chunk.world_from_chunk) {
     const Similarity3& s = *project.chunk.world_from_chunk;
@@ -455,17 +449,17 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
              {"translation", {s.translation.x(), s.translation.y(), s.translation.z()}},
              {"scale", s.scale}};
   }
-  provenance.options_json = nlohmann::json{{"layout", project.layout},
-                                           {"chunk", project.chunk.id},
-                                           {"frame", world_frame ? "world" : "chunk"},
-                                           {"proxy", summary.proxy_route},
-                                           // world = scale * rotation * chunk + translation; the
-                                           // bundle's frame is the chunk's (plus its origin)
-                                           {"world_from_chunk", world},
-                                           {"not_aligned", summary.not_aligned},
-                                           {"disabled", summary.disabled},
-                                           {"missing_photos", summary.missing_photos.size()}}
-                                .dump();
+  const Provenance provenance = CommandProvenance("ulr import-psz", {options.project.string()},
+                                                  nlohmann::json{{"layout", project.layout},
+                                                                 {"chunk", project.chunk.id},
+                                                                 {"frame", world_frame ? "world" : "chunk"},
+                                                                 {"proxy", summary.proxy_route},
+                                                                 // world = scale * rotation * chunk + translation; the
+                                                                 // bundle's frame is the chunk's (plus its origin)
+                                                                 {"world_from_chunk", world},
+                                                                 {"not_aligned", summary.not_aligned},
+                                                                 {"disabled", summary.disabled},
+                                                                 {"missing_photos", summary.missing_photos.size()}}.dump());
   const Bundle bundle = FinishBundle(undistorted, mesh, out.staging(), provenance);
   if (cut) {
     summary.surface_choice = KeepTheProxyThePhotosPrefer(out.staging(), "poisson", std::move(*cut), summary.proxy_route);

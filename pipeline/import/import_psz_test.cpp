@@ -32,6 +32,7 @@
 #include "tests/temp_dir.h"
 #include "tests/uv_sphere.h"
 #include "tests/zip_writer.h"
+#include "tests/text_files.h"
 
 namespace ulr {
 namespace {
@@ -207,10 +208,7 @@ TEST_F(ImportPszTest, NestedLayoutsEqualTheGroundTruth) {
 
   // The same tree inside one .psz: inner archives are members, photos beside the .psz.
   fs::create_directories(out / "psz");
-  auto read = [](const fs::path& f) {
-    std::ifstream in(f, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), {});
-  };
+  const auto read = [](const fs::path& f) { return testkit::ReadText(f); };
   const fs::path frame_zip = out / "frame.zip";
   WriteZip(frame_zip, {{"doc.xml", frame(out / "psz/3/0")}});
   WriteZip(out / "psz/scan.psz", {{"doc.xml", project},

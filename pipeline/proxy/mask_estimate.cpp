@@ -249,11 +249,14 @@ EstimatedMasks EstimateObjectMasks(const ColmapModel& model, const fs::path& pho
   return out;
 }
 
-EstimatedMasks EstimateObjectMasksWhereCamerasLook(const ColmapModel& model, const fs::path& photos,
-                                                   const LookedAtBall& ball, double max_error_px,
-                                                   const fs::path& folder, const MaskEstimateOptions& options) {
+std::optional<EstimatedMasks> EstimateObjectMasksWhereCamerasLook(const ColmapModel& model, const fs::path& photos,
+                                                                  double max_error_px, const fs::path& folder,
+                                                                  const MaskEstimateOptions& options) {
+  const std::optional<LookedAtBall> ball = WhereCamerasLook(model);
+  if (!ball) return std::nullopt;
+  fs::remove_all(folder);
   const std::vector<uint64_t> reliable = ReliablePoints(model, max_error_px);
-  const std::vector<uint64_t> object = PointsInBall(model, reliable, ball);
+  const std::vector<uint64_t> object = PointsInBall(model, reliable, *ball);
   std::vector<uint64_t> room;
   std::set_difference(reliable.begin(), reliable.end(), object.begin(), object.end(), std::back_inserter(room));
   return EstimateObjectMasks(model, photos, object, room, folder, options);

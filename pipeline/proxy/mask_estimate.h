@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,11 +57,16 @@ EstimatedMasks EstimateObjectMasks(const ColmapModel& model, const std::filesyst
                                    const std::filesystem::path& folder, const MaskEstimateOptions& options = {});
 
 // The same, seeded as reconstruct and import-psz seed it: the model's reliable points
-// (ReliablePoints at `max_error_px`) inside `ball` (where the cameras look) are the
-// object, the other reliable ones the room.
-EstimatedMasks EstimateObjectMasksWhereCamerasLook(const ColmapModel& model, const std::filesystem::path& photos,
-                                                   const LookedAtBall& ball, double max_error_px,
-                                                   const std::filesystem::path& folder,
-                                                   const MaskEstimateOptions& options = {});
+// (ReliablePoints at `max_error_px`) inside the ball the cameras look at are the object,
+// the other reliable ones the room; `folder` replaced. None when the cameras do not
+// converge on one place (a facade): then nothing says where an object is
+// (kNoObjectToMask says so).
+std::optional<EstimatedMasks> EstimateObjectMasksWhereCamerasLook(const ColmapModel& model,
+                                                                  const std::filesystem::path& photos,
+                                                                  double max_error_px,
+                                                                  const std::filesystem::path& folder,
+                                                                  const MaskEstimateOptions& options = {});
+inline constexpr const char* kNoObjectToMask =
+    "none (the cameras do not converge on one place: no object to estimate masks of)";
 
 }  // namespace ulr

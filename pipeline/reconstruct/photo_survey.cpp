@@ -16,13 +16,6 @@ namespace ulr {
 namespace fs = std::filesystem;
 namespace {
 
-bool HasPhotoExtension(const fs::path& file) {
-  static const std::set<std::string> kExtensions = {".jpg", ".jpeg", ".png", ".tif", ".tiff", ".bmp"};
-  std::string ext = file.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return kExtensions.count(ext) > 0;
-}
-
 std::string GroupLabel(const PhotoMetadata& m) {
   std::string body = m.make.empty() && m.model.empty() ? "" : m.make + (m.make.empty() ? "" : " ") + m.model;
   std::string label = body.empty() ? "" : body + ", ";

@@ -35,6 +35,7 @@
 #include "pipeline/eval/proxy_choice.h"
 #include "pipeline/import/photo_bundle.h"
 #include "pipeline/progress.h"
+#include "pipeline/provenance.h"
 #include "pipeline/proxy/inner_walls.h"
 #include "pipeline/reconstruct/input_checks.h"
 #include "pipeline/proxy/mask_estimate.h"
@@ -280,11 +281,6 @@ ProxyMasks EstimateMasksUnlessGiven(const ColmapModel& model, const ReconstructO
     return {options.masks, "given " + fs::absolute(options.masks).lexically_normal().string()};
   }
   if (!options.mesh.empty() || !options.estimate_masks) return {};
-  const std::optional<LookedAtBall> ball = WhereCamerasLook(model);
-  if (!ball) {
-    summary.masks = "none (the cameras do not converge on one place: no object to estimate masks of)";
-    return {};
-  }
   MaskEstimateOptions estimate;
   estimate.threads = threads;
   WorkspaceStage stage(workspace, "masks", estimate.Key(), upstream, summary.stages);
@@ -297,9 +293,14 @@ ProxyMasks EstimateMasksUnlessGiven(const ColmapModel& model, const ReconstructO
     return {folder, stage.key(), true};
   }
   // The same points the proxy is made from: reliable ones, inside the ball for the object.
-  fs::remove_all(folder);
-  summary.masks =
-      EstimateObjectMasksWhereCamerasLook(model, options.photos, *ball, 2.0 * pixel_scale, folder, estimate).Describe();
+  const std::optional<EstimatedMasks> made =
+      EstimateObjectMasksWhereCamerasLook(model, options.photos, 2.0 * pixel_scale, folder, estimate);
+  if (!made) {
+    summary.masks = kNoObjectToMask;
+    stage.Finish(false);
+    return {};
+  }
+  summary.masks = made->Describe();
   WriteFileAtomically(note, summary.masks + "\n");
   if (!Progress::Quiet()) std::fprintf(stderr, "reconstruct: masks %s\n", summary.masks.c_str());
   stage.Finish(false);
@@ -607,25 +608,22 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
 
   // Bundle.
   WorkspaceStage bundle_stage(workspace, "bundle", "", &proxy, summary.stages);
-  Provenance provenance;
-  provenance.command = "ulr reconstruct";
-  provenance.ulr_version = ULR_VERSION;
-  provenance.inputs = {options.photos.string()};
-  provenance.versions = {{"colmap", colmap.version + (colmap.cuda ? " (CUDA)" : " (no CUDA)")}};
-  provenance.options_json = nlohmann::json{{"camera_model", summary.camera_model},
-                                           {"tracks", summary.tracks},
-                                           {"matcher", summary.matcher},
-                                           {"features", summary.features},
-                                           {"masks", summary.masks},
-                                           {"max_reprojection_error_px", options.max_reprojection_error},
-                                           {"full_pixels_per_working_pixel", pixel_scale},
-                                           {"cameras", survey.groups.size()},
-                                           {"proxy", summary.proxy_route},
-                                           {"surface", options.surface},
-                                           {"registered", summary.registered},
-                                           {"photos", summary.photos},
-                                           {"holdout_every", options.holdout_every}}
-                                .dump();
+  const Provenance provenance =
+      CommandProvenance("ulr reconstruct", {options.photos.string()},
+                        nlohmann::json{{"camera_model", summary.camera_model},
+                                       {"tracks", summary.tracks},
+                                       {"matcher", summary.matcher},
+                                       {"features", summary.features},
+                                       {"masks", summary.masks},
+                                       {"max_reprojection_error_px", options.max_reprojection_error},
+                                       {"full_pixels_per_working_pixel", pixel_scale},
+                                       {"cameras", survey.groups.size()},
+                                       {"proxy", summary.proxy_route},
+                                       {"surface", options.surface},
+                                       {"registered", summary.registered},
+                                       {"photos", summary.photos},
+                                       {"holdout_every", options.holdout_every}}.dump(),
+                        {{"colmap", colmap.version + (colmap.cuda ? " (CUDA)" : " (no CUDA)")}});
   AtomicDirectory out(options.output, {options.force, {kBundleFileName}});
   WriteBundleFromColmap({&model, options.photos, masks, mesh, options.holdout_every, options.max_size},
                         out.staging(),
@@ -638,9 +636,7 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
     RefinementOptions refinement;
     refinement.seconds = options.refine_seconds;
     summary.refinement = RefineProxy(staged, out.staging(), refinement).Describe();
-    nlohmann::json recorded = nlohmann::json::parse(staged.provenance.options_json);
-    recorded["refinement"] = summary.refinement;
-    staged.provenance.options_json = recorded.dump();
+    RecordOption(staged.provenance, "refinement", summary.refinement);
     WriteBundle(staged, out.staging());
   }
   out.Commit();

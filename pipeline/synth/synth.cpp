@@ -29,6 +29,7 @@
 #include "render/context/headless_context.h"
 #include "render/gl/offscreen_target.h"
 #include "render/synthetic/synthetic_scene_renderer.h"
+#include "pipeline/provenance.h"
 
 namespace ulr {
 namespace fs = std::filesystem;
@@ -436,11 +437,9 @@ SynthSummary RunSynth(const SynthOptions& options) {
   WritePly(root / "mesh_gt.ply", object);
 
   const json options_json = OptionsJson(options);
-  bundle.provenance.command = "ulr synth";
-  bundle.provenance.ulr_version = ULR_VERSION;
-  bundle.provenance.options_json = options_json.dump();
   // The photos are rendered: the GL driver is the "camera" that made them.
-  bundle.provenance.versions = {{"opengl", context.Description()}};
+  bundle.provenance = CommandProvenance("ulr synth", {}, options_json.dump(),
+                                        {{"opengl", context.Description()}});
   WriteBundle(bundle, root / "bundle");
 
   json lights_json = json::array();

@@ -31,15 +31,12 @@ using Eigen::Vector2d;
 using Eigen::Vector3d;
 using testkit::TempDir;
 
-std::string FileBytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+using testkit::ReadText;
 
 std::map<std::string, std::string> TreeContents(const fs::path& root) {
   std::map<std::string, std::string> files;
   for (const auto& e : fs::recursive_directory_iterator(root)) {
-    if (e.is_regular_file()) files[fs::relative(e.path(), root).string()] = FileBytes(e.path());
+    if (e.is_regular_file()) files[fs::relative(e.path(), root).string()] = ReadText(e.path());
   }
   return files;
 }
@@ -80,7 +77,7 @@ TEST_F(SynthTest, SameSeedGivesIdenticalFiles) {
   c.output = tmp / "c";
   c.seed = 2;
   RunSynth(c);
-  EXPECT_NE(FileBytes(tmp / "a/photos/photo_000.png"), FileBytes(tmp / "c/photos/photo_000.png"));
+  EXPECT_NE(ReadText(tmp / "a/photos/photo_000.png"), ReadText(tmp / "c/photos/photo_000.png"));
 }
 
 TEST_F(SynthTest, WritesEveryProductAndAValidBundle) {
@@ -134,8 +131,8 @@ TEST_F(SynthTest, RealisticPhotoMasksErrByWhatTheSceneRecords) {
   for (size_t i = 0; i < scene["photos"].size(); ++i) {
     const nlohmann::json& p = scene["photos"][i];
     const std::string name = p["name"].get<std::string>() + ".png";
-    EXPECT_EQ(FileBytes(tmp / "exact/photos" / name), FileBytes(tmp / "realistic/photos" / name));
-    EXPECT_EQ(FileBytes(tmp / "exact/bundle/masks" / name), FileBytes(tmp / "realistic/bundle/masks" / name));
+    EXPECT_EQ(ReadText(tmp / "exact/photos" / name), ReadText(tmp / "realistic/photos" / name));
+    EXPECT_EQ(ReadText(tmp / "exact/bundle/masks" / name), ReadText(tmp / "realistic/bundle/masks" / name));
     const Image truth = ReadImage(tmp / "exact/photo_masks" / name);
     const Image drawn = ReadImage(tmp / "realistic/photo_masks" / name);
     const nlohmann::json& error = p["mask_error"];

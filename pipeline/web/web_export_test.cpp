@@ -26,6 +26,7 @@
 #include "tests/run_ulr.h"
 #include "tests/shared_scene.h"
 #include "tests/temp_dir.h"
+#include "tests/text_files.h"
 
 namespace ulr {
 namespace {
@@ -37,16 +38,13 @@ using testkit::Ulr;
 // The lumigraph tests' scene (made once per build).
 fs::path Scene() { return testkit::DenseJugScene(); }
 
-std::string ReadFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using testkit::ReadText;
 
 // A capture the page posted (RGBA bytes, bottom row first) as an sRGB image, top row first.
 Image ReadCapture(const fs::path& dir, int index) {
-  const nlohmann::json meta = nlohmann::json::parse(ReadFile(dir / ("capture_" + std::to_string(index) + ".json")));
+  const nlohmann::json meta = nlohmann::json::parse(ReadText(dir / ("capture_" + std::to_string(index) + ".json")));
   const int w = meta["width"], h = meta["height"];
-  const std::string bytes = ReadFile(dir / ("capture_" + std::to_string(index) + ".rgba"));
+  const std::string bytes = ReadText(dir / ("capture_" + std::to_string(index) + ".rgba"));
   EXPECT_EQ(bytes.size(), static_cast<size_t>(w) * h * 4);
   Image image(w, h, 3, 0.0f);
   for (int y = 0; y < h && bytes.size() == static_cast<size_t>(w) * h * 4; ++y) {
@@ -80,23 +78,23 @@ TEST(WebExport, ChromiumShowsWhatUlrRenderShows) {
       Ulr("-q export-web " + (scene / "bundle").string() + " " + web.string() +
           " --texture-size 160 --view-stride 1 --jpeg-quality 95");
   ASSERT_EQ(exported.exit_code, 0) << exported.output;
-  const nlohmann::json manifest = nlohmann::json::parse(ReadFile(web / "lumigraph.json"));
+  const nlohmann::json manifest = nlohmann::json::parse(ReadText(web / "lumigraph.json"));
   const size_t cameras = manifest["test_cameras"].size();
   ASSERT_GE(cameras, 2u);
   // The proxy is a glb other tools can read: the bundle's mesh, re-centred.
   const Bundle bundle = ReadBundle(scene / "bundle");
-  const GlbMesh glb = ParseGlb(ReadFile(web / "proxy.glb"), web / "proxy.glb");
+  const GlbMesh glb = ParseGlb(ReadText(web / "proxy.glb"), web / "proxy.glb");
   EXPECT_EQ(glb.mesh.faces.size(), bundle.mesh.faces.size());
   EXPECT_EQ(glb.mesh.vertices.size(), bundle.mesh.vertices.size());
 
   const fs::path captures = tmp / "captures";
   ASSERT_TRUE(CapturePage(web, captures, "--query 'test=1&modes=0,1,2&frames=2' --timeout 240"))
-      << ReadFile(captures / "chromium.log");
+      << ReadText(captures / "chromium.log");
 
   // The page logged nothing and asked for nothing but the folder's own files.
-  const nlohmann::json done = nlohmann::json::parse(ReadFile(captures / "done.json"));
+  const nlohmann::json done = nlohmann::json::parse(ReadText(captures / "done.json"));
   EXPECT_TRUE(done["logged"].empty()) << done.dump(1);
-  const nlohmann::json requests = nlohmann::json::parse(ReadFile(captures / "requests.json"));
+  const nlohmann::json requests = nlohmann::json::parse(ReadText(captures / "requests.json"));
   size_t views_fetched = 0;
   for (const auto& r : requests) {
     const std::string path = r["path"];
@@ -175,8 +173,8 @@ TEST(WebExport, WithoutWebGl2ThePageSaysSoAndServeBindsTheLoopbackOnly) {
 
   // The same page in a browser without WebGL2: a message, not a crash; nothing drawn.
   const fs::path captures = tmp / "captures";
-  ASSERT_TRUE(CapturePage(web, captures, "--extra-flag=--disable-webgl --timeout 120")) << ReadFile(captures / "chromium.log");
-  const nlohmann::json done = nlohmann::json::parse(ReadFile(captures / "done.json"));
+  ASSERT_TRUE(CapturePage(web, captures, "--extra-flag=--disable-webgl --timeout 120")) << ReadText(captures / "chromium.log");
+  const nlohmann::json done = nlohmann::json::parse(ReadText(captures / "done.json"));
   ASSERT_EQ(done["logged"].size(), 1u) << done.dump();
   EXPECT_NE(done["logged"][0].get<std::string>().find("no WebGL2"), std::string::npos) << done.dump();
   EXPECT_FALSE(fs::exists(captures / "capture_0.rgba"));
@@ -197,7 +195,7 @@ TEST(WebExport, TheBudgetHoldsAndOneTooSmallIsAnError) {
     if (e.is_regular_file()) folder += static_cast<double>(e.file_size());
   }
   EXPECT_LE(folder, budget_mb * 1e6);
-  const nlohmann::json m = nlohmann::json::parse(ReadFile(web / "lumigraph.json"));
+  const nlohmann::json m = nlohmann::json::parse(ReadText(web / "lumigraph.json"));
   const nlohmann::json& chosen = m["export"];
   EXPECT_LE(chosen["gpu_mib"].get<double>(), 8.0);
   EXPECT_EQ(m["views"].size(), chosen["views"].get<size_t>());

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "tests/fuzz/harnesses.h"
+#include "tests/text_files.h"
 
 namespace {
 
@@ -18,8 +19,7 @@ TEST(FuzzReplay, EveryCorpusInputIsAnsweredWithoutACrash) {
   for (const ulr::fuzz::Harness& h : ulr::fuzz::Harnesses()) {
     size_t inputs = 0;
     for (const auto& entry : fs::directory_iterator(corpora / h.name)) {
-      std::ifstream in(entry.path(), std::ios::binary);
-      const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+      const std::string bytes = ulr::testkit::ReadText(entry.path());
       // A harness lets only ulr::Error go; anything else escaping fails here.
       EXPECT_NO_THROW(h.run(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size())) << entry.path();
       ++inputs;
