@@ -1,5 +1,5 @@
 // The bad-input catalogue: one case per reader and per class of defect that an audit of
-// the `ulr` executable found (issue 13), each run as a user would run it. Every case
+// the `ulr` executable found, each run as a user would run it. Every case
 // spoils one thing in a copy of a good scene, runs one command and checks that ulr
 // exits 1 with a message naming the file (or option) and what is wrong, passes no
 // library text through raw, and leaves the disk exactly as it was: inputs byte for

@@ -168,7 +168,8 @@ int PickWithinBudget(const std::vector<BenchResult>& results, double budget_ms, 
 }
 
 BenchReport RunBench(const BenchOptions& options) {
-  CheckBlendOptions(options.blend, options.load);
+  options.blend.Check();
+  options.load.Check();
   if (options.repeats < 1 || options.repeats > 100) throw Error("--repeats: 1..100");
   if (!(options.budget_ms >= 0.0) || !(options.budget_mb >= 0.0)) throw Error("--budget-ms/--budget-mb: must be >= 0");
   for (const double b : options.budgets) {
@@ -232,11 +233,12 @@ BenchReport RunBench(const BenchOptions& options) {
     report.picked = PickWithinBudget(report.results, options.budget_ms, options.budget_mb);
     if (report.picked >= 0) {
       const BenchResult& r = report.results[static_cast<size_t>(report.picked)];
-      const BlendSettings& b = r.setting.blend;
+      LumigraphLoadOptions load = options.load;
+      load.texture_size = r.setting.texture_size;
+      load.view_stride = r.setting.view_stride;
+      // Every setting measured, the base's included, so that the command renders what was.
       report.picked_command = StrCat(
-          "ulr render ", options.bundle.string(), " OUT --mode ", BlendModeName(b.mode), " --max-dropped-weight ",
-          Number(b.max_dropped_weight), " --selection-tile ", b.selection_tile, " --texture-size ",
-          r.setting.texture_size, " --view-stride ", r.setting.view_stride, " --width ",
+          "ulr render ", options.bundle.string(), " OUT", BlendCommandLine(r.setting.blend, load), " --width ",
           std::max(16, static_cast<int>(std::lround(report.output_width * r.setting.output_scale))), " --height ",
           std::max(16, static_cast<int>(std::lround(report.output_height * r.setting.output_scale))));
     }

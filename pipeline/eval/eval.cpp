@@ -53,7 +53,8 @@ void CheckEvalOutputs(const EvalOptions& options) {
 }  // namespace
 
 EvalReport RunEval(const EvalOptions& options) {
-  CheckBlendOptions(options.blend, options.load);
+  options.blend.Check();
+  options.load.Check();
   CheckEvalOutputs(options);
   const Bundle bundle = ReadBundle(options.bundle);
   EvalReport report;

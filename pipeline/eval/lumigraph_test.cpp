@@ -333,7 +333,7 @@ TEST_F(LumigraphTest, AViewThatSeesNothingChangesNothing) {
   EXPECT_EQ(ra.data, rb.data);
 }
 
-// View selection (issue 15) is checked against the full loop on views that are hard
+// View selection is checked against the full loop on views that are hard
 // for it: the held-out views (the handle hides part of the body from some sources),
 // a source view itself and a hair beside it (the epipole), and a close-up.
 std::vector<BundleView> HardViews(const Bundle& bundle) {

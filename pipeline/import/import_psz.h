@@ -49,11 +49,9 @@ struct ImportPszOptions {
   // estimated from the undistorted photos as reconstruct estimates them (GrabCut seeded
   // by the points where the cameras look, proxy/mask_estimate.h), for the visual hull
   // and the bundle's views. "auto": for the triangulated points only, reconstruct's own
-  // route for points it made (on the synthetic 66-photo capture 1.07-1.11 dB below the truth
-  // with them, 4.10 dB without), not for the project's tie points, which make a proxy
-  // alone and need not be of one object on a background (dbat's c4040z, a test field
-  // filling its photos: held-out 25.5 dB alone, 16.0 dB with estimated masks).
-  // "always", "never".
+  // route for points it made, not for the project's tie points, which make a proxy alone
+  // and need not be of one object on a background (a test field filling its photos);
+  // both measured in docs/benchmarks.md. "always", "never".
   std::string estimate_masks = "auto";
   // A proxy from points: auto, poisson, visibility or visibility-poisson, as for
   // reconstruct (proxy/sparse_proxy.h, eval/proxy_choice.h)

@@ -190,7 +190,7 @@ PointProxy MeshProxyFromPoints(const ColmapInstallation& colmap, const PointProx
   HullVoting voting;  // its defaults: measured in docs/benchmarks.md ("Issue 12")
   // Estimated masks err where their offsets do not show it (a dot of the wall taken in,
   // a handle cut by a highlight), so they never earn the tighter share that agreeing
-  // masks get: 2.2-2.6 dB below the truth with it, 1.6-1.9 without (docs/benchmarks.md).
+  // masks get (it costs them held-out PSNR: docs/benchmarks.md).
   if (in.masks_estimated) voting.agreeing_share = voting.min_veto_share;
   if (!masks.empty()) {
     hull = AddVisualHull(model, ids, outside_masks, floor ? &*floor : nullptr, masks, std::stoi(threads), cloud,

@@ -18,55 +18,6 @@
 
 namespace ulr {
 
-BlendMode ParseBlendMode(const std::string& name) {
-  if (name == "improved" || name == "ulr") return BlendMode::kImproved;
-  if (name == "buehler") return BlendMode::kBuehler;
-  if (name == "diffuse") return BlendMode::kDiffuse;
-  throw Error(StrCat("--mode: unknown blending mode '", name, "' (improved, buehler, diffuse)"));
-}
-
-std::string BlendModeName(BlendMode mode) {
-  switch (mode) {
-    case BlendMode::kImproved: return "improved";
-    case BlendMode::kBuehler: return "buehler";
-    case BlendMode::kDiffuse: return "diffuse";
-  }
-  return "?";
-}
-
-Fallback ParseFallback(const std::string& name) {
-  if (name == "nearest") return Fallback::kNearestView;
-  if (name == "mesh") return Fallback::kMeshColor;
-  if (name == "transparent") return Fallback::kTransparent;
-  throw Error(StrCat("--fallback: unknown '", name, "' (nearest, mesh, transparent)"));
-}
-
-void CheckBlendOptions(const BlendSettings& blend, const LumigraphLoadOptions& load) {
-  // Written as !(in range), so that NaN fails too.
-  if (blend.alpha != 0.0 && !(blend.alpha >= 1.0 && blend.alpha <= 1e4)) {
-    throw Error("--alpha: must be in [1, 10000] (or 0 for automatic)");
-  }
-  if (blend.k < 1 || blend.k > 16) throw Error("--k: must be 1..16");
-  if (!(blend.depth_epsilon >= 0.0 && blend.depth_epsilon <= 0.5)) {
-    throw Error(StrCat("--depth-tolerance: must be in [0, 0.5] (a share of the depth), not ", blend.depth_epsilon));
-  }
-  if (!(blend.border_fade >= 0.0 && blend.border_fade <= 0.5)) {
-    throw Error(StrCat("--border-fade: must be in [0, 0.5] (a share of the view's short side), not ", blend.border_fade));
-  }
-  if (!(blend.max_dropped_weight >= 0.0 && blend.max_dropped_weight <= 0.5)) {
-    throw Error(StrCat("--max-dropped-weight: must be in [0, 0.5] (a share of a pixel's weight), not ",
-                       blend.max_dropped_weight));
-  }
-  if (blend.selection_tile != 0 && (blend.selection_tile < 4 || blend.selection_tile > 256)) {
-    throw Error(StrCat("--selection-tile: must be 0 (no selection) or 4..256 pixels, not ", blend.selection_tile));
-  }
-  if (load.texture_size < 16 || load.texture_size > 16384) throw Error("--texture-size: 16..16384");
-  if (load.view_stride < 1 || load.view_stride > 1000) throw Error("--view-stride: 1..1000");
-  if (!(load.gpu_memory_mib > 0 && std::isfinite(load.gpu_memory_mib))) {
-    throw Error("--gpu-memory: must be a finite number of MiB above 0");
-  }
-}
-
 void RenderOptions::Check() const {
   if (frames < 1 || frames > 3600) throw Error("--frames: must be 1..3600");
   if (width < 16 || height < 16 || width > 8192 || height > 8192) {
@@ -74,7 +25,8 @@ void RenderOptions::Check() const {
   }
   if (!(std::abs(elevation_deg) < 90.0)) throw Error("--elevation: must be in (-90, 90) degrees");
   if (format != "png" && format != "exr") throw Error("--format: png or exr");
-  CheckBlendOptions(blend, load);
+  blend.Check();
+  load.Check();
 }
 
 RenderSummary RunRender(const RenderOptions& options) {

@@ -35,13 +35,4 @@ struct RenderSummary {
 
 RenderSummary RunRender(const RenderOptions& options);
 
-// The blending and GPU options `ulr render` and `ulr eval` share, each finite and in its
-// documented range; throws ulr::Error naming the option.
-void CheckBlendOptions(const BlendSettings& blend, const LumigraphLoadOptions& load);
-
-// "improved", "buehler", "diffuse" <-> BlendMode; "nearest", "mesh", "transparent" <-> Fallback.
-BlendMode ParseBlendMode(const std::string& name);
-std::string BlendModeName(BlendMode mode);
-Fallback ParseFallback(const std::string& name);
-
 }  // namespace ulr

@@ -55,17 +55,17 @@ struct Viewer {
   LumigraphRenderer& renderer;
   WindowContext& window;
   BlendSettings blend;
-  OrbitState orbit;
-  bool frusta;
+  OrbitState orbit{};
+  bool frusta = false;
   bool snapped = false;      // showing a source view's exact camera
-  Rigid3 snapped_pose;
-  PinholeCamera snapped_camera;
+  Rigid3 snapped_pose{};
+  PinholeCamera snapped_camera{};
   bool recording = false;
-  std::vector<CameraPathFrame> recorded;
+  std::vector<CameraPathFrame> recorded{};
   int screenshots = 0;
   double last_x = 0, last_y = 0;
   bool dragging_orbit = false, dragging_pan = false;
-  FrameRateGovernor governor;
+  FrameRateGovernor governor{};
   double Now() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
   }
@@ -106,7 +106,8 @@ struct Viewer {
       path = name;
     }
     WriteImage(path, pixels);
-    std::fprintf(stderr, "view: screenshot %s\n", path.string().c_str());
+    std::fprintf(stderr, "view: screenshot %s (these settings: ulr render %s OUT%s)\n", path.string().c_str(),
+                 options.bundle.string().c_str(), BlendCommandLine(blend, options.load).c_str());
   }
 
   void ToggleRecording() {
@@ -180,7 +181,7 @@ struct Viewer {
                                 50.0 * bundle.scene.radius);
   }
 
-  std::string status;  // the status line, shown on screen and in the title bar
+  std::string status{};  // the status line, shown on screen and in the title bar
   TextOverlay* overlay = nullptr;
 
   double drawn_scale = 1.0;  // share of the window's size the last frame was drawn at
@@ -248,6 +249,8 @@ void MeasureOrbit(Viewer& viewer, WindowContext& window, int frames) {
 }  // namespace
 
 void RunViewer(const ViewerOptions& options) {
+  options.blend.Check();
+  options.load.Check();
   const Bundle bundle = ReadBundle(options.bundle);
   std::vector<CameraPathFrame> path;
   if (!options.play.empty()) path = ReadCameraPath(options.play);
@@ -256,8 +259,8 @@ void RunViewer(const ViewerOptions& options) {
   WindowContext window({width, height, "ulr view", true, path.empty()});
   LumigraphRenderer renderer(bundle, options.bundle, options.load);
 
-  Viewer viewer{options, bundle, renderer, window, options.blend, {}, options.frusta,
-                false, {}, {}, false, {}, 0, 0.0, 0.0, false, false, {}, {}, nullptr};
+  Viewer viewer{.options = options, .bundle = bundle, .renderer = renderer, .window = window, .blend = options.blend,
+                .frusta = options.frusta};
   viewer.governor = FrameRateGovernor(FrameRateGovernorOptions{options.target_fps, 0.125, 0.25});
   viewer.orbit.target = bundle.scene.center;
   viewer.orbit.distance = kOrbitDistanceInRadii * bundle.scene.radius;

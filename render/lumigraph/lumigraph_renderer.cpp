@@ -153,7 +153,7 @@ struct LumigraphRenderer::Gpu {
 LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem::path& directory,
                                      const LumigraphLoadOptions& options)
     : gpu_origin_(bundle.scene.center), scene_(bundle.scene) {
-  if (options.view_stride < 1) throw Error("lumigraph: the view stride must be at least 1");
+  options.Check();
   const std::vector<BundleView> views = EveryNthView(bundle.views, options.view_stride);
   if (views.empty()) throw Error("lumigraph: the bundle has no views");
   GLint max_layers = 0, max_size = 0;
@@ -252,15 +252,8 @@ void LumigraphRenderer::DrawFrusta(const PinholeCamera& camera, const Rigid3& ca
 
 void LumigraphRenderer::Draw(const PinholeCamera& camera, const Rigid3& cam_from_local,
                              const BlendSettings& settings) {
-  if (settings.k < 1 || settings.k > 16) throw Error("lumigraph: k must be 1..16");
+  settings.Check();
   const double alpha = settings.alpha > 0.0 ? settings.alpha : auto_alpha_;
-  if (!(alpha >= 1.0 && alpha <= 1e4)) throw Error("lumigraph: alpha must be in [1, 10000]");
-  if (!(settings.max_dropped_weight >= 0.0 && settings.max_dropped_weight <= 0.5)) {
-    throw Error("lumigraph: the dropped-weight budget must be in [0, 0.5]");
-  }
-  if (settings.selection_tile != 0 && (settings.selection_tile < 4 || settings.selection_tile > 256)) {
-    throw Error("lumigraph: the selection tile must be 0 (no selection) or 4..256 pixels");
-  }
   if (!gpu_->target || gpu_->target->width() != camera.width || gpu_->target->height() != camera.height) {
     gpu_->target = std::make_unique<OffscreenTarget>(camera.width, camera.height);
     gpu_->geometry = std::make_unique<GeometryBuffer>(camera.width, camera.height);

@@ -13,52 +13,10 @@
 
 #include "io/bundle/bundle.h"
 #include "io/image/image.h"
+#include "render/lumigraph/blend_settings.h"
 #include "render/lumigraph/view_layers.h"
 
 namespace ulr {
-
-enum class BlendMode : int {
-  kImproved = 0,  // Berrier et al.: w = 1/(1 - c^alpha) - 1 over all views
-  kBuehler = 1,   // Buehler et al. 2001: k nearest by angle, w = 1/penalty - 1/thresh
-  kDiffuse = 2,   // view-independent: weights by alignment with the surface normal
-};
-
-enum class Fallback : int {
-  kNearestView = 0,  // where no view has weight: the nearest unoccluded view that sees p
-  kMeshColor = 1,    // the bare, grey-shaded proxy
-  kTransparent = 2,  // alpha 0
-};
-
-// Per-frame settings (what `ulr view` changes live).
-struct BlendSettings {
-  BlendMode mode = BlendMode::kImproved;
-  double alpha = 0.0;             // exponent of the improved weight; 0 = automatic
-  int k = 4;                      // Buehler's k nearest views (1..16)
-  bool occlusion = true;          // per-view depth test
-  double depth_epsilon = 0.005;   // relative depth tolerance of the occlusion test
-  double border_fade = 0.04;      // fade width at image borders, fraction of the short side
-  Fallback fallback = Fallback::kNearestView;
-  // View selection (issue 15): the largest share of a pixel's weight that the views
-  // dropped from its tile's list may carry; a colour moves by at most this. 0: only views
-  // that cannot weigh anything there are dropped, and the picture is the exact blend's,
-  // bit for bit. Buehler's k nearest is always exact; diffuse never selects.
-  double max_dropped_weight = 0.01;
-  // Output pixels per side of a selection tile; 0: no selection, every pixel loops over
-  // every view (the renderer before issue 15).
-  int selection_tile = 16;
-};
-
-// Load-time options: what goes to the GPU.
-struct LumigraphLoadOptions {
-  int texture_size = 1024;       // longest side of a view on the GPU (never upscaled)
-  double gpu_memory_mib = 2048;  // budget for colour + depth: texture_size shrinks to fit
-  // Load every Nth of the bundle's views (1: all): a sparser light field for less memory
-  // and time; the automatic alpha follows the sparser capture.
-  int view_stride = 1;
-  // Applied to each view's layer before upload; empty: none. `ulr export-web` passes
-  // the JPEG round trip of what it ships, to measure what a browser will show.
-  LayerFilter layer_filter;
-};
 
 // GPU memory the views take at a texture size: RGBA8 with mipmaps plus R32F depth.
 struct GpuMemoryEstimate {

@@ -1,4 +1,4 @@
-// The view-selection pass (issue 15): after the depth pre-pass, each output tile's
+// The view-selection pass: after the depth pre-pass, each output tile's
 // list of the views that can matter there (tile_selection.h), for the blend to loop
 // over instead of every view. A first step on the CPU: the depth is read back and the
 // lists uploaded each frame (a compute pass would keep it on the GPU).

@@ -1,4 +1,4 @@
-// Per-tile view lists for the blend (issue 15): from the depth pre-pass, the ball that
+// Per-tile view lists for the blend: from the depth pre-pass, the ball that
 // holds each output tile's visible points, and the views that can matter there
 // (view_selection.h proves which). GL-free; the selection pass (selection_pass.h)
 // reads the depth back and uploads what this computes.

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "io/bundle/bundle.h"
+#include "io/image/image.h"
 #include "render/gl/gl_objects.h"
 
 namespace ulr {

@@ -1,5 +1,5 @@
 // Which source views can matter over a tile of the output, with a proof: the maths of
-// view selection (issue 15), GL-free so that tests check it against brute force.
+// view selection, GL-free so that tests check it against brute force.
 //
 // A tile's visible surface points P lie in a ball (centre b, radius r: the tile's
 // bounding box from the depth pre-pass). The improved weight of view i at P depends on

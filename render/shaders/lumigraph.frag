@@ -2,7 +2,7 @@
 // (lumigraph_blend.glsl, prepended) with the cameras and tile lists in storage buffers,
 // view selection per tile, and one full-screen pass over the pre-pass's geometry buffer.
 //
-// View selection (ULR_SELECTION, issue 15): each 16x16 tile of the output has a list of
+// View selection (ULR_SELECTION): each 16x16 tile of the output has a list of
 // the views that can matter there (render/lumigraph/tile_selection.h) and a bound on
 // the weight of those it dropped. A pixel blends its tile's list; where its own kept
 // weight K is too small against the dropped bound D for D / (D + K) to stay within the

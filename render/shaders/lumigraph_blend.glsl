@@ -19,7 +19,7 @@
 // 1 - c comes from the half-angle, |u - v|^2 / 2, with no cancellation; normalization
 // is an online log-sum-exp, so no weight underflows or overflows for a in [1, 1e4].
 //
-// View selection (ULR_SELECTION, issue 15): each 16x16 tile of the output has a list of
+// View selection (ULR_SELECTION): each 16x16 tile of the output has a list of
 // the views that can matter there (render/lumigraph/tile_selection.h) and a bound on
 // the weight of those it dropped. A pixel blends its tile's list; where its own kept
 // weight K is too small against the dropped bound D for D / (D + K) to stay within the
