@@ -307,6 +307,379 @@ ProxyMasks EstimateMasksUnlessGiven(const ColmapModel& model, const ReconstructO
   return {folder, stage.key(), true};
 }
 
+// What every stage of one reconstruction shares.
+struct ReconstructRun {
+  const ReconstructOptions& options;
+  const PhotoSurvey& survey;
+  const ColmapInstallation& colmap;
+  fs::path workspace;  // absolute: every path COLMAP is given inside it is spelled one way
+  std::string threads;
+  fs::path database;
+  ReconstructSummary& summary;
+};
+
+// A length in working-size pixels as COLMAP is given it: in full-size pixels.
+std::string FullPixels(double working_pixels, double pixel_scale) {
+  return std::to_string(working_pixels * pixel_scale);
+}
+
+struct Features {
+  WorkspaceStage stage;
+  std::vector<FeatureRun> runs;
+  fs::path masks;            // --mask-features: the photos' masks as COLMAP reads them; else empty
+  double pixel_scale = 1.0;  // full-size pixels per working-size pixel
+};
+
+Features ExtractFeaturesStage(const ReconstructRun& run) {
+  const ReconstructOptions& options = run.options;
+  ReconstructSummary& summary = run.summary;
+  const fs::path feature_masks = options.mask_features ? run.workspace / "feature_masks" : fs::path();
+  std::vector<FeatureRun> feature_runs = PlanFeatureRuns(run.survey, options, run.database, run.workspace, "",
+                                                         feature_masks, options.working_size, 0, run.threads);
+  // Masks enter the features only through --mask-features: otherwise a user who fixes
+  // a mask reruns the proxy, not the whole reconstruction.
+  std::string feature_inputs = options.mask_features ? summary.masks + "\n" : std::string("\n");
+  for (const FeatureRun& r : feature_runs) feature_inputs += Join(r.Args()) + Join(r.group->photos);
+  feature_inputs += "\nthe cap held (KeepCoarsestFeatures)";  // features of earlier versions passed it
+  const std::string tool = StrCat("colmap ", run.colmap.version, run.colmap.cuda ? " CUDA" : "", "\n");
+  WorkspaceStage features(run.workspace, "features", tool + feature_inputs, nullptr, summary.stages);
+  const bool features_done = features.Done() && fs::exists(run.database);
+  const fs::path features_note = run.workspace / "features.txt";
+  if (!features_done || !fs::exists(features_note)) {
+    if (options.mask_features) WriteFeatureMasks(run.survey, options, run.workspace);
+    const fs::path log = run.workspace / "feature_extractor.log";
+    fs::remove(log);
+    ExtractFeatures(run.colmap, feature_runs, run.database, log, "features");
+    // At most twice: 0.0067 -> 0.0033 -> 0.002.
+    for (int retry = 0; retry < 2 && LowerStarvedThresholds(run.database, feature_runs); ++retry) {
+      ExtractFeatures(run.colmap, feature_runs, run.database, log, "features (lower threshold)");
+    }
+    WriteFileAtomically(features_note, DescribeFeatures(run.database, feature_runs) + "\n");
+  }
+  features.Finish(features_done);
+  {
+    std::ifstream in(features_note);
+    std::getline(in, summary.features);
+  }
+  if (!Progress::Quiet()) std::fprintf(stderr, "reconstruct: features %s\n", summary.features.c_str());
+  const double pixel_scale = FullPixelsPerWorkingPixel(feature_runs);
+  return {std::move(features), std::move(feature_runs), feature_masks, pixel_scale};
+}
+
+// auto: every pair for few photos, a plan from a first pass for more, the vocabulary tree
+// for many; every pair where a plan or a tree cannot work.
+std::string MatchingRoute(const ReconstructRun& run) {
+  const std::vector<std::string>& photos = run.survey.photos;
+  std::string route = run.options.matcher;
+  if (route == "auto") {
+    route = photos.size() <= kMaxExhaustivePhotos ? "exhaustive"
+            : photos.size() <= kMaxPlannedPhotos  ? "plan"
+                                                  : "vocab-tree";
+  }
+  // COLMAP's pair list separates names by a space.
+  const bool names_with_spaces = std::any_of(photos.begin(), photos.end(), [](const std::string& p) {
+    return p.find(' ') != std::string::npos;
+  });
+  if (route == "plan" && names_with_spaces) {
+    std::fprintf(stderr, "reconstruct: photo names with spaces: matching every pair instead of a plan\n");
+    route = "exhaustive";
+  }
+  if (route == "vocab-tree" && VocabularyTreeWords(run.database, photos.size()) < 256) {
+    std::fprintf(stderr, "reconstruct: too few features for a vocabulary tree; matching every pair\n");
+    route = "exhaustive";
+  }
+  return route;
+}
+
+WorkspaceStage MatchStage(const ReconstructRun& run, const Features& features) {
+  const ReconstructOptions& options = run.options;
+  ReconstructSummary& summary = run.summary;
+  const std::vector<std::string>& photos = run.survey.photos;
+  const std::string route = MatchingRoute(run);
+  const size_t visual_words = route == "vocab-tree" ? VocabularyTreeWords(run.database, photos.size()) : 0;
+  const std::vector<std::string> sift_args = {"--database_path", run.database.string(), "--SiftMatching.use_gpu", "0",
+                                              "--SiftMatching.guided_matching", "1",
+                                              "--SiftMatching.num_threads", run.threads,
+                                              "--SiftMatching.max_error", FullPixels(4.0, features.pixel_scale)};  // COLMAP's 4 px
+  const fs::path vocab_tree = run.workspace / "vocab_tree.bin";
+  const fs::path pair_list = run.workspace / "matching_pairs.txt";
+  std::vector<std::string> match_args = sift_args;
+  if (route == "exhaustive") {
+    // Small blocks: the same pairs, but progress in finer steps.
+    match_args.insert(match_args.end(), {"--ExhaustiveMatching.block_size", "10"});
+  } else if (route == "plan") {
+    match_args.insert(match_args.end(), {"--match_type", "pairs"});  // the list: per chunk, below
+  } else {
+    match_args.insert(match_args.end(), {"--VocabTreeMatching.vocab_tree_path", vocab_tree.string(),
+                                         "--VocabTreeMatching.num_images", std::to_string(kVocabTreeNeighbours)});
+  }
+  WorkspaceStage matching(run.workspace, "matching", route + "\n" + Join(match_args), &features.stage, summary.stages);
+  const bool matching_done = matching.Done();
+  const size_t all_pairs = photos.size() * (photos.size() - 1) / 2;
+  if (route == "exhaustive") summary.matcher = StrCat("exhaustive (", all_pairs, " pairs), guided");
+  if (route == "vocab-tree") {
+    summary.matcher = StrCat("vocabulary tree trained on ", std::min<size_t>(photos.size(), kVocabTreeTrainingPhotos),
+                             " photos, ", kVocabTreeNeighbours, " nearest per photo, guided");
+  }
+  if (matching_done && route == "plan") {
+    std::ifstream in(run.workspace / "matching_plan.txt");
+    std::getline(in, summary.matcher);
+  }
+  if (!matching_done) {
+    ClearColmapMatches(run.database);  // matchers skip pairs that have matches: other options would not apply
+    if (route == "exhaustive") {
+      const size_t blocks = (photos.size() + 9) / 10;
+      const LogProgress progress = MatchingProgress("matching (blocks)", blocks * blocks);
+      RunColmap(run.colmap, "exhaustive_matcher", match_args, run.workspace / "exhaustive_matcher.log", &progress);
+    } else if (route == "plan") {
+      if (options.mask_features && !fs::is_directory(features.masks)) WriteFeatureMasks(run.survey, options, run.workspace);
+      summary.matcher = MatchByPlan(run.colmap, run.survey, options, run.workspace, run.database, features.masks,
+                                    pair_list, match_args, run.threads);
+      WriteFileAtomically(run.workspace / "matching_plan.txt", summary.matcher + "\n");
+    } else {
+      RunColmap(run.colmap, "vocab_tree_builder",
+                {"--database_path", run.database.string(), "--vocab_tree_path", vocab_tree.string(),
+                 "--num_visual_words", std::to_string(visual_words),
+                 // COLMAP 3.8 refuses a sample larger than the photos.
+                 "--max_num_images", std::to_string(std::min<size_t>(photos.size(), kVocabTreeTrainingPhotos))},
+                run.workspace / "vocab_tree_builder.log");
+      const LogProgress progress = MatchingProgress("matching (photos)", photos.size());
+      RunColmap(run.colmap, "vocab_tree_matcher", match_args, run.workspace / "vocab_tree_matcher.log", &progress);
+    }
+  }
+  matching.Finish(matching_done);
+  return matching;
+}
+
+struct Mapping {
+  WorkspaceStage stage;
+  ColmapModel model;                    // the largest model, of the first run or the relaxed retry
+  std::vector<std::string> tolerances;  // the mapper's reprojection tolerances, as given to COLMAP
+};
+
+// Which photos the mapper placed; an error when it placed under half of them.
+void CheckRegistration(const ReconstructRun& run, const ColmapModel& model) {
+  ReconstructSummary& summary = run.summary;
+  const std::vector<std::string>& photos = run.survey.photos;
+  if (model.images.empty()) {
+    throw Error(StrCat("reconstruct: COLMAP registered none of the ", photos.size(), " photos (logs in ",
+                       run.workspace.string(), "); try more overlap between photos, more texture, or masks"));
+  }
+  summary.registered = static_cast<int>(model.images.size());
+  std::set<std::string> registered;
+  for (const auto& [id, image] : model.images) registered.insert(image.name);
+  for (const std::string& p : photos) {
+    if (!registered.count(p)) summary.unregistered.push_back(p);
+  }
+  if (summary.registered * 2 < summary.photos) {
+    throw Error(StrCat("reconstruct: COLMAP registered only ", summary.registered, " of ", summary.photos,
+                       " photos; left out: ", summary.unregistered.front(), " and ",
+                       summary.unregistered.size() - 1, " more (logs in ", run.workspace.string(),
+                       "); try more overlap, masks, or fewer reflective views"));
+  }
+  if (!summary.unregistered.empty()) {
+    std::string names;
+    for (size_t i = 0; i < summary.unregistered.size() && i < 10; ++i) names += " " + summary.unregistered[i];
+    std::fprintf(stderr, "reconstruct: %zu photos not registered:%s%s\n", summary.unregistered.size(),
+                 names.c_str(), summary.unregistered.size() > 10 ? " ..." : "");
+  }
+}
+
+Mapping MapStage(const ReconstructRun& run, const WorkspaceStage& matching, double pixel_scale) {
+  const ReconstructOptions& options = run.options;
+  const std::vector<std::string>& photos = run.survey.photos;
+  const fs::path sparse = run.workspace / "sparse";
+  const fs::path relaxed = run.workspace / "sparse_relaxed";
+  const auto scaled = [&](double working_pixels) { return FullPixels(working_pixels, pixel_scale); };
+  // COLMAP's defaults (4 px to start and merge tracks, 12 px for a new photo's pose),
+  // in working-size pixels.
+  const std::vector<std::string> tolerances = {
+      "--Mapper.filter_max_reproj_error", scaled(options.max_reprojection_error), "--Mapper.init_max_error", scaled(4.0),
+      "--Mapper.abs_pose_max_error", scaled(12.0), "--Mapper.tri_merge_max_reproj_error", scaled(4.0),
+      "--Mapper.tri_complete_max_reproj_error", scaled(4.0)};
+  WorkspaceStage mapping(run.workspace, "mapping", Join(tolerances), &matching, run.summary.stages);
+  const bool mapping_done = mapping.Done();
+  if (!mapping_done) {
+    const auto map = [&](const fs::path& out, std::vector<std::string> extra, const char* log) {
+      fs::remove_all(out);
+      fs::create_directories(out);
+      std::vector<std::string> args = {"--database_path", run.database.string(), "--image_path",
+                                       fs::absolute(options.photos).lexically_normal().string(), "--output_path", out.string(),
+                                       "--Mapper.num_threads", run.threads};
+      // Reflections give matches that fit no single 3-D point; COLMAP's 4 px filter lets
+      // them bend the poses (hence --max-reprojection-error, 1.5 px).
+      args.insert(args.end(), tolerances.begin(), tolerances.end());
+      args.insert(args.end(), extra.begin(), extra.end());
+      try {
+        const LogProgress progress = MappingProgress(photos.size());
+        RunColmap(run.colmap, "mapper", args, run.workspace / log, &progress);
+      } catch (const Error& e) {
+        std::fprintf(stderr, "reconstruct: %s\n", e.what());  // a relaxed retry may still succeed
+      }
+    };
+    map(sparse, {}, "mapper.log");
+    if (LargestModel(sparse).images.size() * 100 < photos.size() * 95) {
+      std::fprintf(stderr, "reconstruct: mapper registered %zu of %zu photos; retrying with relaxed "
+                           "initial-pair settings\n", LargestModel(sparse).images.size(), photos.size());
+      map(relaxed, {"--Mapper.init_min_tri_angle", "8", "--Mapper.init_min_num_inliers", "50",
+                    "--Mapper.abs_pose_min_num_inliers", "15", "--Mapper.abs_pose_min_inlier_ratio", "0.15"},
+          "mapper_relaxed.log");
+    }
+  }
+  ColmapModel model = LargestModel(sparse);
+  if (ColmapModel retry = LargestModel(relaxed); retry.images.size() > model.images.size()) model = std::move(retry);
+  mapping.Finish(mapping_done);
+  CheckRegistration(run, model);
+  return {std::move(mapping), std::move(model), tolerances};
+}
+
+struct Intrinsics {
+  WorkspaceStage stage;
+  ColmapModel model;  // the final cameras and points
+  fs::path folder;    // where the final model is written, in COLMAP's binary format
+};
+
+// The simplest camera model the residuals ask for, then the tracks the last adjustment
+// can trust.
+Intrinsics IntrinsicsStage(const ReconstructRun& run, Mapping mapping) {
+  const ReconstructOptions& options = run.options;
+  ReconstructSummary& summary = run.summary;
+  ColmapModel model = std::move(mapping.model);
+  const fs::path final_model = run.workspace / "sparse_final";
+  const std::string intrinsics_key = options.camera_model + (options.filter_tracks ? " tracks filtered" : "");
+  WorkspaceStage intrinsics(run.workspace, "intrinsics", intrinsics_key, &mapping.stage, summary.stages);
+  const bool intrinsics_done = intrinsics.Done() && fs::exists(final_model / "cameras.bin") &&
+                               fs::exists(run.workspace / "camera_model.txt") && fs::exists(run.workspace / "tracks.txt");
+  if (intrinsics_done) {
+    model = ReadColmapModel(final_model);
+    std::ifstream in(run.workspace / "camera_model.txt");
+    std::getline(in, summary.camera_model);
+    std::ifstream tracks(run.workspace / "tracks.txt");
+    std::getline(tracks, summary.tracks);
+  } else {
+    // The principal point moves only where the chosen model moved it: where the richer
+    // models were refused, it is because it wandered (a tilt every camera shares).
+    bool principal_point_refined = false;
+    if (options.camera_model == "auto") {
+      const CameraModelChoice choice = SelectCameraModel(model, run.colmap, run.workspace);
+      summary.camera_model = choice.Reason();
+      principal_point_refined = choice.trials.size() > 1 && choice.trials[1].accepted;
+    } else {
+      summary.camera_model = options.camera_model + ": as asked (--camera-model)";
+    }
+    if (options.filter_tracks) {
+      // Triangulated with the mapper's tolerances, so the points are the mapper's kind.
+      std::vector<std::string> args = {"--Mapper.num_threads", run.threads};
+      args.insert(args.end(), mapping.tolerances.begin(), mapping.tolerances.end());
+      const Retriangulation again{run.database, fs::absolute(options.photos).lexically_normal(), args};
+      TrackFilter track_filter;
+      track_filter.refine_principal_point = principal_point_refined;
+      summary.tracks = TightenTracks(model, run.colmap, run.workspace, again, track_filter).Describe();
+    } else {
+      summary.tracks = "as mapped";
+    }
+    fs::remove_all(final_model);
+    WriteColmapBinary(model, final_model);
+    WriteFileAtomically(run.workspace / "camera_model.txt", summary.camera_model + "\n");
+    WriteFileAtomically(run.workspace / "tracks.txt", summary.tracks + "\n");
+  }
+  if (!Progress::Quiet()) std::fprintf(stderr, "reconstruct: camera model %s\n", summary.camera_model.c_str());
+  intrinsics.Finish(intrinsics_done);
+  return {std::move(intrinsics), std::move(model), final_model};
+}
+
+struct Proxy {
+  WorkspaceStage stage;
+  ProxyMasks masks;
+  TriangleMesh mesh;
+  std::optional<ProxyAlternative> cut;  // --surface auto: the visibility cut's surface, to choose from
+};
+
+// The masks (given or estimated), then the proxy: --mesh, or made from the points.
+Proxy ProxyStage(const ReconstructRun& run, const Intrinsics& intrinsics, double pixel_scale) {
+  const ReconstructOptions& options = run.options;
+  ReconstructSummary& summary = run.summary;
+  ProxyMasks masks = EstimateMasksUnlessGiven(intrinsics.model, options, run.workspace, pixel_scale,
+                                              std::stoi(run.threads), &intrinsics.stage, summary);
+  const std::string proxy_inputs = options.mesh.empty()
+                                       ? StrCat("poisson\n", masks.key, "\n", options.proxy,
+                                                options.surface == "poisson" ? "" : "\n" + options.surface)
+                                       : "mesh " + fs::absolute(options.mesh).lexically_normal().string();
+  Proxy out{WorkspaceStage(run.workspace, "proxy", proxy_inputs, &intrinsics.stage, summary.stages), std::move(masks),
+            {}, std::nullopt};
+  bool proxy_reused = options.mesh.empty();  // until poisson_mesher has to run
+  if (!options.mesh.empty()) {
+    out.mesh = ReadPly(options.mesh);
+    summary.proxy_route = "--mesh " + options.mesh.string();
+  } else {
+    const bool dense = options.proxy == "dense" || (options.proxy == "auto" && run.colmap.cuda);
+    PointProxyInputs in;
+    in.model = &intrinsics.model;
+    if (dense) {
+      in.dense = DenseStereoPoints(run.colmap, intrinsics.folder, fs::absolute(options.photos).lexically_normal(),
+                                   run.workspace, 2000);
+    }
+    in.masks = out.masks.folder;
+    in.masks_estimated = out.masks.estimated;
+    in.max_error_px = 2.0 * pixel_scale;
+    in.threads = std::stoi(run.threads);
+    in.workspace = run.workspace;
+    in.reuse = out.stage.Done();
+    in.surface = ParseProxySurface(options.surface);
+    PointProxy point_proxy = MeshProxyFromPoints(run.colmap, in);
+    proxy_reused = !point_proxy.ran;
+    out.mesh = std::move(point_proxy.mesh);
+    summary.proxy_route = point_proxy.route;
+    if (point_proxy.cut) out.cut = ProxyAlternative{"visibility", std::move(*point_proxy.cut), point_proxy.cut_route};
+  }
+  out.stage.Finish(proxy_reused);
+  return out;
+}
+
+// The undistorted photos, their masks and the proxy as the bundle, atomically; with
+// --surface auto the surface its photos prefer, with --refine-seconds the proxy refined.
+void BundleStage(const ReconstructRun& run, const Intrinsics& intrinsics, Proxy& proxy, double pixel_scale) {
+  const ReconstructOptions& options = run.options;
+  ReconstructSummary& summary = run.summary;
+  WorkspaceStage bundle_stage(run.workspace, "bundle", "", &proxy.stage, summary.stages);
+  const Provenance provenance =
+      CommandProvenance("ulr reconstruct", {options.photos.string()},
+                        nlohmann::json{{"camera_model", summary.camera_model},
+                                       {"tracks", summary.tracks},
+                                       {"matcher", summary.matcher},
+                                       {"features", summary.features},
+                                       {"masks", summary.masks},
+                                       {"max_reprojection_error_px", options.max_reprojection_error},
+                                       {"full_pixels_per_working_pixel", pixel_scale},
+                                       {"cameras", run.survey.groups.size()},
+                                       {"proxy", summary.proxy_route},
+                                       {"surface", options.surface},
+                                       {"registered", summary.registered},
+                                       {"photos", summary.photos},
+                                       {"holdout_every", options.holdout_every}}.dump(),
+                        {{"colmap", run.colmap.version + (run.colmap.cuda ? " (CUDA)" : " (no CUDA)")}});
+  AtomicDirectory out(options.output, {options.force, {kBundleFileName}});
+  WriteBundleFromColmap({&intrinsics.model, options.photos, proxy.masks.folder, proxy.mesh, options.holdout_every,
+                         options.max_size},
+                        out.staging(), provenance);
+  if (proxy.cut) {
+    summary.surface_choice = KeepTheProxyThePhotosPrefer(out.staging(), "poisson", std::move(*proxy.cut), summary.proxy_route);
+  }
+  summary.refinement = "not run";
+  if (options.refine_seconds > 0 && options.mesh.empty()) {
+    // On the undistorted bundle: pinhole views, their masks, the re-centred frame.
+    Bundle staged = ReadBundle(out.staging());
+    RefinementOptions refinement;
+    refinement.seconds = options.refine_seconds;
+    summary.refinement = RefineProxy(staged, out.staging(), refinement).Describe();
+    RecordOption(staged.provenance, "refinement", summary.refinement);
+    WriteBundle(staged, out.staging());
+  }
+  out.Commit();
+  bundle_stage.Finish(false);
+  summary.output = out.destination();
+}
+
 }  // namespace
 
 void ReconstructOptions::Check() const {
@@ -339,309 +712,24 @@ ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
   const CheckedInputs inputs = CheckReconstructInputs(options);
   const double inputs_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - inputs_start).count();
   for (const std::string& w : inputs.warnings) std::fprintf(stderr, "reconstruct: %s\n", w.c_str());
-  const PhotoSurvey& survey = inputs.survey;
-  const std::vector<std::string>& photos = survey.photos;
   const ColmapInstallation colmap = FindColmap();
   CheckColmapVersion(colmap);
-  // Absolute, so that every path COLMAP is given inside it is spelled one way, whichever
-  // way it was typed (the stages' keys then hold them relative to it).
-  const fs::path workspace = fs::absolute(PrepareWorkspace(options.output, options.workspace)).lexically_normal();
-  const std::string threads = std::to_string(WorkerThreads(options.threads));
-  const fs::path database = workspace / "database.db";
   ReconstructSummary summary;
-  summary.photos = static_cast<int>(photos.size());
+  summary.photos = static_cast<int>(inputs.survey.photos.size());
   summary.colmap_version = colmap.version;
   summary.masks = inputs.masks;
   summary.stages.push_back({"inputs", inputs_seconds, false});
+  // Absolute, so that every path COLMAP is given inside it is spelled one way, whichever
+  // way it was typed (the stages' keys then hold them relative to it).
+  const fs::path workspace = fs::absolute(PrepareWorkspace(options.output, options.workspace)).lexically_normal();
+  const ReconstructRun run{options, inputs.survey, colmap, workspace, std::to_string(WorkerThreads(options.threads)),
+                           workspace / "database.db", summary};
 
-  // Features.
-  const fs::path feature_masks = options.mask_features ? workspace / "feature_masks" : fs::path();
-  std::vector<FeatureRun> feature_runs = PlanFeatureRuns(
-      survey, options, database, workspace, "", feature_masks, options.working_size, 0, threads);
-  // Masks enter the features only through --mask-features: otherwise a user who fixes
-  // a mask reruns the proxy, not the whole reconstruction.
-  std::string feature_inputs = options.mask_features ? summary.masks + "\n" : std::string("\n");
-  for (const FeatureRun& run : feature_runs) feature_inputs += Join(run.Args()) + Join(run.group->photos);
-  feature_inputs += "\nthe cap held (KeepCoarsestFeatures)";  // features of earlier versions passed it
-  const std::string tool = StrCat("colmap ", colmap.version, colmap.cuda ? " CUDA" : "", "\n");
-  WorkspaceStage features(workspace, "features", tool + feature_inputs, nullptr, summary.stages);
-  const bool features_done = features.Done() && fs::exists(database);
-  const fs::path features_note = workspace / "features.txt";
-  if (!features_done || !fs::exists(features_note)) {
-    if (options.mask_features) WriteFeatureMasks(survey, options, workspace);
-    const fs::path log = workspace / "feature_extractor.log";
-    fs::remove(log);
-    ExtractFeatures(colmap, feature_runs, database, log, "features");
-    // At most twice: 0.0067 -> 0.0033 -> 0.002.
-    for (int retry = 0; retry < 2 && LowerStarvedThresholds(database, feature_runs); ++retry) {
-      ExtractFeatures(colmap, feature_runs, database, log, "features (lower threshold)");
-    }
-    WriteFileAtomically(features_note, DescribeFeatures(database, feature_runs) + "\n");
-  }
-  features.Finish(features_done);
-  {
-    std::ifstream in(features_note);
-    std::getline(in, summary.features);
-  }
-  if (!Progress::Quiet()) std::fprintf(stderr, "reconstruct: features %s\n", summary.features.c_str());
-
-  // Matching.
-  std::string route = options.matcher;
-  if (route == "auto") {
-    route = photos.size() <= kMaxExhaustivePhotos ? "exhaustive"
-            : photos.size() <= kMaxPlannedPhotos  ? "plan"
-                                                  : "vocab-tree";
-  }
-  // COLMAP's pair list separates names by a space.
-  const bool names_with_spaces = std::any_of(photos.begin(), photos.end(), [](const std::string& p) {
-    return p.find(' ') != std::string::npos;
-  });
-  if (route == "plan" && names_with_spaces) {
-    std::fprintf(stderr, "reconstruct: photo names with spaces: matching every pair instead of a plan\n");
-    route = "exhaustive";
-  }
-  const size_t visual_words = route == "vocab-tree" ? VocabularyTreeWords(database, photos.size()) : 0;
-  if (route == "vocab-tree" && visual_words < 256) {
-    std::fprintf(stderr, "reconstruct: too few features for a vocabulary tree; matching every pair\n");
-    route = "exhaustive";
-  }
-  const double pixel_scale = FullPixelsPerWorkingPixel(feature_runs);
-  const auto scaled = [&](double working_pixels) { return std::to_string(working_pixels * pixel_scale); };
-  const std::vector<std::string> sift_args = {"--database_path", database.string(), "--SiftMatching.use_gpu", "0",
-                                              "--SiftMatching.guided_matching", "1",
-                                              "--SiftMatching.num_threads", threads,
-                                              "--SiftMatching.max_error", scaled(4.0)};  // COLMAP's 4 px
-  const fs::path vocab_tree = workspace / "vocab_tree.bin";
-  const fs::path pair_list = workspace / "matching_pairs.txt";
-  std::vector<std::string> match_args = sift_args;
-  if (route == "exhaustive") {
-    // Small blocks: the same pairs, but progress in finer steps.
-    match_args.insert(match_args.end(), {"--ExhaustiveMatching.block_size", "10"});
-  } else if (route == "plan") {
-    match_args.insert(match_args.end(), {"--match_type", "pairs"});  // the list: per chunk, below
-  } else {
-    match_args.insert(match_args.end(), {"--VocabTreeMatching.vocab_tree_path", vocab_tree.string(),
-                                         "--VocabTreeMatching.num_images", std::to_string(kVocabTreeNeighbours)});
-  }
-  WorkspaceStage matching(workspace, "matching", route + "\n" + Join(match_args), &features, summary.stages);
-  const bool matching_done = matching.Done();
-  const size_t all_pairs = photos.size() * (photos.size() - 1) / 2;
-  if (route == "exhaustive") summary.matcher = StrCat("exhaustive (", all_pairs, " pairs), guided");
-  if (route == "vocab-tree") {
-    summary.matcher = StrCat("vocabulary tree trained on ", std::min<size_t>(photos.size(), kVocabTreeTrainingPhotos),
-                             " photos, ", kVocabTreeNeighbours, " nearest per photo, guided");
-  }
-  if (matching_done && route == "plan") {
-    std::ifstream in(workspace / "matching_plan.txt");
-    std::getline(in, summary.matcher);
-  }
-  if (!matching_done) {
-    ClearColmapMatches(database);  // matchers skip pairs that have matches: other options would not apply
-    if (route == "exhaustive") {
-      const size_t blocks = (photos.size() + 9) / 10;
-      const LogProgress progress = MatchingProgress("matching (blocks)", blocks * blocks);
-      RunColmap(colmap, "exhaustive_matcher", match_args, workspace / "exhaustive_matcher.log", &progress);
-    } else if (route == "plan") {
-      if (options.mask_features && !fs::is_directory(feature_masks)) WriteFeatureMasks(survey, options, workspace);
-      summary.matcher =
-          MatchByPlan(colmap, survey, options, workspace, database, feature_masks, pair_list, match_args, threads);
-      WriteFileAtomically(workspace / "matching_plan.txt", summary.matcher + "\n");
-    } else {
-      RunColmap(colmap, "vocab_tree_builder",
-                {"--database_path", database.string(), "--vocab_tree_path", vocab_tree.string(),
-                 "--num_visual_words", std::to_string(visual_words),
-                 // COLMAP 3.8 refuses a sample larger than the photos.
-                 "--max_num_images", std::to_string(std::min<size_t>(photos.size(), kVocabTreeTrainingPhotos))},
-                workspace / "vocab_tree_builder.log");
-      const LogProgress progress = MatchingProgress("matching (photos)", photos.size());
-      RunColmap(colmap, "vocab_tree_matcher", match_args, workspace / "vocab_tree_matcher.log", &progress);
-    }
-  }
-  matching.Finish(matching_done);
-
-  // Mapping, with a relaxed retry.
-  const fs::path sparse = workspace / "sparse";
-  const fs::path relaxed = workspace / "sparse_relaxed";
-  const std::string filter = scaled(options.max_reprojection_error);
-  // COLMAP's defaults (4 px to start and merge tracks, 12 px for a new photo's pose),
-  // in working-size pixels.
-  const std::vector<std::string> tolerances = {
-      "--Mapper.filter_max_reproj_error", filter, "--Mapper.init_max_error", scaled(4.0),
-      "--Mapper.abs_pose_max_error", scaled(12.0), "--Mapper.tri_merge_max_reproj_error", scaled(4.0),
-      "--Mapper.tri_complete_max_reproj_error", scaled(4.0)};
-  WorkspaceStage mapping(workspace, "mapping", Join(tolerances), &matching, summary.stages);
-  const bool mapping_done = mapping.Done();
-  if (!mapping_done) {
-    const auto map = [&](const fs::path& out, std::vector<std::string> extra, const char* log) {
-      fs::remove_all(out);
-      fs::create_directories(out);
-      std::vector<std::string> args = {"--database_path", database.string(), "--image_path",
-                                       fs::absolute(options.photos).lexically_normal().string(), "--output_path", out.string(),
-                                       "--Mapper.num_threads", threads};
-      // Reflections give matches that fit no single 3-D point; COLMAP's 4 px filter lets
-      // them bend the poses (hence --max-reprojection-error, 1.5 px).
-      args.insert(args.end(), tolerances.begin(), tolerances.end());
-      args.insert(args.end(), extra.begin(), extra.end());
-      try {
-        const LogProgress progress = MappingProgress(photos.size());
-        RunColmap(colmap, "mapper", args, workspace / log, &progress);
-      } catch (const Error& e) {
-        std::fprintf(stderr, "reconstruct: %s\n", e.what());  // a relaxed retry may still succeed
-      }
-    };
-    map(sparse, {}, "mapper.log");
-    if (LargestModel(sparse).images.size() * 100 < photos.size() * 95) {
-      std::fprintf(stderr, "reconstruct: mapper registered %zu of %zu photos; retrying with relaxed "
-                           "initial-pair settings\n", LargestModel(sparse).images.size(), photos.size());
-      map(relaxed, {"--Mapper.init_min_tri_angle", "8", "--Mapper.init_min_num_inliers", "50",
-                    "--Mapper.abs_pose_min_num_inliers", "15", "--Mapper.abs_pose_min_inlier_ratio", "0.15"},
-          "mapper_relaxed.log");
-    }
-  }
-  ColmapModel model = LargestModel(sparse);
-  if (ColmapModel retry = LargestModel(relaxed); retry.images.size() > model.images.size()) model = std::move(retry);
-  mapping.Finish(mapping_done);
-  if (model.images.empty()) {
-    throw Error(StrCat("reconstruct: COLMAP registered none of the ", photos.size(), " photos (logs in ",
-                       workspace.string(), "); try more overlap between photos, more texture, or masks"));
-  }
-  summary.registered = static_cast<int>(model.images.size());
-  std::set<std::string> registered;
-  for (const auto& [id, image] : model.images) registered.insert(image.name);
-  for (const std::string& p : photos) {
-    if (!registered.count(p)) summary.unregistered.push_back(p);
-  }
-  if (summary.registered * 2 < summary.photos) {
-    throw Error(StrCat("reconstruct: COLMAP registered only ", summary.registered, " of ", summary.photos,
-                       " photos; left out: ", summary.unregistered.front(), " and ",
-                       summary.unregistered.size() - 1, " more (logs in ", workspace.string(),
-                       "); try more overlap, masks, or fewer reflective views"));
-  }
-
-  if (!summary.unregistered.empty()) {
-    std::string names;
-    for (size_t i = 0; i < summary.unregistered.size() && i < 10; ++i) names += " " + summary.unregistered[i];
-    std::fprintf(stderr, "reconstruct: %zu photos not registered:%s%s\n", summary.unregistered.size(),
-                 names.c_str(), summary.unregistered.size() > 10 ? " ..." : "");
-  }
-
-  // Intrinsics: the simplest camera model the residuals ask for.
-  const fs::path final_model = workspace / "sparse_final";
-  const std::string intrinsics_key = options.camera_model + (options.filter_tracks ? " tracks filtered" : "");
-  WorkspaceStage intrinsics(workspace, "intrinsics", intrinsics_key, &mapping, summary.stages);
-  const bool intrinsics_done = intrinsics.Done() && fs::exists(final_model / "cameras.bin") &&
-                               fs::exists(workspace / "camera_model.txt") && fs::exists(workspace / "tracks.txt");
-  if (intrinsics_done) {
-    model = ReadColmapModel(final_model);
-    std::ifstream in(workspace / "camera_model.txt");
-    std::getline(in, summary.camera_model);
-    std::ifstream tracks(workspace / "tracks.txt");
-    std::getline(tracks, summary.tracks);
-  } else {
-    // The principal point moves only where the chosen model moved it: where the richer
-    // models were refused, it is because it wandered (a tilt every camera shares).
-    bool principal_point_refined = false;
-    if (options.camera_model == "auto") {
-      const CameraModelChoice choice = SelectCameraModel(model, colmap, workspace);
-      summary.camera_model = choice.Reason();
-      principal_point_refined = choice.trials.size() > 1 && choice.trials[1].accepted;
-    } else {
-      summary.camera_model = options.camera_model + ": as asked (--camera-model)";
-    }
-    if (options.filter_tracks) {
-      // Triangulated with the mapper's tolerances, so the points are the mapper's kind.
-      std::vector<std::string> args = {"--Mapper.num_threads", threads};
-      args.insert(args.end(), tolerances.begin(), tolerances.end());
-      const Retriangulation again{database, fs::absolute(options.photos).lexically_normal(), args};
-      TrackFilter track_filter;
-      track_filter.refine_principal_point = principal_point_refined;
-      summary.tracks = TightenTracks(model, colmap, workspace, again, track_filter).Describe();
-    } else {
-      summary.tracks = "as mapped";
-    }
-    fs::remove_all(final_model);
-    WriteColmapBinary(model, final_model);
-    WriteFileAtomically(workspace / "camera_model.txt", summary.camera_model + "\n");
-    WriteFileAtomically(workspace / "tracks.txt", summary.tracks + "\n");
-  }
-  if (!Progress::Quiet()) std::fprintf(stderr, "reconstruct: camera model %s\n", summary.camera_model.c_str());
-  intrinsics.Finish(intrinsics_done);
-
-  // Masks: the given ones, else estimated from the photos where the cameras look.
-  const ProxyMasks proxy_masks =
-      EstimateMasksUnlessGiven(model, options, workspace, pixel_scale, std::stoi(threads), &intrinsics, summary);
-  const fs::path& masks = proxy_masks.folder;
-
-  // Proxy mesh.
-  const std::string proxy_inputs = options.mesh.empty()
-                                       ? StrCat("poisson\n", proxy_masks.key, "\n", options.proxy,
-                                                options.surface == "poisson" ? "" : "\n" + options.surface)
-                                       : "mesh " + fs::absolute(options.mesh).lexically_normal().string();
-  WorkspaceStage proxy(workspace, "proxy", proxy_inputs, &intrinsics, summary.stages);
-  TriangleMesh mesh;
-  std::optional<ProxyAlternative> cut;       // --surface auto: the visibility cut's surface, to choose from
-  bool proxy_reused = options.mesh.empty();  // until poisson_mesher has to run
-  if (!options.mesh.empty()) {
-    mesh = ReadPly(options.mesh);
-    summary.proxy_route = "--mesh " + options.mesh.string();
-  } else {
-    const bool dense = options.proxy == "dense" || (options.proxy == "auto" && colmap.cuda);
-    PointProxyInputs in;
-    in.model = &model;
-    if (dense) {
-      in.dense = DenseStereoPoints(colmap, final_model, fs::absolute(options.photos).lexically_normal(), workspace, 2000);
-    }
-    in.masks = masks;
-    in.masks_estimated = proxy_masks.estimated;
-    in.max_error_px = 2.0 * pixel_scale;
-    in.threads = std::stoi(threads);
-    in.workspace = workspace;
-    in.reuse = proxy.Done();
-    in.surface = ParseProxySurface(options.surface);
-    PointProxy point_proxy = MeshProxyFromPoints(colmap, in);
-    proxy_reused = !point_proxy.ran;
-    mesh = std::move(point_proxy.mesh);
-    summary.proxy_route = point_proxy.route;
-    if (point_proxy.cut) cut = ProxyAlternative{"visibility", std::move(*point_proxy.cut), point_proxy.cut_route};
-  }
-  proxy.Finish(proxy_reused);
-
-  // Bundle.
-  WorkspaceStage bundle_stage(workspace, "bundle", "", &proxy, summary.stages);
-  const Provenance provenance =
-      CommandProvenance("ulr reconstruct", {options.photos.string()},
-                        nlohmann::json{{"camera_model", summary.camera_model},
-                                       {"tracks", summary.tracks},
-                                       {"matcher", summary.matcher},
-                                       {"features", summary.features},
-                                       {"masks", summary.masks},
-                                       {"max_reprojection_error_px", options.max_reprojection_error},
-                                       {"full_pixels_per_working_pixel", pixel_scale},
-                                       {"cameras", survey.groups.size()},
-                                       {"proxy", summary.proxy_route},
-                                       {"surface", options.surface},
-                                       {"registered", summary.registered},
-                                       {"photos", summary.photos},
-                                       {"holdout_every", options.holdout_every}}.dump(),
-                        {{"colmap", colmap.version + (colmap.cuda ? " (CUDA)" : " (no CUDA)")}});
-  AtomicDirectory out(options.output, {options.force, {kBundleFileName}});
-  WriteBundleFromColmap({&model, options.photos, masks, mesh, options.holdout_every, options.max_size},
-                        out.staging(),
-                        provenance);
-  if (cut) summary.surface_choice = KeepTheProxyThePhotosPrefer(out.staging(), "poisson", std::move(*cut), summary.proxy_route);
-  summary.refinement = "not run";
-  if (options.refine_seconds > 0 && options.mesh.empty()) {
-    // On the undistorted bundle: pinhole views, their masks, the re-centred frame.
-    Bundle staged = ReadBundle(out.staging());
-    RefinementOptions refinement;
-    refinement.seconds = options.refine_seconds;
-    summary.refinement = RefineProxy(staged, out.staging(), refinement).Describe();
-    RecordOption(staged.provenance, "refinement", summary.refinement);
-    WriteBundle(staged, out.staging());
-  }
-  out.Commit();
-  bundle_stage.Finish(false);
-  summary.output = out.destination();
+  const Features features = ExtractFeaturesStage(run);
+  const WorkspaceStage matching = MatchStage(run, features);
+  const Intrinsics intrinsics = IntrinsicsStage(run, MapStage(run, matching, features.pixel_scale));
+  Proxy proxy = ProxyStage(run, intrinsics, features.pixel_scale);
+  BundleStage(run, intrinsics, proxy, features.pixel_scale);
   return summary;
 }
 
