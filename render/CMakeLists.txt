@@ -16,7 +16,7 @@ file(GLOB_RECURSE ULR_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DI
 list(FILTER ULR_RENDER_SOURCES EXCLUDE REGEX "_test\\.cpp$")
 add_library(ulr_render STATIC ${ULR_RENDER_SOURCES} ${ULR_SHADER_CPP})
 find_package(Freetype REQUIRED)
-target_link_libraries(ulr_render PUBLIC ulr_io PRIVATE PkgConfig::EPOXY glfw glm::glm Freetype::Freetype)
+target_link_libraries(ulr_render PUBLIC ulr_io PRIVATE PkgConfig::EPOXY glfw Freetype::Freetype)
 ulr_precompile_headers(ulr_render)
 
 if(ULR_BUILD_TESTS)
