@@ -14,6 +14,8 @@
 #include <iomanip>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "io/bundle/bundle.h"
 #include "io/colmap/colmap_model.h"
 #include "io/core/error.h"
@@ -744,6 +746,10 @@ TEST(ImportPszTriangulation, WithoutModelOrTiePointsTheProxyIsTriangulatedFromTh
   EXPECT_NE(s.proxy_route.find("triangulated from the photos with the cameras held fixed"), std::string::npos);
   EXPECT_NE(s.proxy_route.find("inside the masks; visual hull"), std::string::npos) << s.proxy_route;
   EXPECT_NE(s.masks.find("estimated by GrabCut"), std::string::npos) << s.masks;
+  // --surface auto (the default): both surfaces made, the bundle's own photos chose one.
+  EXPECT_NE(s.surface_choice.find("of its own photos left out"), std::string::npos) << s.surface_choice;
+  EXPECT_EQ(nlohmann::json::parse(ReadBundle(out / "bundle").provenance.options_json).at("surface_choice"),
+            s.surface_choice);
   testkit::ExpectSameCameras(ReadBundle(out / "bundle"), ReadBundle(scene / "bundle"), 1e-9, 1e-9);
   testkit::ExpectHeldOutViewsLikeTheTruth(out / "bundle", scene, 2.0);
   EXPECT_FALSE(fs::exists(out / "bundle.workspace"));
