@@ -139,13 +139,12 @@ std::string KeepTheProxyThePhotosPrefer(const fs::path& directory, const std::st
                                         ProxyAlternative alternative, std::string& route,
                                         const ProxyChoiceOptions& options) {
   Bundle bundle = ReadBundle(directory);
-  const TriangleMesh first = bundle.mesh;
   for (Eigen::Vector3d& v : alternative.mesh.vertices) v -= bundle.origin;  // into the bundle's local frame
   std::string described;
   bool replace = false;
   try {
     const ProxyChoice choice = ChooseProxyBySourcePhotos(
-        bundle, directory, {{written, &first}, {alternative.name, &alternative.mesh}}, options);
+        bundle, directory, {{written, &bundle.mesh}, {alternative.name, &alternative.mesh}}, options);
     replace = choice.chosen == 1;
     described = choice.Describe();
   } catch (const Error& e) {

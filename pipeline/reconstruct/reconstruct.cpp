@@ -366,9 +366,14 @@ Features ExtractFeaturesStage(const ReconstructRun& run) {
   return {std::move(features), std::move(feature_runs), feature_masks, pixel_scale};
 }
 
+struct MatchingRoute {
+  std::string name;         // "exhaustive", "plan" or "vocab-tree"
+  size_t visual_words = 0;  // the vocabulary tree's size; 0 for the other routes
+};
+
 // auto: every pair for few photos, a plan from a first pass for more, the vocabulary tree
 // for many; every pair where a plan or a tree cannot work.
-std::string MatchingRoute(const ReconstructRun& run) {
+MatchingRoute ChooseMatchingRoute(const ReconstructRun& run) {
   const std::vector<std::string>& photos = run.survey.photos;
   std::string route = run.options.matcher;
   if (route == "auto") {
@@ -384,19 +389,20 @@ std::string MatchingRoute(const ReconstructRun& run) {
     std::fprintf(stderr, "reconstruct: photo names with spaces: matching every pair instead of a plan\n");
     route = "exhaustive";
   }
-  if (route == "vocab-tree" && VocabularyTreeWords(run.database, photos.size()) < 256) {
+  const size_t visual_words = route == "vocab-tree" ? VocabularyTreeWords(run.database, photos.size()) : 0;
+  if (route == "vocab-tree" && visual_words < 256) {
     std::fprintf(stderr, "reconstruct: too few features for a vocabulary tree; matching every pair\n");
-    route = "exhaustive";
+    return {"exhaustive", 0};
   }
-  return route;
+  return {route, visual_words};
 }
 
 WorkspaceStage MatchStage(const ReconstructRun& run, const Features& features) {
   const ReconstructOptions& options = run.options;
   ReconstructSummary& summary = run.summary;
   const std::vector<std::string>& photos = run.survey.photos;
-  const std::string route = MatchingRoute(run);
-  const size_t visual_words = route == "vocab-tree" ? VocabularyTreeWords(run.database, photos.size()) : 0;
+  const MatchingRoute chosen = ChooseMatchingRoute(run);
+  const std::string& route = chosen.name;
   const std::vector<std::string> sift_args = {"--database_path", run.database.string(), "--SiftMatching.use_gpu", "0",
                                               "--SiftMatching.guided_matching", "1",
                                               "--SiftMatching.num_threads", run.threads,
@@ -439,7 +445,7 @@ WorkspaceStage MatchStage(const ReconstructRun& run, const Features& features) {
     } else {
       RunColmap(run.colmap, "vocab_tree_builder",
                 {"--database_path", run.database.string(), "--vocab_tree_path", vocab_tree.string(),
-                 "--num_visual_words", std::to_string(visual_words),
+                 "--num_visual_words", std::to_string(chosen.visual_words),
                  // COLMAP 3.8 refuses a sample larger than the photos.
                  "--max_num_images", std::to_string(std::min<size_t>(photos.size(), kVocabTreeTrainingPhotos))},
                 run.workspace / "vocab_tree_builder.log");
