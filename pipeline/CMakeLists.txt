@@ -1,7 +1,7 @@
 # ulr_pipeline: the stages behind each subcommand, one sub-folder per concern
 # (docs/architecture.md), and the `ulr` executable. Uses io and render.
 file(GLOB_RECURSE ULR_PIPELINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER ULR_PIPELINE_SOURCES EXCLUDE REGEX "(_test|/main)\\.cpp$")
+list(FILTER ULR_PIPELINE_SOURCES EXCLUDE REGEX "(_test|/main)\\.cpp$|/cli/")
 # The web viewer's files (pipeline/web/site), embedded as the shaders are: `ulr export-web`
 # writes them out, so the executable needs nothing beside it.
 file(GLOB ULR_WEB_SITE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web/site/*)
@@ -33,7 +33,10 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/proxy/visibility_cut.cpp
                             COMPILE_OPTIONS -Wno-maybe-uninitialized)
 ulr_precompile_headers(ulr_pipeline <nlohmann/json.hpp>)
 
-add_executable(ulr main.cpp)
+# The command line (main.cpp and its table of subcommands, cli/) is the executable's own:
+# the library never sees CLI11.
+file(GLOB ULR_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(ulr main.cpp ${ULR_CLI_SOURCES})
 target_link_libraries(ulr PRIVATE ulr_pipeline CLI11::CLI11)
 set_target_properties(ulr PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 

@@ -19,6 +19,7 @@ foreach(room lumigraph synthetic preview overlay)
   set(allowed_render/${room} "render/gl|${io_any}")
 endforeach()
 set(allowed_pipeline "pipeline/[a-z]+|pipeline|${render_any}|${io_any}")  # main.cpp, progress
+set(allowed_pipeline/cli "pipeline/[a-z]+|pipeline|${render_any}|${io_any}")  # the command table over every room
 set(allowed_pipeline/synth "pipeline|${render_any}|${io_any}")
 set(allowed_pipeline/colmap "pipeline|${io_any}")
 set(allowed_pipeline/proxy "pipeline/colmap|pipeline|${io_any}")

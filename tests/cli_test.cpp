@@ -95,6 +95,16 @@ TEST(Cli, UsageErrorsExitNonZero) {
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.output.find("unknown capture preset 'huge'"), std::string::npos) << bad.output;
   EXPECT_FALSE(fs::exists("/tmp/never"));
+  // Named choices are parsed as the command line is read, by the library's own parsers.
+  const CommandResult mode = Ulr("render /tmp/never /tmp/never-out --mode fancy");
+  EXPECT_NE(mode.exit_code, 0);
+  EXPECT_NE(mode.output.find("--mode: unknown blending mode 'fancy' (improved, buehler, diffuse)"), std::string::npos)
+      << mode.output;
+  const CommandResult masks = Ulr("import-psz /tmp/never.psz /tmp/never --estimate-masks sometimes");
+  EXPECT_NE(masks.exit_code, 0);
+  EXPECT_NE(masks.output.find("--estimate-masks: 'sometimes' (choose auto, always or never)"), std::string::npos)
+      << masks.output;
+  EXPECT_FALSE(fs::exists("/tmp/never-out"));
 }
 
 TEST(Cli, SynthInfoPreviewChainHeadless) {

@@ -2,7 +2,7 @@
 // photos and every observation within its tolerance (1.5 px of the working size here,
 // 4 px by COLMAP's default); on a capture whose object is shiny (features on highlights
 // that slide over the surface) those bias the focal length against the radial distortion: 0.85% long on the synthetic bowl, which cost 1.3 dB of held-out
-// PSNR before any proxy was built (docs/benchmarks.md, "Issue 12, where the gap comes
+// PSNR before any proxy was built (docs/benchmarks.md, "Where the gap comes
 // from"). Dropping them and adjusting again takes the bias out.
 #pragma once
 

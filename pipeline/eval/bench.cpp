@@ -18,6 +18,7 @@
 #include "io/core/paths.h"
 #include "pipeline/eval/image_metrics.h"
 #include "pipeline/eval/reference_views.h"
+#include "pipeline/eval/scoring.h"
 #include "pipeline/progress.h"
 #include "pipeline/show/render_command.h"
 #include "render/context/headless_context.h"
@@ -85,34 +86,21 @@ std::vector<BenchSetting> SweepSettings(const BenchOptions& o, int base_texture)
 
 PinholeCamera Scaled(const PinholeCamera& c, double scale) { return ScaledCamera(c, scale, 16); }
 
-struct LoadedReference {
-  ReferenceView view;
-  Image image;
-  Image mask;  // empty: none
-};
 
 // Renders every reference view `repeats` times under one setting; scores the first.
 void Measure(LumigraphRenderer& renderer, const std::vector<LoadedReference>& references,
              const BenchSetting& setting, int repeats, BenchResult& result) {
-  using Clock = std::chrono::steady_clock;
   double best_ms = 1e300, best_gpu = 0.0;
   for (int repeat = 0; repeat < repeats; ++repeat) {
     double ms = 0.0, gpu = 0.0, psnr = 0.0, ssim = 0.0, views_per_tile = 0.0;
     for (const LoadedReference& r : references) {
-      const PinholeCamera camera = Scaled(r.view.camera.camera, setting.output_scale);
-      const auto start = Clock::now();
-      renderer.Draw(camera, r.view.camera.cam_from_local, setting.blend);
-      const Image rgba = renderer.ReadBack();
-      ms += std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-      gpu += renderer.LastDrawGpuMilliseconds();
+      const TimedRender drawn =
+          RenderTimed(renderer, Scaled(r.camera.camera, setting.output_scale), r.camera.cam_from_local, setting.blend);
+      ms += drawn.ms;
+      gpu += drawn.gpu_ms;
       views_per_tile += renderer.LastSelectionStats().mean_views;
       if (repeat > 0) continue;
-      Image rendered = EncodeSrgb(rgba);
-      // A smaller output is shown upscaled: it is scored as the viewer would see it.
-      if (rendered.width != r.image.width || rendered.height != r.image.height) {
-        rendered = ResizeImage(rendered, r.image.width, r.image.height);
-      }
-      const ImageScores scores = ScoreImage(r.image, rendered, r.mask);
+      const ImageScores scores = ScoreRender(r, drawn.linear_rgba);  // a smaller output shown upscaled
       psnr += scores.psnr_db;
       ssim += scores.ssim;
     }
@@ -167,33 +155,36 @@ int PickWithinBudget(const std::vector<BenchResult>& results, double budget_ms, 
   return best;
 }
 
-BenchReport RunBench(const BenchOptions& options) {
-  options.blend.Check();
-  options.load.Check();
-  if (options.repeats < 1 || options.repeats > 100) throw Error("--repeats: 1..100");
-  if (!(options.budget_ms >= 0.0) || !(options.budget_mb >= 0.0)) throw Error("--budget-ms/--budget-mb: must be >= 0");
-  for (const double b : options.budgets) {
+void BenchOptions::Check() const {
+  if (bundle.empty()) throw Error("bench: a bundle is required");
+  blend.Check();
+  load.Check();
+  if (repeats < 1 || repeats > 100) throw Error("--repeats: 1..100");
+  if (!(budget_ms >= 0.0) || !(budget_mb >= 0.0)) throw Error("--budget-ms/--budget-mb: must be >= 0");
+  for (const double b : budgets) {
     if (!(b >= 0.0 && b <= 0.5)) throw Error(StrCat("--budgets: each in [0, 0.5], not ", b));
   }
-  for (const double s : options.texture_scales) {
+  for (const double s : texture_scales) {
     if (!(s > 0.0 && s <= 1.0)) throw Error(StrCat("--texture-scales: each in (0, 1], not ", s));
   }
-  for (const double s : options.output_scales) {
+  for (const double s : output_scales) {
     if (!(s > 0.0 && s <= 1.0)) throw Error(StrCat("--output-scales: each in (0, 1], not ", s));
   }
-  for (const int s : options.view_strides) {
+  for (const int s : view_strides) {
     if (s < 1 || s > 1000) throw Error(StrCat("--view-strides: each 1..1000, not ", s));
   }
+}
+
+BenchReport RunBench(const BenchOptions& options) {
+  options.Check();
   ThrowIfMisplaced({{"--json", options.json}, {"--plot", options.plot}},
                    {{"the bundle", options.bundle}, {"the reference views", options.reference}});
   CheckBenchOutput(options.json, options.force, "--json");
   CheckBenchOutput(options.plot, options.force, "--plot");
 
   const Bundle bundle = ReadBundle(options.bundle);
-  std::vector<LoadedReference> references;
-  for (const ReferenceView& r : ReferenceViews(options.bundle, options.reference, bundle, nullptr)) {
-    references.push_back({r, ReadImage(r.image), r.mask.empty() ? Image() : ReadImage(r.mask)});
-  }
+  const std::vector<LoadedReference> references =
+      LoadReferences(ReferenceViews(options.bundle, options.reference, bundle, nullptr));
   int largest_side = 16;
   for (const BundleView& v : bundle.views) largest_side = std::max({largest_side, v.camera.width, v.camera.height});
   const int base_texture = std::min(options.load.texture_size, largest_side);  // views are never upscaled
@@ -203,14 +194,16 @@ BenchReport RunBench(const BenchOptions& options) {
   std::map<std::pair<int, int>, std::vector<size_t>> groups;
   for (size_t i = 0; i < settings.size(); ++i) groups[{settings[i].texture_size, settings[i].view_stride}].push_back(i);
   BenchReport report;
-  report.output_width = references.front().view.camera.camera.width;
-  report.output_height = references.front().view.camera.camera.height;
+  report.output_width = references.front().camera.camera.width;
+  report.output_height = references.front().camera.camera.height;
   report.results.resize(settings.size());
   HeadlessContext context;
   report.gl_description = context.Description();
   Progress progress("bench: settings", settings.size());
+  LumigraphLoadOptions base_load = options.load;
+  base_load.layer_cache = std::make_shared<ViewLayerCache>();  // a texture size's layers made once for every stride
   for (const auto& [key, members] : groups) {
-    LumigraphLoadOptions load = options.load;
+    LumigraphLoadOptions load = base_load;
     load.texture_size = key.first;
     load.view_stride = key.second;
     LumigraphRenderer renderer(bundle, options.bundle, load);
@@ -221,8 +214,8 @@ BenchReport RunBench(const BenchOptions& options) {
       result.views = (bundle.views.size() + static_cast<size_t>(key.second) - 1) / static_cast<size_t>(key.second);
       result.gpu_mib = renderer.gpu_memory().total_bytes() / (1024.0 * 1024.0);
       // An untimed frame first: the driver compiles and uploads what a setting needs.
-      renderer.Draw(Scaled(references.front().view.camera.camera, settings[i].output_scale),
-                    references.front().view.camera.cam_from_local, settings[i].blend);
+      renderer.Draw(Scaled(references.front().camera.camera, settings[i].output_scale),
+                    references.front().camera.cam_from_local, settings[i].blend);
       renderer.ReadBack();
       Measure(renderer, references, settings[i], options.repeats, result);
       progress.Advance();

@@ -30,6 +30,7 @@ struct BenchOptions {
   int repeats = 2;                  // each setting's frames are timed this often; the fastest counts
   double budget_ms = 0.0;           // name the best setting within this ms per frame (0: no limit)
   double budget_mb = 0.0;           // ... and within this GPU memory, MiB (0: no limit)
+  void Check() const;               // throws ulr::Error naming the bad option
 };
 
 struct BenchSetting {

@@ -18,6 +18,7 @@
 #include "pipeline/progress.h"
 #include "pipeline/show/render_command.h"
 #include "pipeline/eval/reference_views.h"
+#include "pipeline/eval/scoring.h"
 #include "pipeline/show/view_cameras.h"
 #include "render/context/headless_context.h"
 
@@ -52,21 +53,28 @@ void CheckEvalOutputs(const EvalOptions& options) {
 
 }  // namespace
 
+void EvalOptions::Check() const {
+  if (bundle.empty()) throw Error("eval: a bundle is required");
+  blend.Check();
+  load.Check();
+  if (!align_to.empty() && reference.empty()) {
+    throw Error("eval: --align-to needs --reference (held-out views are in the bundle's frame)");
+  }
+}
+
 EvalReport RunEval(const EvalOptions& options) {
-  options.blend.Check();
-  options.load.Check();
+  options.Check();
   CheckEvalOutputs(options);
   const Bundle bundle = ReadBundle(options.bundle);
   EvalReport report;
   if (!options.align_to.empty()) {
-    if (options.reference.empty()) throw Error("eval: --align-to needs --reference (held-out views are in the bundle's frame)");
     const PoseComparison alignment = ComparePoses(ReadCameraPoses(options.bundle).cam_from_world,
                                                   ReadCameraPoses(options.align_to).cam_from_world);
     report.reference_from_bundle = alignment.reference_from_model;
     report.aligned_cameras = alignment.views.size();
   }
-  const std::vector<ReferenceView> references =
-      ReferenceViews(options.bundle, options.reference, bundle, report.reference_from_bundle ? &*report.reference_from_bundle : nullptr);
+  const std::vector<LoadedReference> references = LoadReferences(
+      ReferenceViews(options.bundle, options.reference, bundle, report.reference_from_bundle ? &*report.reference_from_bundle : nullptr));
   std::unique_ptr<AtomicDirectory> pictures;
   if (!options.pictures.empty()) {
     pictures = std::make_unique<AtomicDirectory>(options.pictures,
@@ -84,35 +92,16 @@ EvalReport RunEval(const EvalOptions& options) {
   report.max_dropped_weight = options.blend.max_dropped_weight;
   report.gl_description = context.Description();
   Progress progress("eval: views", references.size());
-  for (const ReferenceView& r : references) {
-    const Image reference = ReadImage(r.image);
-    if (reference.width != r.camera.camera.width || reference.height != r.camera.camera.height) {
-      ThrowIn(r.image, StrCat("is ", reference.width, "x", reference.height, " but its camera is ",
-                              r.camera.camera.width, "x", r.camera.camera.height));
-    }
-    const Image mask = r.mask.empty() ? Image() : ReadImage(r.mask);
-    if (!mask.empty() && (mask.width != reference.width || mask.height != reference.height)) {
-      ThrowIn(r.mask, StrCat("is ", mask.width, "x", mask.height, " but its image ", r.image.string(), " is ",
-                             reference.width, "x", reference.height));
-    }
-    using Clock = std::chrono::steady_clock;
-    const auto ms_since = [](Clock::time_point t) {
-      return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
-    };
-    const auto start = Clock::now();
-    renderer.Draw(r.camera.camera, r.camera.cam_from_local, options.blend);
-    const double gpu_ms = renderer.LastDrawGpuMilliseconds();  // waits for the drawing
-    const auto drawn = Clock::now();
-    const Image rgba = renderer.ReadBack();
-    const double readback_ms = ms_since(drawn);
-    const double ms = ms_since(start);
-    const Image rendered = EncodeSrgb(rgba);
+  for (const LoadedReference& r : references) {
+    const TimedRender drawn = RenderTimed(renderer, r.camera.camera, r.camera.cam_from_local, options.blend);
     const LumigraphRenderer::SelectionStats selection = renderer.LastSelectionStats();
-    report.views.push_back({r.camera.name, ScoreImage(reference, rendered, mask), ms, gpu_ms, readback_ms,
-                            selection.cpu_ms, selection.mean_views, selection.fallback_share, mask.empty() ? -1.0 : MaskCoverage(rgba, mask)});
+    report.views.push_back({r.camera.name, ScoreRender(r, drawn.linear_rgba), drawn.ms, drawn.gpu_ms, drawn.readback_ms,
+                            selection.cpu_ms, selection.mean_views, selection.fallback_share,
+                            r.mask.empty() ? -1.0 : MaskCoverage(drawn.linear_rgba, r.mask)});
     if (pictures) {
-      const Image heat = ErrorHeatMap(reference, rendered);
-      WriteImage(pictures->staging() / (r.camera.name + ".png"), SideBySide({&reference, &rendered, &heat}));
+      const Image rendered = EncodeSrgb(drawn.linear_rgba);
+      const Image heat = ErrorHeatMap(r.image, rendered);
+      WriteImage(pictures->staging() / (r.camera.name + ".png"), SideBySide({&r.image, &rendered, &heat}));
     }
     progress.Advance();
   }

@@ -35,6 +35,7 @@ struct EvalOptions {
   // the similarity that best aligns the two sets of cameras (matched by image name).
   // Empty: the reference is in the bundle's frame already.
   std::filesystem::path align_to;
+  void Check() const;  // throws ulr::Error naming the bad option
 };
 
 struct ViewScore {

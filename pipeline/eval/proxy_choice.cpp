@@ -9,6 +9,7 @@
 #include "io/core/format.h"
 #include "io/image/image.h"
 #include "pipeline/eval/image_metrics.h"
+#include "pipeline/eval/scoring.h"
 #include "pipeline/progress.h"
 #include "pipeline/provenance.h"
 #include "render/context/headless_context.h"
@@ -18,26 +19,20 @@ namespace ulr {
 namespace fs = std::filesystem;
 namespace {
 
-// What a left-out view is scored against, at the size it is rendered.
-struct LeftOutPhoto {
-  BundleView view;  // camera scaled to the render size
-  Image photo;
-  Image mask;       // empty: the whole frame is scored
-};
-
-LeftOutPhoto ReadLeftOut(const BundleView& view, const fs::path& directory, int render_size) {
+// A left-out view as a reference at the size it is rendered (camera and images scaled).
+LoadedReference ReadLeftOut(const BundleView& view, const fs::path& directory, int render_size) {
   const int longest = std::max(view.camera.width, view.camera.height);
   const double scale = longest > render_size ? static_cast<double>(render_size) / longest : 1.0;
-  LeftOutPhoto out{view, ReadImage(directory / view.image), Image()};
-  out.view.camera = ScaledCamera(view.camera, scale);
+  LoadedReference out{{view.name, ScaledCamera(view.camera, scale), view.cam_from_local}, ReadImage(directory / view.image),
+                      Image()};
   const auto at_render_size = [&](const Image& image, const fs::path& file) {
     if (image.width != view.camera.width || image.height != view.camera.height) {
       ThrowIn(file, StrCat("is ", image.width, "x", image.height, " but its camera is ", view.camera.width, "x",
                            view.camera.height));
     }
-    return scale == 1.0 ? image : ResizeImage(image, out.view.camera.width, out.view.camera.height);
+    return scale == 1.0 ? image : ResizeImage(image, out.camera.camera.width, out.camera.camera.height);
   };
-  out.photo = at_render_size(out.photo, directory / view.image);
+  out.image = at_render_size(out.image, directory / view.image);
   if (!view.mask.empty()) out.mask = at_render_size(ReadImage(directory / view.mask), directory / view.mask);
   return out;
 }
@@ -95,7 +90,7 @@ ProxyChoice ChooseProxyBySourcePhotos(const Bundle& bundle, const fs::path& dire
   Bundle blend = bundle;
   blend.views.clear();
   blend.heldout_views.clear();
-  std::vector<LeftOutPhoto> photos;
+  std::vector<LoadedReference> photos;
   for (size_t i = 0, next = 0; i < bundle.views.size(); ++i) {
     if (next < left_out.size() && left_out[next] == i) {
       photos.push_back(ReadLeftOut(bundle.views[i], directory, options.render_size));
@@ -120,9 +115,9 @@ ProxyChoice ChooseProxyBySourcePhotos(const Bundle& bundle, const fs::path& dire
   for (const ProxyCandidate& candidate : candidates) {
     if (&candidate != &candidates.front()) renderer.ReplaceProxy(*candidate.mesh);
     ProxyChoice::Score score{candidate.name};
-    for (const LeftOutPhoto& p : photos) {
-      const Image rgba = renderer.Render(p.view.camera, p.view.cam_from_local, settings);
-      score.mean_psnr_db += ScoreImage(p.photo, EncodeSrgb(rgba), p.mask).psnr_db / static_cast<double>(photos.size());
+    for (const LoadedReference& p : photos) {
+      const Image rgba = renderer.Render(p.camera.camera, p.camera.cam_from_local, settings);
+      score.mean_psnr_db += ScoreRender(p, rgba).psnr_db / static_cast<double>(photos.size());
       if (!p.mask.empty()) score.min_coverage = std::min(score.min_coverage, MaskCoverage(rgba, p.mask));
       progress.Advance();
     }

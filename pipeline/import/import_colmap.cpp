@@ -1,5 +1,6 @@
 #include "pipeline/import/import_colmap.h"
 
+#include <sstream>
 #include <chrono>
 
 #include <nlohmann/json.hpp>
@@ -54,6 +55,13 @@ ImportSummary RunImportColmap(const ImportColmapOptions& options) {
                         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
   out.Commit();
   return summary;
+}
+
+std::string FormatImportSummary(const ImportSummary& s) {
+  std::ostringstream out;
+  out << "wrote " << s.output.string() << ": " << s.views << " views, " << s.heldout << " held out, in "
+      << s.seconds << " s\n";
+  return out.str();
 }
 
 }  // namespace ulr

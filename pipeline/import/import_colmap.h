@@ -26,5 +26,7 @@ struct ImportSummary {
 };
 
 ImportSummary RunImportColmap(const ImportColmapOptions& options);
+// What the command prints on stdout: where it wrote and what it did.
+std::string FormatImportSummary(const ImportSummary& s);
 
 }  // namespace ulr

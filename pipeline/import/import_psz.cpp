@@ -1,5 +1,6 @@
 #include "pipeline/import/import_psz.h"
 
+#include <sstream>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,7 +25,7 @@
 #include "io/geometry/surface_distance.h"
 #include "pipeline/eval/proxy_choice.h"
 #include "io/image/mask.h"
-#include "pipeline/import/known_pose_points.h"
+#include "pipeline/colmap/known_pose_points.h"
 #include "pipeline/import/photo_bundle.h"
 #include "pipeline/proxy/mask_estimate.h"
 #include "pipeline/proxy/proxy_points.h"
@@ -40,10 +41,22 @@ void ImportPszOptions::Check() const {
   if (holdout_every < 0 || holdout_every == 1) throw Error("--holdout-every: 0 or at least 2");
   if (max_size < 0) throw Error("--max-size: must be >= 0");
   if (chunk < -1) throw Error(StrCat("--chunk: a chunk id (0 or more), or -1 for the active chunk; not ", chunk));
-  if (estimate_masks != "auto" && estimate_masks != "always" && estimate_masks != "never") {
-    throw Error(StrCat("--estimate-masks: '", estimate_masks, "' (choose auto, always or never)"));
+}
+
+const char* MaskEstimationName(MaskEstimation when) {
+  switch (when) {
+    case MaskEstimation::kAlways: return "always";
+    case MaskEstimation::kNever: return "never";
+    case MaskEstimation::kAuto: break;
   }
-  ParseProxySurface(surface);
+  return "auto";
+}
+
+MaskEstimation ParseMaskEstimation(const std::string& name) {
+  for (const MaskEstimation when : {MaskEstimation::kAuto, MaskEstimation::kAlways, MaskEstimation::kNever}) {
+    if (name == MaskEstimationName(when)) return when;
+  }
+  throw Error(StrCat("--estimate-masks: '", name, "' (choose auto, always or never)"));
 }
 
 namespace {
@@ -231,6 +244,284 @@ void EstimateMasks(const ColmapModel& model, const fs::path& staging, const fs::
 
 }  // namespace
 
+namespace {
+
+// The project's enabled, aligned cameras with photos, as the undistortion takes them,
+// and what the tie points and the frame need of each.
+struct CollectedPhotos {
+  std::vector<DistortedPhoto> photos;
+  std::vector<int> camera_of_photo;                  // per photo: its camera's id
+  std::map<int, AgisoftCalibration> calibrations;    // by camera id: at the size the tie points were measured at
+  std::map<int, Rigid3> chunk_from_camera;           // by camera id
+  std::map<std::string, int> CameraOfView() const {  // view name -> its camera's id
+    std::map<std::string, int> out;
+    for (size_t i = 0; i < photos.size(); ++i) out[photos[i].name] = camera_of_photo[i];
+    return out;
+  }
+};
+
+// One camera's photo as the undistortion takes it, its mask (from masks.zip) written into
+// the workspace.
+DistortedPhoto PhotoOf(const AgisoftProject& project, size_t i, const AgisoftSensor& sensor, const fs::path& photo,
+                       const PhotoOnDisk& on_disk, const fs::path& workspace) {
+  const AgisoftCamera& camera = project.chunk.cameras[i];
+  DistortedPhoto p;
+  p.turned = on_disk.turned;
+  p.name = fs::path(AgisoftStoredFileName(camera.label)).replace_extension().string();
+  p.photo = photo;
+  p.lens = LensOf(ScaledTo(sensor.calibration, on_disk.width, on_disk.height, photo));
+  p.lens_key = StrCat(sensor.id, "@", on_disk.width, "x", on_disk.height);
+  const Rigid3& pose = *camera.chunk_from_camera;
+  p.cam_from_world = {pose.rotation.transpose(), -(pose.rotation.transpose() * pose.translation)};
+  if (const auto mask = project.masks.find(camera.id); mask != project.masks.end()) {
+    p.mask = workspace / "masks" / (p.name + fs::path(mask->second.member).extension().string());
+    fs::create_directories(p.mask.parent_path());
+    WriteFileAtomically(p.mask, mask->second.bytes);
+  }
+  return p;
+}
+
+// The sensor of a camera to import, refused unless it is a calibrated frame camera.
+const AgisoftSensor& FrameSensorOf(const AgisoftProject& project, const AgisoftCamera& camera, const fs::path& file) {
+  const AgisoftSensor* sensor = project.chunk.FindSensor(camera.sensor_id);
+  if (!sensor) ThrowIn(file, StrCat("camera '", camera.label, "' names sensor ", camera.sensor_id, ", which does not exist"));
+  if (sensor->type != "frame") {
+    ThrowIn(file, StrCat("sensor '", sensor->label, "' is of type '", sensor->type,
+                         "': not supported (only frame cameras; no fisheye or spherical)"));
+  }
+  if (!sensor->has_calibration) ThrowIn(file, StrCat("sensor '", sensor->label, "' has no calibration"));
+  return *sensor;
+}
+
+// Missing photos are an error naming them, unless --allow-missing-photos and some are found.
+void CheckMissingPhotos(const std::vector<std::string>& missing, size_t found, const ImportPszOptions& options) {
+  if (missing.empty() || (options.allow_missing_photos && found > 0)) return;
+  std::string list;
+  for (size_t i = 0; i < missing.size() && i < 8; ++i) list += "\n  " + missing[i];
+  if (missing.size() > 8) list += StrCat("\n  ... and ", missing.size() - 8, " more");
+  ThrowIn(options.project, StrCat(missing.size(), " of ", missing.size() + found,
+                                  " aligned cameras have no photo (looked at the stored paths, beside the "
+                                  "project and in --photos):", list,
+                                  found == 0 ? "" : "\npass --photos DIR, or --allow-missing-photos to import the rest"));
+}
+
+CollectedPhotos CollectPhotos(const AgisoftProject& project, const ImportPszOptions& options, const fs::path& workspace,
+                              ImportPszSummary& summary) {
+  CollectedPhotos out;
+  size_t turned_back = 0, exif_ignored = 0;
+  for (size_t i = 0; i < project.chunk.cameras.size(); ++i) {
+    const AgisoftCamera& camera = project.chunk.cameras[i];
+    if (!camera.enabled || !camera.chunk_from_camera) {
+      ++(camera.enabled ? summary.not_aligned : summary.disabled);
+      continue;
+    }
+    const AgisoftSensor& sensor = FrameSensorOf(project, camera, options.project);
+    const fs::path photo = FindPhoto(camera, project.photo_bases[i], options.project.parent_path(), options.photos);
+    if (photo.empty()) {
+      summary.missing_photos.push_back(camera.photo_path.empty() ? camera.label : camera.photo_path);
+      continue;
+    }
+    const PhotoOnDisk on_disk = AsAgisoftSawIt(photo, camera, sensor.calibration);
+    turned_back += on_disk.turned != 1;
+    exif_ignored += on_disk.exif_orientation != 1 && on_disk.turned == 1;
+    out.photos.push_back(PhotoOf(project, i, sensor, photo, on_disk, workspace));
+    out.camera_of_photo.push_back(camera.id);
+    out.calibrations[camera.id] = sensor.calibration;
+    out.chunk_from_camera[camera.id] = *camera.chunk_from_camera;
+  }
+  CheckMissingPhotos(summary.missing_photos, out.photos.size(), options);
+  if (out.photos.empty()) ThrowIn(options.project, "has no aligned, enabled camera to import");
+  if (turned_back > 0) {
+    summary.notes.push_back(StrCat(Plural(turned_back, "photo", "photos"), " turned for display by another program "
+                                   "(width and height swapped against the sensor): turned back by the orientation the "
+                                   "project records, to the grid Agisoft calibrated"));
+  }
+  if (exif_ignored > 0) {
+    summary.notes.push_back(StrCat(Plural(exif_ignored, "photo", "photos"), " with an EXIF orientation other than 1: "
+                                   "used as stored, as Agisoft calibrated them"));
+  }
+  size_t with_masks = 0;
+  for (const DistortedPhoto& p : out.photos) with_masks += !p.mask.empty();
+  if (with_masks > 0) summary.masks = StrCat(project.masks_source, ": ", with_masks, " of ", out.photos.size(), " cameras");
+  return out;
+}
+
+// Cameras of components with different transforms live in different internal frames:
+// then every pose goes to world coordinates (re-centred in double when packed). True
+// when it did.
+bool MoveToWorldFrameIfComponentsDiffer(const AgisoftProject& project, CollectedPhotos& collected) {
+  bool differ = false;
+  std::optional<Similarity3> first;
+  for (const AgisoftCamera& camera : project.chunk.cameras) {
+    if (!collected.chunk_from_camera.count(camera.id)) continue;
+    const Similarity3 s = project.chunk.WorldFromChunkFor(camera);
+    if (!first) first = s;
+    differ = differ || s != *first;
+  }
+  if (!differ) return false;
+  for (size_t i = 0; i < collected.photos.size(); ++i) {
+    const int id = collected.camera_of_photo[i];
+    collected.photos[i].cam_from_world = project.chunk.WorldFromChunkFor(*project.chunk.FindCamera(id))
+                                             .CamFromReference(Inverse(collected.chunk_from_camera.at(id)));
+  }
+  return true;
+}
+
+// What the proxy choice works from: the project, its photos undistorted into the
+// bundle's staging, the workspace.
+struct ProxyChoiceInputs {
+  const ImportPszOptions& options;
+  const AgisoftProject& project;
+  const CollectedPhotos& collected;
+  bool world_frame = false;
+  UndistortedPhotos& undistorted;  // estimated masks go into its views
+  fs::path staging;
+  fs::path workspace;
+  PointProxyInputs points;         // reconstruct's route from points, with the project's masks where every view has one
+};
+
+struct ChosenProxy {
+  TriangleMesh mesh;
+  std::string route;                    // what the proxy was made from
+  std::vector<std::string> passed_over; // the project's other sources, and why not used
+  std::optional<ProxyAlternative> cut;  // --surface auto, from points: the visibility cut's, to choose from
+};
+
+// The project's model, simplified to --max-faces, with the error that made.
+ChosenProxy ProxyFromModel(const ProxyChoiceInputs& in) {
+  const AgisoftProject& project = in.project;
+  const auto max_faces = in.options.max_faces;
+  const SimplifiedMesh simplified = SimplifyMesh(*project.model, max_faces > 0 ? max_faces : project.model->faces.size());
+  ChosenProxy out{simplified.mesh, StrCat("the project's model (", project.model_source, ", ",
+                                          Plural(simplified.faces_before, "face", "faces")), {}, std::nullopt};
+  if (simplified.simplified) {
+    const double radius = 0.5 * (BoundingBox(out.mesh).max - BoundingBox(out.mesh).min).norm();
+    const ChamferDistance d = MeasureChamfer(out.mesh, *project.model, 20000);
+    out.route += StrCat(", simplified to ", out.mesh.faces.size(), " (--max-faces ", max_faces, "): error at most ",
+                        Fixed(100.0 * simplified.error / radius, 3), "% of its radius, mean distance ",
+                        Fixed(100.0 * d.Symmetric() / radius, 4), "%");
+  }
+  out.route += ")";
+  return out;
+}
+
+// Points meshed by reconstruct's route; `from` says where the points came from.
+ChosenProxy ProxyFromPoints(const ProxyChoiceInputs& in, const ColmapModel& model, bool estimate_masks,
+                            const std::string& from, ImportPszSummary& summary) {
+  PointProxyInputs points = in.points;
+  points.model = &model;
+  if (in.project.masks.empty() && estimate_masks) {
+    EstimateMasks(model, in.staging, in.workspace, in.undistorted, points, summary);
+  }
+  PointProxy proxy = MeshProxyFromPoints(FindColmap(), points);
+  ChosenProxy out{std::move(proxy.mesh), from + proxy.route, {}, std::nullopt};
+  if (proxy.cut) out.cut = ProxyAlternative{"visibility", std::move(*proxy.cut), from + proxy.cut_route};
+  return out;
+}
+
+// Points triangulated from the undistorted photos with the imported cameras held fixed.
+ChosenProxy ProxyFromTriangulation(const ProxyChoiceInputs& in, ImportPszSummary& summary) {
+  KnownPoseOptions known;
+  known.threads = in.points.threads;
+  const ColmapModel triangulated =
+      TriangulateWithKnownPoses(FindColmap(), in.undistorted.views, in.staging, in.workspace / "triangulation", known);
+  const std::string from =
+      StrCat("triangulated from the photos with the cameras held fixed (", DescribeTriangulation(triangulated), ") as ");
+  try {
+    return ProxyFromPoints(in, triangulated, in.options.estimate_masks != MaskEstimation::kNever, from, summary);
+  } catch (const Error& e) {
+    ThrowIn(in.options.project, StrCat("has no model or tie points to make a proxy from, and triangulating its photos "
+                                       "did not give enough (", e.what(), "); pass --mesh FILE (chunk coordinates)"));
+  }
+}
+
+// The proxy, in this order: --mesh, the project's model, its tie points (where 100 are
+// reliable), else points triangulated from the photos; whatever is passed over is said,
+// with why.
+ChosenProxy ChooseProxy(const ProxyChoiceInputs& in, ImportPszSummary& summary) {
+  const AgisoftProject& project = in.project;
+  const size_t tie_points = project.tie_points.size();
+  std::vector<std::string> passed_over;
+  const auto with = [&](ChosenProxy chosen) {
+    chosen.passed_over.insert(chosen.passed_over.begin(), passed_over.begin(), passed_over.end());
+    return chosen;
+  };
+  if (!in.options.mesh.empty()) {
+    if (project.model) passed_over.push_back(StrCat("the project's model (", project.model_source, "): --mesh comes first"));
+    if (tie_points > 0) passed_over.push_back(StrCat("the project's ", tie_points, " tie points: --mesh comes first"));
+    return with({ReadPly(in.options.mesh), "--mesh " + in.options.mesh.string(), {}, std::nullopt});
+  }
+  if (in.world_frame) {
+    // The model and the tie points are in the chunk's frame, the cameras of its
+    // components each in their own: only points made in the world frame fit them all.
+    if (project.model) passed_over.push_back("the project's model: its components have different transforms (world frame)");
+    if (tie_points > 0) passed_over.push_back("the project's tie points: its components have different transforms (world frame)");
+    return with(ProxyFromTriangulation(in, summary));
+  }
+  if (project.model) {
+    if (tie_points > 0) passed_over.push_back(StrCat("the project's ", tie_points, " tie points: its model comes first"));
+    return with(ProxyFromModel(in));
+  }
+  const ColmapModel tie_model = TiePointModel(project, in.collected.calibrations, in.collected.chunk_from_camera,
+                                              in.undistorted.views, in.collected.CameraOfView());
+  const size_t reliable = ReliablePoints(tie_model, 2.0).size();
+  if (reliable >= 100) {
+    return with(ProxyFromPoints(in, tie_model, in.options.estimate_masks == MaskEstimation::kAlways,
+                                StrCat("the project's tie points (", project.tie_points_source, ": ", tie_points, ") as "),
+                                summary));
+  }
+  passed_over.push_back(tie_points == 0 ? "no model and no tie points in the project"
+                                        : StrCat("no model; the project's ", tie_points, " tie points: ", reliable,
+                                                 " seen by 3 cameras within 2 px, too few"));
+  return with(ProxyFromTriangulation(in, summary));
+}
+
+// reconstruct's route from points for this import: the project's masks (undistorted: the
+// bundle's) where every blend view has one, for the visual hull.
+PointProxyInputs PointRouteOf(const ImportPszOptions& options, const AgisoftProject& project,
+                              const CollectedPhotos& collected, const UndistortedPhotos& undistorted,
+                              const fs::path& staging, const fs::path& workspace) {
+  PointProxyInputs in;
+  in.threads = WorkerThreads(options.threads);
+  in.workspace = workspace;
+  in.command = "import-psz";
+  in.surface = options.surface;
+  const std::map<std::string, int> camera_of_view = collected.CameraOfView();
+  const bool every_view_masked =
+      !project.masks.empty() && std::all_of(undistorted.views.begin(), undistorted.views.end(), [&](const BundleView& v) {
+        return project.masks.count(camera_of_view.at(v.name)) > 0;
+      });
+  if (every_view_masked) in.masks = staging / "masks";
+  return in;
+}
+
+// world = scale * rotation * chunk + translation; the bundle's frame is the chunk's (plus
+// its origin). Null without a chunk transform.
+nlohmann::json WorldFromChunkJson(const AgisoftChunk& chunk) {
+  if (!chunk.world_from_chunk) return nullptr;
+  const Similarity3& s = *chunk.world_from_chunk;
+  return {{"rotation", {s.rotation(0, 0), s.rotation(0, 1), s.rotation(0, 2), s.rotation(1, 0), s.rotation(1, 1),
+                        s.rotation(1, 2), s.rotation(2, 0), s.rotation(2, 1), s.rotation(2, 2)}},
+          {"translation", {s.translation.x(), s.translation.y(), s.translation.z()}},
+          {"scale", s.scale}};
+}
+
+Provenance ImportProvenance(const ImportPszOptions& options, const AgisoftProject& project, bool world_frame,
+                            const ImportPszSummary& summary) {
+  return CommandProvenance("ulr import-psz", {options.project.string()},
+                           nlohmann::json{{"layout", project.layout},
+                                          {"chunk", project.chunk.id},
+                                          {"frame", world_frame ? "world" : "chunk"},
+                                          {"proxy", summary.proxy_route},
+                                          {"world_from_chunk", WorldFromChunkJson(project.chunk)},
+                                          {"not_aligned", summary.not_aligned},
+                                          {"disabled", summary.disabled},
+                                          {"missing_photos", summary.missing_photos.size()}}
+                               .dump());
+}
+
+}  // namespace
+
 ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   options.Check();
@@ -243,226 +534,22 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
   summary.layout = project.layout;
   summary.notes = project.notes;
   summary.cameras = static_cast<int>(project.chunk.cameras.size());
-
-  std::vector<DistortedPhoto> photos;
-  std::map<int, AgisoftCalibration> calibrations;
-  std::map<int, Rigid3> chunk_from_camera;
-  std::vector<std::string> missing;
-  std::vector<int> camera_of_photo;  // per photo: its camera's id
-  size_t turned_back = 0, exif_ignored = 0;
-  for (size_t i = 0; i < project.chunk.cameras.size(); ++i) {
-    const AgisoftCamera& camera = project.chunk.cameras[i];
-    if (!camera.enabled) {
-      ++summary.disabled;
-      continue;
-    }
-    if (!camera.chunk_from_camera) {
-      ++summary.not_aligned;
-      continue;
-    }
-    const AgisoftSensor* sensor = project.chunk.FindSensor(camera.sensor_id);
-    if (!sensor) ThrowIn(options.project, StrCat("camera '", camera.label, "' names sensor ", camera.sensor_id, ", which does not exist"));
-    if (sensor->type != "frame") {
-      ThrowIn(options.project, StrCat("sensor '", sensor->label, "' is of type '", sensor->type,
-                                      "': not supported (only frame cameras; no fisheye or spherical)"));
-    }
-    if (!sensor->has_calibration) ThrowIn(options.project, StrCat("sensor '", sensor->label, "' has no calibration"));
-    const fs::path photo = FindPhoto(camera, project.photo_bases[i], options.project.parent_path(), options.photos);
-    if (photo.empty()) {
-      missing.push_back(camera.photo_path.empty() ? camera.label : camera.photo_path);
-      continue;
-    }
-    const PhotoOnDisk on_disk = AsAgisoftSawIt(photo, camera, sensor->calibration);
-    const AgisoftCalibration calibration = ScaledTo(sensor->calibration, on_disk.width, on_disk.height, photo);
-    if (on_disk.turned != 1) ++turned_back;
-    if (on_disk.exif_orientation != 1 && on_disk.turned == 1) ++exif_ignored;
-    DistortedPhoto p;
-    p.turned = on_disk.turned;
-    p.name = fs::path(AgisoftStoredFileName(camera.label)).replace_extension().string();
-    p.photo = photo;
-    p.lens = LensOf(calibration);
-    p.lens_key = StrCat(sensor->id, "@", on_disk.width, "x", on_disk.height);
-    const Rigid3& pose = *camera.chunk_from_camera;
-    p.cam_from_world = {pose.rotation.transpose(), -(pose.rotation.transpose() * pose.translation)};
-    calibrations[camera.id] = sensor->calibration;  // the size the tie points were measured at
-    chunk_from_camera[camera.id] = pose;
-    if (const auto mask = project.masks.find(camera.id); mask != project.masks.end()) {
-      p.mask = workspace.Path() / "masks" / (p.name + fs::path(mask->second.member).extension().string());
-      fs::create_directories(p.mask.parent_path());
-      WriteFileAtomically(p.mask, mask->second.bytes);
-    }
-    camera_of_photo.push_back(camera.id);
-    photos.push_back(std::move(p));
-  }
-  if (!missing.empty()) {
-    std::string list;
-    for (size_t i = 0; i < missing.size() && i < 8; ++i) list += "\n  " + missing[i];
-    if (missing.size() > 8) list += StrCat("\n  ... and ", missing.size() - 8, " more");
-    if (!options.allow_missing_photos || photos.empty()) {
-      ThrowIn(options.project, StrCat(missing.size(), " of ", missing.size() + photos.size(),
-                                      " aligned cameras have no photo (looked at the stored paths, beside the "
-                                      "project and in --photos):", list,
-                                      photos.empty() ? "" : "\npass --photos DIR, or --allow-missing-photos to import the rest"));
-    }
-    summary.missing_photos = missing;
-  }
-  if (photos.empty()) ThrowIn(options.project, "has no aligned, enabled camera to import");
-  if (turned_back > 0) {
-    summary.notes.push_back(StrCat(Plural(turned_back, "photo", "photos"), " turned for display by another program "
-                                   "(width and height swapped against the sensor): turned back by the orientation the "
-                                   "project records, to the grid Agisoft calibrated"));
-  }
-  if (exif_ignored > 0) {
-    summary.notes.push_back(StrCat(Plural(exif_ignored, "photo", "photos"), " with an EXIF orientation other than 1: "
-                                   "used as stored, as Agisoft calibrated them"));
-  }
-
-  // Cameras of components with different transforms live in different internal frames:
-  // then everything goes to world coordinates (re-centred in double when packed).
-  bool world_frame = false;
-  {
-    std::optional<Similarity3> first;
-    for (const AgisoftCamera& camera : project.chunk.cameras) {
-      if (!chunk_from_camera.count(camera.id)) continue;
-      const Similarity3 s = project.chunk.WorldFromChunkFor(camera);
-      if (!first) first = s;
-      world_frame = world_frame || s != *first;
-    }
-  }
-  if (world_frame) {
-    for (size_t i = 0; i < photos.size(); ++i) {
-      const int id = camera_of_photo[i];
-      photos[i].cam_from_world = project.chunk.WorldFromChunkFor(*project.chunk.FindCamera(id)).CamFromReference(Inverse(chunk_from_camera.at(id)));
-    }
-  }
-
-  size_t with_masks = 0;
-  for (size_t i = 0; i < photos.size(); ++i) with_masks += !photos[i].mask.empty();
-  if (with_masks > 0) {
-    summary.masks = StrCat(project.masks_source, ": ", with_masks, " of ", photos.size(), " cameras");
-  }
+  CollectedPhotos collected = CollectPhotos(project, options, workspace.Path(), summary);
+  const bool world_frame = MoveToWorldFrameIfComponentsDiffer(project, collected);
 
   // The photos undistorted into the bundle first: triangulation works on them.
   AtomicDirectory out(options.output, {options.force, {kBundleFileName}});
-  UndistortedPhotos undistorted = UndistortPhotos(photos, {options.holdout_every, options.max_size}, out.staging());
+  UndistortedPhotos undistorted = UndistortPhotos(collected.photos, {options.holdout_every, options.max_size}, out.staging());
+  const ProxyChoiceInputs in{options, project, collected, world_frame, undistorted, out.staging(), workspace.Path(),
+                             PointRouteOf(options, project, collected, undistorted, out.staging(), workspace.Path())};
+  ChosenProxy proxy = ChooseProxy(in, summary);
+  summary.proxy_route = proxy.route;
+  summary.proxy_passed_over = proxy.passed_over;
 
-  // Proxy: --mesh, else the project's model, else its tie points, else points
-  // triangulated from the photos; whatever is passed over is said, with why.
-  TriangleMesh mesh;
-  std::optional<ProxyAlternative> cut;  // --surface auto, from points: the visibility cut's, to choose from
-  const size_t tie_points = project.tie_points.size();
-  const auto passed_over = [&](const std::string& what) { summary.proxy_passed_over.push_back(what); };
-  const std::string threads = std::to_string(WorkerThreads(options.threads));
-  bool triangulate = false;
-  std::map<std::string, int> camera_of_view;  // view name -> its camera's id
-  for (size_t i = 0; i < photos.size(); ++i) camera_of_view[photos[i].name] = camera_of_photo[i];
-  // The proxy route reconstruct takes (pipeline/proxy/sparse_proxy.h), with the project's
-  // masks where every blend view has one (undistorted: the bundle's), for the visual hull.
-  PointProxyInputs proxy_inputs;
-  proxy_inputs.threads = std::stoi(threads);
-  proxy_inputs.workspace = workspace.Path();
-  proxy_inputs.command = "import-psz";
-  proxy_inputs.surface = ParseProxySurface(options.surface);
-  const bool every_view_masked =
-      !project.masks.empty() && std::all_of(undistorted.views.begin(), undistorted.views.end(), [&](const BundleView& v) {
-        return project.masks.count(camera_of_view.at(v.name)) > 0;
-      });
-  if (every_view_masked) proxy_inputs.masks = out.staging() / "masks";
-  if (!options.mesh.empty()) {
-    mesh = ReadPly(options.mesh);
-    summary.proxy_route = "--mesh " + options.mesh.string();
-    if (project.model) passed_over(StrCat("the project's model (", project.model_source, "): --mesh comes first"));
-    if (tie_points > 0) passed_over(StrCat("the project's ", tie_points, " tie points: --mesh comes first"));
-  } else if (world_frame) {
-    // The model and the tie points are in the chunk's frame, the cameras of its
-    // components each in their own: only points made in the world frame fit them all.
-    if (project.model) passed_over("the project's model: its components have different transforms (world frame)");
-    if (tie_points > 0) passed_over("the project's tie points: its components have different transforms (world frame)");
-    triangulate = true;
-  } else if (project.model) {
-    const SimplifiedMesh simplified =
-        SimplifyMesh(*project.model, options.max_faces > 0 ? options.max_faces : project.model->faces.size());
-    mesh = simplified.mesh;
-    summary.proxy_route = StrCat("the project's model (", project.model_source, ", ",
-                                 Plural(simplified.faces_before, "face", "faces"));
-    if (simplified.simplified) {
-      const double radius = 0.5 * (BoundingBox(mesh).max - BoundingBox(mesh).min).norm();
-      const ChamferDistance d = MeasureChamfer(mesh, *project.model, 20000);
-      summary.proxy_route += StrCat(", simplified to ", mesh.faces.size(), " (--max-faces ", options.max_faces,
-                                    "): error at most ", Fixed(100.0 * simplified.error / radius, 3),
-                                    "% of its radius, mean distance ", Fixed(100.0 * d.Symmetric() / radius, 4),
-                                    "%");
-    }
-    summary.proxy_route += ")";
-    if (tie_points > 0) passed_over(StrCat("the project's ", tie_points, " tie points: its model comes first"));
-  } else {
-    const ColmapModel tie_model = TiePointModel(project, calibrations, chunk_from_camera, undistorted.views, camera_of_view);
-    const size_t reliable = ReliablePoints(tie_model, 2.0).size();
-    if (reliable >= 100) {
-      PointProxyInputs in = proxy_inputs;
-      in.model = &tie_model;
-      if (project.masks.empty() && options.estimate_masks == "always") {
-        EstimateMasks(tie_model, out.staging(), workspace.Path(), undistorted, in, summary);
-      }
-      PointProxy proxy = MeshProxyFromPoints(FindColmap(), in);
-      mesh = std::move(proxy.mesh);
-      const std::string from = StrCat("the project's tie points (", project.tie_points_source, ": ", tie_points, ") as ");
-      summary.proxy_route = from + proxy.route;
-      if (proxy.cut) cut = ProxyAlternative{"visibility", std::move(*proxy.cut), from + proxy.cut_route};
-    } else {
-      passed_over(tie_points == 0 ? "no model and no tie points in the project"
-                                  : StrCat("no model; the project's ", tie_points, " tie points: ", reliable,
-                                           " seen by 3 cameras within 2 px, too few"));
-      triangulate = true;
-    }
-  }
-  if (triangulate) {
-    const ColmapInstallation colmap = FindColmap();
-    KnownPoseOptions known;
-    known.threads = threads;
-    const ColmapModel triangulated =
-        TriangulateWithKnownPoses(colmap, undistorted.views, out.staging(), workspace.Path() / "triangulation", known);
-    PointProxyInputs in = proxy_inputs;
-    in.model = &triangulated;
-    if (project.masks.empty() && options.estimate_masks != "never") {
-      EstimateMasks(triangulated, out.staging(), workspace.Path(), undistorted, in, summary);
-    }
-    PointProxy proxy;
-    try {
-      proxy = MeshProxyFromPoints(colmap, in);
-    } catch (const Error& e) {
-      ThrowIn(options.project, StrCat("has no model or tie points to make a proxy from, and triangulating its photos "
-                                      "did not give enough (", e.what(), "); pass --mesh FILE (chunk coordinates)"));
-    }
-    mesh = std::move(proxy.mesh);
-    const std::string from = StrCat("triangulated from the photos with the cameras held fixed (",
-                                    DescribeTriangulation(triangulated), ") as ");
-    summary.proxy_route = from + proxy.route;
-    if (proxy.cut) cut = ProxyAlternative{"visibility", std::move(*proxy.cut), from + proxy.cut_route};
-  }
-
-  nlohmann::json world = nullptr;
-  if (project.chunk.world_from_chunk) {
-    const Similarity3& s = *project.chunk.world_from_chunk;
-    world = {{"rotation", {s.rotation(0, 0), s.rotation(0, 1), s.rotation(0, 2), s.rotation(1, 0), s.rotation(1, 1),
-                           s.rotation(1, 2), s.rotation(2, 0), s.rotation(2, 1), s.rotation(2, 2)}},
-             {"translation", {s.translation.x(), s.translation.y(), s.translation.z()}},
-             {"scale", s.scale}};
-  }
-  const Provenance provenance = CommandProvenance("ulr import-psz", {options.project.string()},
-                                                  nlohmann::json{{"layout", project.layout},
-                                                                 {"chunk", project.chunk.id},
-                                                                 {"frame", world_frame ? "world" : "chunk"},
-                                                                 {"proxy", summary.proxy_route},
-                                                                 // world = scale * rotation * chunk + translation; the
-                                                                 // bundle's frame is the chunk's (plus its origin)
-                                                                 {"world_from_chunk", world},
-                                                                 {"not_aligned", summary.not_aligned},
-                                                                 {"disabled", summary.disabled},
-                                                                 {"missing_photos", summary.missing_photos.size()}}.dump());
-  const Bundle bundle = FinishBundle(undistorted, mesh, out.staging(), provenance);
-  if (cut) {
-    summary.surface_choice = KeepTheProxyThePhotosPrefer(out.staging(), "poisson", std::move(*cut), summary.proxy_route);
+  const Bundle bundle = FinishBundle(undistorted, proxy.mesh, out.staging(),
+                                     ImportProvenance(options, project, world_frame, summary));
+  if (proxy.cut) {
+    summary.surface_choice = KeepTheProxyThePhotosPrefer(out.staging(), "poisson", std::move(*proxy.cut), summary.proxy_route);
   }
   out.Commit();
   summary.output = out.destination();
@@ -470,6 +557,19 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
   summary.heldout = static_cast<int>(bundle.heldout_views.size());
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
+}
+
+std::string FormatImportPszSummary(const ImportPszSummary& s) {
+  std::ostringstream out;
+  out << "wrote " << s.output.string() << " from a " << s.layout << ": " << s.imported << " of " << s.cameras
+      << " cameras (" << s.heldout << " held out; skipped " << s.not_aligned << " not aligned, " << s.disabled
+      << " disabled, " << s.missing_photos.size() << " without photos) in " << s.seconds << " s; proxy: "
+      << s.proxy_route << "\n";
+  for (const std::string& p : s.proxy_passed_over) out << "  not used: " << p << "\n";
+  if (!s.surface_choice.empty()) out << "  surface: " << s.surface_choice << "\n";
+  if (!s.masks.empty()) out << "  masks: " << s.masks << "\n";
+  for (const std::string& n : s.notes) out << "  note: " << n << "\n";
+  return out.str();
 }
 
 }  // namespace ulr

@@ -21,8 +21,14 @@
 #include <vector>
 
 #include "io/agisoft/agisoft_archive.h"
+#include "pipeline/proxy/proxy_surface.h"
 
 namespace ulr {
+
+// When import-psz estimates object masks (ImportPszOptions::estimate_masks).
+enum class MaskEstimation { kAuto, kAlways, kNever };
+const char* MaskEstimationName(MaskEstimation when);        // "auto", "always", "never"
+MaskEstimation ParseMaskEstimation(const std::string& name);  // throws ulr::Error naming the choices
 
 struct ImportPszOptions {
   std::filesystem::path project;    // .psz, .psx or cameras.xml
@@ -51,11 +57,11 @@ struct ImportPszOptions {
   // and the bundle's views. "auto": for the triangulated points only, reconstruct's own
   // route for points it made, not for the project's tie points, which make a proxy alone
   // and need not be of one object on a background (a test field filling its photos);
-  // both measured in docs/benchmarks.md. "always", "never".
-  std::string estimate_masks = "auto";
+  // both measured in docs/benchmarks.md. Or always, or never.
+  MaskEstimation estimate_masks = MaskEstimation::kAuto;
   // A proxy from points: auto, poisson, visibility or visibility-poisson, as for
   // reconstruct (proxy/sparse_proxy.h, eval/proxy_choice.h)
-  std::string surface = "auto";
+  ProxySurface surface = ProxySurface::kAuto;
   void Check() const;
 };
 
@@ -77,5 +83,7 @@ struct ImportPszSummary {
 };
 
 ImportPszSummary RunImportPsz(const ImportPszOptions& options);
+// What the command prints on stdout: where it wrote and what it did.
+std::string FormatImportPszSummary(const ImportPszSummary& s);
 
 }  // namespace ulr

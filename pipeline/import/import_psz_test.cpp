@@ -319,9 +319,13 @@ TEST_F(ImportPszTest, BadInputIsAClearErrorAndWritesNothing) {
   expect(out / "nothing.psz", "no such project file");
   std::ofstream(out / "project.txt") << "x";
   expect(out / "project.txt", "not an Agisoft project");
-  o.estimate_masks = "sometimes";
-  expect(out / "text.psz", "--estimate-masks: 'sometimes' (choose auto, always or never)");
-  o.estimate_masks = "auto";
+  try {
+    ParseMaskEstimation("sometimes");
+    ADD_FAILURE() << "'sometimes' parsed";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--estimate-masks: 'sometimes' (choose auto, always or never)"),
+              std::string::npos) << e.what();
+  }
 
   // Missing photos: listed; with --allow-missing-photos the rest is imported.
   WriteZip(out / "lost.psz", {{"doc.xml", FlatDocument(ChunkXml(*model_, Dialect::kCurrent, "/nowhere/", true))}});
@@ -639,7 +643,7 @@ TEST_F(ImportPszTest, EstimatedMasksMakeTheHullAndGoIntoTheBundle) {
   const SceneTiePoints tie = TiePointsOf(Scene(), *model_, 6000, 0);
   TempDir out;
   ImportPszOptions o = OneThreadImport(PointCloudProject(out / "p", *model_, Scene(), tie), out / "bundle");
-  o.estimate_masks = "always";
+  o.estimate_masks = MaskEstimation::kAlways;
   const ImportPszSummary s = RunImportPsz(o);
   std::cout << "proxy: " << s.proxy_route << "\nmasks: " << s.masks << "\n";
   EXPECT_NE(s.masks.find(StrCat("estimated by GrabCut from the sparse points for ", model_->images.size(), " photos")),

@@ -2,7 +2,7 @@
 // the points on the outside give a proxy of the outer wall only; through the opening
 // the photos see the inner wall, which lies one wall thickness inside it. Rendered on
 // the back of the outer sheet instead, the inside ghosts by that thickness (on the
-// synthetic bowl, 3-5% of the radius: docs/benchmarks.md, "Issue 12, the inner wall").
+// synthetic bowl, 3-5% of the radius: docs/benchmarks.md, "The inner wall").
 //
 // The evidence is the measured points that lie just behind an open sheet and were seen
 // by cameras looking at the sheet's back: no camera sees that through a solid, so the

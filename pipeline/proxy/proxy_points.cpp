@@ -131,7 +131,7 @@ VisualHull AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& 
   constexpr int kResolution = 128;
   // The voted hull's outline gives each mask's offset against the others; the hull is
   // carved again with the offsets taken out, twice (a second round moves the estimates
-  // closer to the drawn offsets: docs/benchmarks.md, "Issue 12").
+  // closer to the drawn offsets: docs/benchmarks.md, "Masks as evidence").
   constexpr int kOffsetRounds = 2;
   HullVoting occluded = voting;
   occluded.occlusion.gap = kHullSlackVoxels * (box.max - box.min).maxCoeff() / kResolution;
@@ -181,7 +181,7 @@ VisualHull AddVisualHull(const ColmapModel& model, const std::vector<uint64_t>& 
     // exclusion leaves the outline to the sparse points, which lie up to a voxel inside
     // it: on the dense preset, excluding the 26 neighbours too cost 1.6 dB and 1.6% of the
     // held-out masks' coverage; a wider one still leaves thin parts (the jug's handle) to
-    // too few points (docs/benchmarks.md, "Issue 12" and the proxy table).
+    // too few points (docs/benchmarks.md, "Masks as evidence" and the proxy table).
     if (sparse.Near(samples.vertices[i], 0)) continue;
     AppendVertex(samples, i, kept);
     ++filled;

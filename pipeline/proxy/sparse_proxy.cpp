@@ -133,24 +133,6 @@ PointProxy CutProxy(const ColmapModel& model, const std::vector<uint64_t>& ids, 
 
 }  // namespace
 
-const char* ProxySurfaceName(ProxySurface surface) {
-  switch (surface) {
-    case ProxySurface::kVisibility: return "visibility";
-    case ProxySurface::kVisibilityPoisson: return "visibility-poisson";
-    case ProxySurface::kAuto: return "auto";
-    case ProxySurface::kPoisson: break;
-  }
-  return "poisson";
-}
-
-ProxySurface ParseProxySurface(const std::string& name) {
-  for (const ProxySurface s : {ProxySurface::kPoisson, ProxySurface::kVisibility, ProxySurface::kVisibilityPoisson,
-                               ProxySurface::kAuto}) {
-    if (name == ProxySurfaceName(s)) return s;
-  }
-  throw Error(StrCat("--surface: unknown '", name, "' (auto, poisson, visibility or visibility-poisson)"));
-}
-
 PointProxy MeshProxyFromPoints(const ColmapInstallation& colmap, const PointProxyInputs& in) {
   if (in.model == nullptr) throw Error("MeshProxyFromPoints: no model");
   const ColmapModel& model = *in.model;
@@ -187,7 +169,7 @@ PointProxy MeshProxyFromPoints(const ColmapInstallation& colmap, const PointProx
   TriangleMesh cloud = sparse_cloud;
   std::optional<VisualHull> hull;
   MaskOffsets offsets;
-  HullVoting voting;  // its defaults: measured in docs/benchmarks.md ("Issue 12")
+  HullVoting voting;  // its defaults: measured in docs/benchmarks.md ("Masks as evidence")
   // Estimated masks err where their offsets do not show it (a dot of the wall taken in,
   // a handle cut by a highlight), so they never earn the tighter share that agreeing
   // masks get (it costs them held-out PSNR: docs/benchmarks.md).

@@ -37,7 +37,7 @@ struct VisibilityCutOptions {
   double ray_weight = 1.0;      // capacity one ray adds to each facet it crosses (alpha_vis)
   // Capacity pulling a tetrahedron the region test calls inside towards inside: below one
   // ray's weight, so a single ray through it still carves it. (Scaled by the cell's
-  // volume instead it measured worse: docs/benchmarks.md, "Issue 31".)
+  // volume instead it measured worse: docs/benchmarks.md, "A surface from visibility".)
   double inside_weight = 0.25;
   // Surface regularity: each facet costs this times its area over the points' median
   // spacing squared to cut, so that among cuts the evidence cannot tell apart (space no

@@ -486,7 +486,7 @@ std::vector<bool> HidesSeenPoints(const TriangleMesh& samples, const ColmapModel
                                   const std::vector<uint64_t>& point_ids, double margin) {
   const std::map<uint32_t, std::vector<Sighting>> seen_by = SightingsByPhoto(model, point_ids);
   // Per sample, the photos whose nearest sighting lies past it, and the photos facing it
-  // whose nearest sighting lies on it (docs/benchmarks.md, "Issue 12, continued").
+  // whose nearest sighting lies on it (docs/benchmarks.md, "The hiding vote").
   std::vector<int> seen_past(samples.vertices.size(), 0), seen_on(samples.vertices.size(), 0);
   for (const auto& [image_id, sightings] : seen_by) {
     const ColmapImage& image = model.images.at(image_id);

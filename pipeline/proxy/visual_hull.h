@@ -44,7 +44,7 @@ struct HullVoting {
   // Where the masks agree (none overruled on agreeing_overruled of the hull or more,
   // median |offset| under agreeing_offset_px), the hull is carved again at this share:
   // fuller voting costs accuracy in concavities that exact masks need not pay
-  // (docs/benchmarks.md, "Issue 12"). Exact masks still leave a lone pixel's worth of
+  // (docs/benchmarks.md, "Masks as evidence"). Exact masks still leave a lone pixel's worth of
   // vetoes (up to 0.5% of a 64 px sphere's hull); a cut mask leaves 1-6%.
   double agreeing_share = 0.05;
   double agreeing_offset_px = 0.5;
@@ -124,7 +124,7 @@ double MedianOffsetMagnitude(const MaskOffsets& offsets);
 // margin widened to 3 times the median |offset| where that is more, so that a wobble
 // inwards does not carve, and its wobble_px set to the median |offset|. Masks that
 // agree keep the margin they had and no wobble (drawn masks: docs/benchmarks.md,
-// "Issue 12, the inner wall" and "a stand in front").
+// "The inner wall" and "A stand in front").
 HullVoting WidenedForWobble(const HullVoting& voting, const MaskOffsets& offsets);  // "masks sit -2.1 to +1.9 px from ..."
 // Whether the masks agree well enough for HullVoting::agreeing_share: none of them
 // overruled on much of `hull`, and their offsets small.

@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/proxy/proxy_surface.h"
 #include "pipeline/reconstruct/workspace_stage.h"
 
 namespace ulr {
@@ -74,11 +75,11 @@ struct ReconstructOptions {
   // fill), visibility (where the rays' free space ends: visibility_cut.h), visibility-poisson,
   // or auto: poisson and visibility both, the bundle keeping the one its own photos prefer
   // (proxy_choice.h; poisson when they cannot tell them apart or nothing can render)
-  std::string surface = "auto";
+  ProxySurface surface = ProxySurface::kAuto;
   // Photo-consistent refinement of the proxy (photo_refinement.h): its time budget in
   // seconds; 0 = off. Not applied to --mesh. Off by default: on the CI scene it brings
   // the proxy closer to the truth but costs held-out PSNR at the outlines
-  // (docs/benchmarks.md, "Issue 12").
+  // (docs/benchmarks.md, "Masks as evidence").
   double refine_seconds = 0.0;
   bool skip_bad_photos = false;     // leave out photos that do not decode (else an error)
   int holdout_every = 0;            // every Nth photo held out for `ulr eval` (0: none)
@@ -105,5 +106,7 @@ struct ReconstructSummary {
 };
 
 ReconstructSummary RunReconstruct(const ReconstructOptions& options);
+// What the command prints on stdout: where it wrote and what it did.
+std::string FormatReconstructSummary(const ReconstructSummary& s);
 
 }  // namespace ulr

@@ -129,8 +129,8 @@ TEST(Reconstruct, LensCaptureCamerasProxyAndHeldOutViews) {
   // deterministic on 2 threads: the bounds leave room for its run-to-run spread and
   // still catch a lens model gone wrong (SIMPLE_RADIAL alone), COLMAP's 4 px filter, or
   // the mapper's tracks kept as they are (centres 0.37-0.43% of the radius, worst up to
-  // 1.5%; filtered: 0.15-0.19%, worst 0.57-0.77%: docs/benchmarks.md, "Issue 12, the
-  // tracks the last adjustment trusts").
+  // 1.5%; filtered: 0.15-0.19%, worst 0.57-0.77%: docs/benchmarks.md, "The tracks the
+  // last adjustment trusts").
   EXPECT_LE(poses.worst_rotation_deg, 0.15);
   EXPECT_LE(poses.median_center_error, 0.003 * truth.scene.radius);
   EXPECT_LE(poses.worst_center_error, 0.012 * truth.scene.radius);
@@ -140,7 +140,7 @@ TEST(Reconstruct, LensCaptureCamerasProxyAndHeldOutViews) {
   // Proxy mesh against the ground-truth mesh: the symmetric chamfer distance between the
   // surfaces. The aim is 0.5%; the voted hull (masks as evidence) stands fuller in the
   // jug's concavities than the strict one and measures 0.9-1.2% (the strict one 0.6-0.7%:
-  // docs/benchmarks.md, "Issue 12"); the bound adds room for the mapper's spread and
+  // docs/benchmarks.md, "Masks as evidence"); the bound adds room for the mapper's spread and
   // still fails the proxy of the masked sparse points alone (2.6%).
   ASSERT_TRUE(geometry.proxy.has_value());
   std::cout << "proxy: " << rec.mesh.faces.size() << " triangles\n";
@@ -148,7 +148,7 @@ TEST(Reconstruct, LensCaptureCamerasProxyAndHeldOutViews) {
   // Seen from the test views: the share of each mask whose proxy depth is more than 1% of
   // the radius off the truth's (along its normal), or missing. The aim is 1%; the proxy's
   // wander of 0.6-1.1% of the radius and the alignment's put 0.2-14.9% of the views'
-  // masks past it (docs/benchmarks.md, "Issue 31"); a hole that showed the far side of
+  // masks past it (docs/benchmarks.md, "A surface from visibility"); a hole that showed the far side of
   // the jug would add its whole area.
   ASSERT_EQ(geometry.depth.size(), 8u);
   EXPECT_LE(geometry.WorstDepthWrongShare(), 0.25);
@@ -158,7 +158,7 @@ TEST(Reconstruct, LensCaptureCamerasProxyAndHeldOutViews) {
   // Scored after the imperfect alignment, so the pose error shows here too, though the
   // gap is mostly the proxy's. The target: within 1 dB of the ground-truth geometry in
   // every run. Measured 0.71 dB in three runs with the tracks filtered; with the
-  // mapper's tracks 0.8-1.6 dB (docs/benchmarks.md, "Issue 12, the tracks the last
+  // mapper's tracks 0.8-1.6 dB (docs/benchmarks.md, "The tracks the last
   // adjustment trusts").
   EXPECT_GT(report.mean_psnr_db, scores.truth_psnr - 1.0);
   EXPECT_GE(report.min_coverage, 0.995) << "the proxy reaches the object's outline in every test view";
@@ -352,12 +352,12 @@ TEST(Reconstruct, CollarVisibilitySurfaceAgainstPoisson) {
   options.masks = scene / "photo_masks";
   options.output = tmp / "poisson";
   options.workspace = tmp / "workspace";
-  options.surface = "poisson";
+  options.surface = ProxySurface::kPoisson;
   const ReconstructSummary poisson = RunReconstruct(options);
   EXPECT_TRUE(poisson.surface_choice.empty()) << poisson.surface_choice;
   EXPECT_GE(poisson.registered * 100, poisson.photos * 80) << "glossy: SfM keeps most photos";
   options.output = tmp / "visibility";
-  options.surface = "visibility";
+  options.surface = ProxySurface::kVisibility;
   const ReconstructSummary visibility = RunReconstruct(options);
   for (const StageTime& s : visibility.stages) {
     if (s.stage != "inputs" && s.stage != "proxy" && s.stage != "bundle") {
@@ -373,7 +373,7 @@ TEST(Reconstruct, CollarVisibilitySurfaceAgainstPoisson) {
   // Measured: truth 21.24 dB; Poisson 17.90-18.08 dB (the cavity under the collar filled
   // with a sheet), the cut 18.81-18.92 dB, both 99.8-100% covered, in four SfMs; in a
   // fifth, whose mapper first placed 41 of the 66 photos, 15.21 against 15.71 dB, both
-  // 94-95% covered (docs/benchmarks.md, "Issue 31"). The SfM sets the coverage; the cut
+  // 94-95% covered (docs/benchmarks.md, "A surface from visibility"). The SfM sets the coverage; the cut
   // must reach what Poisson reaches.
   EXPECT_GT(ours.report.mean_psnr_db, theirs.report.mean_psnr_db + 0.3);
   EXPECT_GE(ours.report.min_coverage, theirs.report.min_coverage - 0.005);
@@ -381,7 +381,7 @@ TEST(Reconstruct, CollarVisibilitySurfaceAgainstPoisson) {
 
   // auto makes both and keeps one of them as it was, whichever its photos prefer.
   options.output = tmp / "auto";
-  options.surface = "auto";
+  options.surface = ProxySurface::kAuto;
   const ReconstructSummary chosen = RunReconstruct(options);
   std::cout << "auto: " << chosen.surface_choice << "\n";
   EXPECT_NE(chosen.surface_choice.find("of its own photos left out"), std::string::npos) << chosen.surface_choice;
@@ -427,7 +427,7 @@ TEST(Reconstruct, MiddleburyTempleRingAgainstItsMeasuredCameras) {
   options.photos = photos;
   options.output = tmp / "bundle";
   // The poses are what this tests: no masks estimated (30 s of GrabCut on these 24
-  // photos; what it makes of them is in docs/benchmarks.md, "Issue 12, no masks").
+  // photos; what it makes of them is in docs/benchmarks.md, "No masks").
   options.estimate_masks = false;
   const ReconstructSummary summary = RunReconstruct(options);
   std::map<std::string, Rigid3> reference = ReadMiddleburyPoses(data / "templeR_par.txt");
@@ -477,7 +477,7 @@ TEST(Reconstruct, MiddleburyTempleRingAgainstItsMeasuredCameras) {
   EXPECT_EQ(turned, turned_expected);
   // Measured median 0.76-0.82 deg, worst 0.92-0.95 deg. A principal point the last
   // adjustment lets wander (which the model selection refused) tilts every view: 1.43 /
-  // 1.53 deg (docs/benchmarks.md, "Issue 12, the tracks the last adjustment trusts").
+  // 1.53 deg (docs/benchmarks.md, "The tracks the last adjustment trusts").
   EXPECT_LE(errors[errors.size() / 2], 1.1);
   EXPECT_LE(errors.back(), 1.3);
 }

@@ -62,4 +62,13 @@ void WorkspaceStage::Finish(bool reused) {
   }
 }
 
+std::string StageNote::Read() const {
+  std::ifstream in(file_);
+  std::string line;
+  if (!in || !std::getline(in, line)) ThrowIn(file_, "cannot read this stage note (a damaged workspace: remove it to start over)");
+  return line;
+}
+
+void StageNote::Write(const std::string& line) const { WriteFileAtomically(file_, line + "\n"); }
+
 }  // namespace ulr

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace ulr {
@@ -40,6 +41,19 @@ class WorkspaceStage {
   std::string name_, key_;
   std::vector<StageTime>& times_;
   std::chrono::steady_clock::time_point start_;
+};
+
+// One line a stage leaves beside its outputs saying what it did, so that a reused stage
+// reports what the run that made it reported.
+class StageNote {
+ public:
+  explicit StageNote(std::filesystem::path file) : file_(std::move(file)) {}
+  bool Exists() const { return std::filesystem::exists(file_); }
+  std::string Read() const;                   // its line; throws ulr::Error naming the file when unreadable
+  void Write(const std::string& line) const;  // atomically
+
+ private:
+  std::filesystem::path file_;
 };
 
 }  // namespace ulr

@@ -112,4 +112,14 @@ std::string BundleInfoJson(const BundleInfo& info) {
   return j.dump(2);
 }
 
+void InfoOptions::Check() const {
+  if (bundle.empty()) throw Error("info: a bundle is required");
+}
+
+std::string RunInfo(const InfoOptions& options) {
+  options.Check();
+  const BundleInfo info = InspectBundle(options.bundle);
+  return options.json ? BundleInfoJson(info) + "\n" : FormatBundleInfo(info);
+}
+
 }  // namespace ulr

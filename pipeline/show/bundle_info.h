@@ -34,4 +34,12 @@ BundleInfo InspectBundle(const std::filesystem::path& directory);
 std::string FormatBundleInfo(const BundleInfo& info);
 std::string BundleInfoJson(const BundleInfo& info);
 
+// `ulr info BUNDLE [--json]`: the bundle inspected, as text or as one line of JSON.
+struct InfoOptions {
+  std::filesystem::path bundle;  // bundle directory
+  bool json = false;             // print JSON instead of text
+  void Check() const;            // throws ulr::Error naming the bad option
+};
+std::string RunInfo(const InfoOptions& options);
+
 }  // namespace ulr

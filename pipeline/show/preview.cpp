@@ -1,5 +1,6 @@
 #include "pipeline/show/preview.h"
 
+#include <sstream>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -66,6 +67,13 @@ PreviewSummary RunPreview(const PreviewOptions& options) {
                          1000.0 * render_seconds / options.frames, context.Description()};
   out.Commit();
   return summary;
+}
+
+std::string FormatPreviewSummary(const PreviewSummary& s) {
+  std::ostringstream out;
+  out << "wrote " << s.frames << " frames to " << s.output.string() << " (" << s.ms_per_frame << " ms per frame; "
+      << s.gl_description << ")\n";
+  return out.str();
 }
 
 }  // namespace ulr

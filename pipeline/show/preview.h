@@ -25,5 +25,7 @@ struct PreviewSummary {
 };
 
 PreviewSummary RunPreview(const PreviewOptions& options);
+// What the command prints on stdout: where it wrote and what it did.
+std::string FormatPreviewSummary(const PreviewSummary& s);
 
 }  // namespace ulr

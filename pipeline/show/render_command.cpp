@@ -1,5 +1,6 @@
 #include "pipeline/show/render_command.h"
 
+#include <sstream>
 #include <cmath>
 
 #include <chrono>
@@ -82,6 +83,14 @@ RenderSummary RunRender(const RenderOptions& options) {
   WriteFileAtomically(out.staging() / "render.json", report.dump(2) + "\n");
   out.Commit();
   return summary;
+}
+
+std::string FormatRenderSummary(const RenderSummary& s) {
+  std::ostringstream out;
+  out << "wrote " << s.frames << " frames to " << s.output.string() << ": " << s.ms_per_frame
+      << " ms per frame, alpha " << s.alpha << ", textures " << s.texture_size << " px (" << s.gpu_mib << " MiB); "
+      << s.gl_description << "\n";
+  return out.str();
 }
 
 }  // namespace ulr

@@ -34,5 +34,7 @@ struct RenderSummary {
 };
 
 RenderSummary RunRender(const RenderOptions& options);
+// What the command prints on stdout: where it wrote and what it did.
+std::string FormatRenderSummary(const RenderSummary& s);
 
 }  // namespace ulr

@@ -246,11 +246,42 @@ void MeasureOrbit(Viewer& viewer, WindowContext& window, int frames) {
               camera.width, camera.height, frames / std::max(seconds, 1e-9), scale_sum / frames);
 }
 
+// Frames per second for the status line, read every half second, or at once when the
+// camera has settled (the refined frame's rate, not the moving one's).
+class FrameRateMeter {
+ public:
+  // Counts a frame; true when a new reading is in fps().
+  bool Count(bool settled) {
+    ++frames_;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (elapsed <= 0.5 && !settled) return false;
+    fps_ = frames_ / std::max(elapsed, 1e-6);
+    frames_ = 0;
+    start_ = std::chrono::steady_clock::now();
+    return true;
+  }
+  double fps() const { return fps_; }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  int frames_ = 0;
+  double fps_ = 0.0;
+};
+
 }  // namespace
 
+void ViewerOptions::Check() const {
+  if (bundle.empty()) throw Error("view: a bundle is required");
+  if (width < 16 || width > 16384 || height < 16 || height > 16384) throw Error("--width/--height: 16..16384");
+  if (exit_after_play && play.empty()) throw Error("--exit: needs --play");
+  if (!(target_fps >= 0.0 && target_fps <= 1000.0)) throw Error("--target-fps: 0 (off) to 1000");
+  if (orbit_frames < 0) throw Error("--orbit-frames: must be >= 0");
+  blend.Check();
+  load.Check();
+}
+
 void RunViewer(const ViewerOptions& options) {
-  options.blend.Check();
-  options.load.Check();
+  options.Check();
   const Bundle bundle = ReadBundle(options.bundle);
   std::vector<CameraPathFrame> path;
   if (!options.play.empty()) path = ReadCameraPath(options.play);
@@ -282,9 +313,7 @@ void RunViewer(const ViewerOptions& options) {
     return;
   }
   size_t frame = 0;
-  auto fps_start = std::chrono::steady_clock::now();
-  int fps_frames = 0;
-  double fps = 0.0;
+  FrameRateMeter meter;
   while (!window.ShouldClose()) {
     window.PollEvents();
     ThrowIfInterrupted();  // Ctrl-C in the terminal closes the window, as Esc does
@@ -307,26 +336,11 @@ void RunViewer(const ViewerOptions& options) {
       viewer.DrawFrame(viewer.CurrentCamera(), viewer.CurrentPose(), scale);
       window.SwapBuffers();
       viewer.governor.Drawn(now, scale, viewer.Now() - now);
-      ++fps_frames;
-      const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - fps_start).count();
-      if (elapsed > 0.5 || !viewer.governor.moving(viewer.Now())) {
-        fps = fps_frames / std::max(elapsed, 1e-6);
-        fps_frames = 0;
-        fps_start = std::chrono::steady_clock::now();
-        viewer.UpdateTitle(fps);
-      }
+      if (meter.Count(!viewer.governor.moving(viewer.Now()))) viewer.UpdateTitle(meter.fps());
       continue;
     }
     window.SwapBuffers();
-    ++fps_frames;
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - fps_start).count();
-    if (elapsed > 0.5) {
-      fps = fps_frames / elapsed;
-      fps_frames = 0;
-      fps_start = std::chrono::steady_clock::now();
-      viewer.UpdateTitle(fps);
-    }
+    if (meter.Count(false)) viewer.UpdateTitle(meter.fps());
   }
   if (viewer.recording) viewer.ToggleRecording();  // never lose a recording on quit
 }

@@ -33,6 +33,7 @@ struct ViewerOptions {
   int orbit_frames = 0;
   BlendSettings blend;
   LumigraphLoadOptions load;
+  void Check() const;  // throws ulr::Error naming the bad option
 };
 
 // Returns when the window closes. Throws ulr::Error without a display.

@@ -1,5 +1,6 @@
 #include "pipeline/synth/synth.h"
 
+#include <sstream>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -272,32 +273,28 @@ void SynthOptions::Check() const {
   PhotoIntrinsics(distortion, distortion_strength, 64, 48, 50.0);  // validates the lens name
 }
 
-SynthSummary RunSynth(const SynthOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  options.Check();
-  const CapturePreset& preset = FindCapturePreset(options.preset);
-  const int width = options.width > 0 ? options.width : preset.width;
-  const int height = options.height > 0
-                         ? options.height
-                         : (options.width > 0
-                                ? static_cast<int>(std::lround(1.0 * width * preset.height / preset.width))
-                                : preset.height);
-  const int supersampling = options.supersampling > 0 ? options.supersampling : preset.supersampling;
-  const int test_count = options.test_views >= 0 ? options.test_views : preset.test_views;
+namespace {
 
-  AtomicDirectory out(options.output, {options.force, {"scene.json"}});
-  const fs::path root = out.staging();
-  if (options.photo_masks != "none") fs::create_directories(root / "photo_masks");
-  for (const char* dir : {"photos", "colmap_gt", "bundle/images", "bundle/masks",
-                          "test/images", "test/masks", "test/colmap"}) {
-    fs::create_directories(root / dir);
-  }
+// The capture's size: the options', else the preset's (a given width keeps its aspect).
+struct CaptureSize {
+  int width = 0;
+  int height = 0;
+  int supersampling = 1;
+  int test_views = 0;
+};
 
-  HeadlessContext context;
-  Progress setup("synth: setting up", 1);
-  const TriangleMesh object = MakeSyntheticObject(options.object);
-  const ObjectFrame frame = BoundingSphere(object);
+CaptureSize CaptureSizeOf(const SynthOptions& options, const CapturePreset& preset) {
+  CaptureSize size;
+  size.width = options.width > 0 ? options.width : preset.width;
+  size.height = options.height > 0  ? options.height
+                : options.width > 0 ? static_cast<int>(std::lround(1.0 * size.width * preset.height / preset.width))
+                                    : preset.height;
+  size.supersampling = options.supersampling > 0 ? options.supersampling : preset.supersampling;
+  size.test_views = options.test_views >= 0 ? options.test_views : preset.test_views;
+  return size;
+}
 
+SyntheticLook LookOf(const SynthOptions& options, const ObjectFrame& frame) {
   SyntheticLook look;
   look.seed = static_cast<uint32_t>(MixSeed(options.seed, 1, 0));
   look.material = !options.fiducials.empty() ? SyntheticMaterial::kFiducials
@@ -309,21 +306,21 @@ SynthSummary RunSynth(const SynthOptions& options) {
     look.metal_f0 = Eigen::Vector3d(1.00, 0.78, 0.34);  // gold
   }
   look.texture_scale = 3.0 / frame.radius;
-  const double camera_distance = kCameraDistanceInRadii * frame.radius;
-  const TriangleMesh support = MakeSyntheticSupport(options.object);
-  SyntheticSceneRenderer renderer(object, look, 4.0 * camera_distance, support);
+  return look;
+}
 
-  const double focal = FramingFocal(width, height, kCameraDistanceInRadii);
-  const CameraIntrinsics photo_camera =
-      PhotoIntrinsics(options.distortion, options.distortion_strength, width, height, focal);
-  const PinholeCamera pinhole = PinholeOf(photo_camera);
-  const int max_render = MaxRenderTargetSize();
-  const LensResampler photo_lens = MakeLensResampler(photo_camera, supersampling, max_render);
-  const bool distorted = !IsPinhole(photo_camera);
-  const LensResampler pinhole_lens =
-      distorted ? MakeLensResampler(AsPinholeIntrinsics(pinhole), supersampling, max_render)
-                : photo_lens;
+const char* MaterialName(SyntheticMaterial material) {
+  switch (material) {
+    case SyntheticMaterial::kPatinatedMetal: return "patinated_metal";
+    case SyntheticMaterial::kMatteStone: return "matte_stone";
+    case SyntheticMaterial::kReliefGold: return "relief_gold";
+    case SyntheticMaterial::kFiducials: break;
+  }
+  return "fiducials";
+}
 
+// What every shot shares: the room's background, ambient light, the depth range.
+SyntheticShot BaseShot(const SynthOptions& options, const ObjectFrame& frame, double camera_distance) {
   SyntheticShot base;
   base.near = 0.05 * frame.radius;
   base.far = 10.0 * camera_distance;
@@ -332,68 +329,110 @@ SynthSummary RunSynth(const SynthOptions& options) {
   base.ambient = Vector3d::Constant(0.03);
   base.fiducials = options.fiducials;
   base.fiducial_radius = options.fiducial_radius;
-  const std::vector<PointLight> room_lights =
-      options.fiducials.empty() ? MakeRoomLights(frame) : std::vector<PointLight>{};
-  ShotDeveloper developer(renderer, base, frame, options.mode, room_lights);
-  const Vector3d up = Vector3d::UnitZ();
-  setup.Advance();
+  return base;
+}
 
-  const std::vector<CaptureStation> stations = PhotoStations(preset.rings);
-  const std::vector<CaptureStation> tests = TestStations(preset.rings, test_count, options.seed);
-  const std::string ext = "." + options.image_format;
+// The object, its look, the room's lamps and the lenses every shot is taken with. Needs a
+// current GL context for its whole life.
+struct Studio {
+  Studio(const SynthOptions& options, const CaptureSize& size)
+      : object(MakeSyntheticObject(options.object)),
+        frame(BoundingSphere(object)),
+        look(LookOf(options, frame)),
+        camera_distance(kCameraDistanceInRadii * frame.radius),
+        support(MakeSyntheticSupport(options.object)),
+        renderer(object, look, 4.0 * camera_distance, support),
+        photo_camera(PhotoIntrinsics(options.distortion, options.distortion_strength, size.width, size.height,
+                                     FramingFocal(size.width, size.height, kCameraDistanceInRadii))),
+        pinhole(PinholeOf(photo_camera)),
+        distorted(!IsPinhole(photo_camera)),
+        photo_lens(MakeLensResampler(photo_camera, size.supersampling, MaxRenderTargetSize())),
+        pinhole_lens(distorted ? MakeLensResampler(AsPinholeIntrinsics(pinhole), size.supersampling, MaxRenderTargetSize())
+                               : photo_lens),
+        room_lights(options.fiducials.empty() ? MakeRoomLights(frame) : std::vector<PointLight>{}),
+        developer(renderer, BaseShot(options, frame, camera_distance), frame, options.mode, room_lights) {}
 
+  TriangleMesh object;
+  ObjectFrame frame;
+  SyntheticLook look;
+  double camera_distance;
+  TriangleMesh support;
+  SyntheticSceneRenderer renderer;
+  CameraIntrinsics photo_camera;  // the photos' lens (with its distortion)
+  PinholeCamera pinhole;          // what a perfect undistortion gives
+  bool distorted;
+  LensResampler photo_lens, pinhole_lens;
+  std::vector<PointLight> room_lights;
+  ShotDeveloper developer;
+};
+
+// What the capture writes beside the photos: the ground-truth bundle and COLMAP models,
+// and each shot's record for scene.json.
+struct Capture {
   Bundle bundle;
-  bundle.scene = {frame.center, frame.radius, up};
-  bundle.mesh = object;
   ColmapModel photos_model, test_model;
-  photos_model.cameras[1] = {1, photo_camera};
-  test_model.cameras[1] = {1, AsPinholeIntrinsics(pinhole)};
   json photos_json = json::array(), tests_json = json::array();
+};
+
+// The photo's mask as the options ask for it in photo_masks/ (none, the truth, or off by
+// a drawn error), and that error.
+std::optional<MaskError> WritePhotoMask(const SynthOptions& options, size_t i, int width, const Image& truth,
+                                        const fs::path& file) {
+  if (options.photo_masks == "realistic") {
+    MaskError error = DrawMaskError(options.seed, i, width);  // the cut lands where Apply puts it
+    WriteImage(file, ApplyMaskError(truth, error));
+    return error;
+  }
+  if (options.photo_masks == "exact") WriteImage(file, truth);
+  return std::nullopt;
+}
+
+// The bundle's view of photo `name`: what a perfect undistortion would give (the same shot
+// through an ideal pinhole lens, same exposure and noise level, noise drawn anew), else
+// the photo itself, lossless, with the true mask.
+void WriteBundleView(Studio& studio, const CaptureStation& s, size_t i, const SynthOptions& options,
+                     const DevelopedShot& shot, double exposure, const fs::path& root, const std::string& name) {
+  const fs::path image = root / "bundle/images" / (name + ".png"), mask = root / "bundle/masks" / (name + ".png");
+  const std::string ext = "." + options.image_format;
+  if (studio.distorted) {
+    const DevelopedShot ideal =
+        studio.developer.Develop(studio.pinhole_lens, s, {exposure, options.noise, MixSeed(options.seed, 4, i)});
+    WriteImage(image, ideal.photo);
+    WriteImage(mask, ideal.mask);
+    return;
+  }
+  if (ext == ".png") {
+    LinkOrCopy(root / "photos" / (name + ext), image);
+  } else {
+    WriteImage(image, shot.photo);  // the bundle stays lossless
+  }
+  if (options.photo_masks == "exact") {
+    LinkOrCopy(root / "photo_masks" / (name + ".png"), mask);
+  } else {
+    WriteImage(mask, shot.mask);  // the bundle keeps the truth
+  }
+}
+
+void TakePhotos(Studio& studio, const std::vector<CaptureStation>& stations, const SynthOptions& options, int width,
+                const fs::path& root, Capture& capture) {
+  const std::string ext = "." + options.image_format;
   std::mt19937_64 exposure_rng(MixSeed(options.seed, 2, 0));
   std::normal_distribution<double> exposure_ev(0.0, 1.0);
-
-  Progress photo_progress("synth: photos", stations.size());
+  Progress progress("synth: photos", stations.size());
   for (size_t i = 0; i < stations.size(); ++i) {
     const CaptureStation& s = stations[i];
     const std::string name = NumberedName("photo_", i);
     const double exposure = std::exp2(options.exposure_jitter * exposure_ev(exposure_rng));
-    const SensorResponse sensor{exposure, options.noise, MixSeed(options.seed, 3, i)};
-    const DevelopedShot shot = developer.Develop(photo_lens, s, sensor);
-    const fs::path image = fs::path("images") / (name + ".png");
-    const fs::path mask = fs::path("masks") / (name + ".png");
+    const DevelopedShot shot = studio.developer.Develop(studio.photo_lens, s, {exposure, options.noise, MixSeed(options.seed, 3, i)});
     WriteImage(root / "photos" / (name + ext), shot.photo);
-    const bool exact_photo_mask = options.photo_masks == "exact";
-    std::optional<MaskError> mask_error;
-    if (options.photo_masks == "realistic") {
-      mask_error = DrawMaskError(options.seed, i, width);
-      WriteImage(root / "photo_masks" / (name + ".png"), ApplyMaskError(shot.mask, *mask_error));
-    } else if (exact_photo_mask) {
-      WriteImage(root / "photo_masks" / (name + ".png"), shot.mask);
-    }
-    if (distorted) {
-      // The bundle holds what a perfect undistortion would give: the same shot through
-      // an ideal pinhole lens, same exposure and noise level (noise drawn anew).
-      const SensorResponse bundle_sensor{exposure, options.noise, MixSeed(options.seed, 4, i)};
-      const DevelopedShot ideal = developer.Develop(pinhole_lens, s, bundle_sensor);
-      WriteImage(root / "bundle" / image, ideal.photo);
-      WriteImage(root / "bundle" / mask, ideal.mask);
-    } else {
-      if (ext == ".png") {
-        LinkOrCopy(root / "photos" / (name + ext), root / "bundle" / image);
-      } else {
-        WriteImage(root / "bundle" / image, shot.photo);  // the bundle stays lossless
-      }
-      if (exact_photo_mask) {
-        LinkOrCopy(root / "photo_masks" / (name + ".png"), root / "bundle" / mask);
-      } else {
-        WriteImage(root / "bundle" / mask, shot.mask);  // the bundle keeps the truth
-      }
-    }
-    const Rigid3 cam_from_object = developer.CamFromObject(s);
-    bundle.views.push_back({name, image, mask, pinhole, cam_from_object});
-    photos_model.images[static_cast<uint32_t>(i + 1)] = MakeColmapImage(i, name + ext, cam_from_object);
-    json p = StationJson(name, "photos/" + name + ext, "photo_masks/" + name + ".png", s,
-                         cam_from_object);
+    const std::optional<MaskError> mask_error =
+        WritePhotoMask(options, i, width, shot.mask, root / "photo_masks" / (name + ".png"));
+    WriteBundleView(studio, s, i, options, shot, exposure, root, name);
+    const Rigid3 cam_from_object = studio.developer.CamFromObject(s);
+    capture.bundle.views.push_back({name, fs::path("images") / (name + ".png"), fs::path("masks") / (name + ".png"),
+                                    studio.pinhole, cam_from_object});
+    capture.photos_model.images[static_cast<uint32_t>(i + 1)] = MakeColmapImage(i, name + ext, cam_from_object);
+    json p = StationJson(name, "photos/" + name + ext, "photo_masks/" + name + ".png", s, cam_from_object);
     if (options.photo_masks == "none") p["mask"] = nullptr;
     if (mask_error) {
       p["mask_error"] = {{"offset_px", mask_error->offset_px},
@@ -404,18 +443,20 @@ SynthSummary RunSynth(const SynthOptions& options) {
     p["ring"] = s.ring;
     p["exposure"] = exposure;
     p["turntable_deg"] = options.mode == "turntable" ? s.azimuth_deg : 0.0;
-    photos_json.push_back(p);
-    photo_progress.Advance();
+    capture.photos_json.push_back(p);
+    progress.Advance();
   }
+}
 
-  // Test views: an ideal pinhole camera, noise-free, nominal exposure: the reference
-  // a perfect lumigraph would reproduce. The bundle holds them as held-out views.
-  Progress test_progress("synth: test views", tests.size());
+// Test views: an ideal pinhole camera, noise-free, nominal exposure: the reference a
+// perfect lumigraph would reproduce. The bundle holds them as held-out views.
+void TakeTestViews(Studio& studio, const std::vector<CaptureStation>& tests, const fs::path& root, Capture& capture) {
+  Progress progress("synth: test views", tests.size());
   fs::create_directories(root / "bundle/heldout/masks");
   for (size_t i = 0; i < tests.size(); ++i) {
     const CaptureStation& s = tests[i];
     const std::string name = NumberedName("test_", i);
-    const DevelopedShot shot = developer.Develop(pinhole_lens, s, SensorResponse{});
+    const DevelopedShot shot = studio.developer.Develop(studio.pinhole_lens, s, SensorResponse{});
     const fs::path image = fs::path("test/images") / (name + ".png");
     const fs::path mask = fs::path("test/masks") / (name + ".png");
     WriteImage(root / image, shot.photo);
@@ -424,92 +465,127 @@ SynthSummary RunSynth(const SynthOptions& options) {
     const fs::path heldout_mask = fs::path("heldout/masks") / (name + ".png");
     LinkOrCopy(root / image, root / "bundle" / heldout_image);
     LinkOrCopy(root / mask, root / "bundle" / heldout_mask);
-    const Rigid3 cam_from_object = developer.CamFromObject(s);
-    bundle.heldout_views.push_back({name, heldout_image, heldout_mask, pinhole, cam_from_object});
-    test_model.images[static_cast<uint32_t>(i + 1)] = MakeColmapImage(i, name + ".png", cam_from_object);
-    tests_json.push_back(StationJson(name, image.generic_string(), mask.generic_string(), s,
-                                     cam_from_object));
-    test_progress.Advance();
+    const Rigid3 cam_from_object = studio.developer.CamFromObject(s);
+    capture.bundle.heldout_views.push_back({name, heldout_image, heldout_mask, studio.pinhole, cam_from_object});
+    capture.test_model.images[static_cast<uint32_t>(i + 1)] = MakeColmapImage(i, name + ".png", cam_from_object);
+    capture.tests_json.push_back(StationJson(name, image.generic_string(), mask.generic_string(), s, cam_from_object));
+    progress.Advance();
   }
+}
 
-  WriteColmapText(photos_model, root / "colmap_gt");
-  WriteColmapText(test_model, root / "test/colmap");
-  WritePly(root / "mesh_gt.ply", object);
-
-  const json options_json = OptionsJson(options);
-  // The photos are rendered: the GL driver is the "camera" that made them.
-  bundle.provenance = CommandProvenance("ulr synth", {}, options_json.dump(),
-                                        {{"opengl", context.Description()}});
-  WriteBundle(bundle, root / "bundle");
-
+// scene.json: the options, the object, the capture, the lens, the lamps, every shot, and
+// where the files are.
+json SceneJson(const SynthOptions& options, const CapturePreset& preset, const CaptureSize& size, const Studio& studio,
+               const Capture& capture, const std::string& opengl) {
   json lights_json = json::array();
-  for (const PointLight& l : room_lights) {
+  for (const PointLight& l : studio.room_lights) {
     // Room frame: the object frame at turntable angle 0 (orbit: always).
-    lights_json.push_back({{"position", VectorJson(l.position)},
-                           {"intensity", VectorJson(l.intensity)}});
+    lights_json.push_back({{"position", VectorJson(l.position)}, {"intensity", VectorJson(l.intensity)}});
   }
-  json camera_json = {{"model", std::string(CameraModelName(photo_camera.model))},
-                      {"width", width},
-                      {"height", height},
-                      {"params", photo_camera.params}};
-  json scene = {
-      {"format", "ulr-synthetic-scene"},
-      {"version", 1},
-      {"ulr_version", ULR_VERSION},
-      {"opengl", context.Description()},
-      {"options", options_json},
-      {"object",
-       {{"name", options.object},
-        {"material", look.material == SyntheticMaterial::kPatinatedMetal ? "patinated_metal"
-                     : look.material == SyntheticMaterial::kMatteStone   ? "matte_stone"
-                     : look.material == SyntheticMaterial::kReliefGold   ? "relief_gold"
-                                                                         : "fiducials"},
-        {"vertices", object.vertices.size()},
-        {"triangles", object.faces.size()},
-        {"support", support.faces.empty() ? "none" : "a stand, outside the masks"},
-        {"center", VectorJson(frame.center)},
-        {"radius", frame.radius},
-        {"up", VectorJson(up)}}},
-      {"capture",
-       {{"preset", preset.name},
-        {"mode", options.mode},
-        {"camera_distance", camera_distance},
-        {"supersampling", supersampling},
-        {"background", options.background},
-        {"photo_masks", options.photo_masks},
-        {"noise_sigma", options.noise},
-        {"exposure_jitter_ev", options.exposure_jitter}}},
-      {"camera", camera_json},
-      {"lights", lights_json},
-      {"photos", photos_json},
-      {"test_views", tests_json},
-      {"files",
-       {{"photos", "photos/"},
-        {"photo_masks", options.photo_masks == "none" ? json(nullptr) : json("photo_masks/")},
-        {"cameras_gt", "colmap_gt/"},
-        {"mesh_gt", "mesh_gt.ply"},
-        {"bundle", "bundle/"},
-        {"test_images", "test/images/"},
-        {"test_masks", "test/masks/"},
-        {"test_cameras", "test/colmap/"}}},
-      {"conventions",
-       "object frame = world frame, z up; cameras x right, y down, z forward; x_cam = R x + t; "
-       "pixel centres at +0.5 (COLMAP)"}};
-  {
-    WriteFileAtomically(root / "scene.json", scene.dump(2) + "\n");
+  const ObjectFrame& frame = studio.frame;
+  return {{"format", "ulr-synthetic-scene"},
+          {"version", 1},
+          {"ulr_version", ULR_VERSION},
+          {"opengl", opengl},
+          {"options", OptionsJson(options)},
+          {"object",
+           {{"name", options.object},
+            {"material", MaterialName(studio.look.material)},
+            {"vertices", studio.object.vertices.size()},
+            {"triangles", studio.object.faces.size()},
+            {"support", studio.support.faces.empty() ? "none" : "a stand, outside the masks"},
+            {"center", VectorJson(frame.center)},
+            {"radius", frame.radius},
+            {"up", VectorJson(Vector3d::UnitZ())}}},
+          {"capture",
+           {{"preset", preset.name},
+            {"mode", options.mode},
+            {"camera_distance", studio.camera_distance},
+            {"supersampling", size.supersampling},
+            {"background", options.background},
+            {"photo_masks", options.photo_masks},
+            {"noise_sigma", options.noise},
+            {"exposure_jitter_ev", options.exposure_jitter}}},
+          {"camera",
+           {{"model", std::string(CameraModelName(studio.photo_camera.model))},
+            {"width", size.width},
+            {"height", size.height},
+            {"params", studio.photo_camera.params}}},
+          {"lights", lights_json},
+          {"photos", capture.photos_json},
+          {"test_views", capture.tests_json},
+          {"files",
+           {{"photos", "photos/"},
+            {"photo_masks", options.photo_masks == "none" ? json(nullptr) : json("photo_masks/")},
+            {"cameras_gt", "colmap_gt/"},
+            {"mesh_gt", "mesh_gt.ply"},
+            {"bundle", "bundle/"},
+            {"test_images", "test/images/"},
+            {"test_masks", "test/masks/"},
+            {"test_cameras", "test/colmap/"}}},
+          {"conventions",
+           "object frame = world frame, z up; cameras x right, y down, z forward; x_cam = R x + t; "
+           "pixel centres at +0.5 (COLMAP)"}};
+}
+
+void CreateSceneFolders(const SynthOptions& options, const fs::path& root) {
+  if (options.photo_masks != "none") fs::create_directories(root / "photo_masks");
+  for (const char* dir : {"photos", "colmap_gt", "bundle/images", "bundle/masks", "test/images", "test/masks", "test/colmap"}) {
+    fs::create_directories(root / dir);
   }
+}
+
+}  // namespace
+
+SynthSummary RunSynth(const SynthOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  options.Check();
+  const CapturePreset& preset = FindCapturePreset(options.preset);
+  const CaptureSize size = CaptureSizeOf(options, preset);
+  AtomicDirectory out(options.output, {options.force, {"scene.json"}});
+  const fs::path root = out.staging();
+  CreateSceneFolders(options, root);
+
+  HeadlessContext context;
+  Progress setup("synth: setting up", 1);
+  Studio studio(options, size);
+  setup.Advance();
+  const std::vector<CaptureStation> stations = PhotoStations(preset.rings);
+  const std::vector<CaptureStation> tests = TestStations(preset.rings, size.test_views, options.seed);
+  Capture capture;
+  capture.bundle.scene = {studio.frame.center, studio.frame.radius, Vector3d::UnitZ()};
+  capture.bundle.mesh = studio.object;
+  capture.photos_model.cameras[1] = {1, studio.photo_camera};
+  capture.test_model.cameras[1] = {1, AsPinholeIntrinsics(studio.pinhole)};
+  TakePhotos(studio, stations, options, size.width, root, capture);
+  TakeTestViews(studio, tests, root, capture);
+
+  WriteColmapText(capture.photos_model, root / "colmap_gt");
+  WriteColmapText(capture.test_model, root / "test/colmap");
+  WritePly(root / "mesh_gt.ply", studio.object);
+  // The photos are rendered: the GL driver is the "camera" that made them.
+  capture.bundle.provenance =
+      CommandProvenance("ulr synth", {}, OptionsJson(options).dump(), {{"opengl", context.Description()}});
+  WriteBundle(capture.bundle, root / "bundle");
+  WriteFileAtomically(root / "scene.json", SceneJson(options, preset, size, studio, capture, context.Description()).dump(2) + "\n");
 
   SynthSummary summary;
   summary.output = out.destination();
   summary.photos = static_cast<int>(stations.size());
   summary.test_views = static_cast<int>(tests.size());
-  summary.width = width;
-  summary.height = height;
+  summary.width = size.width;
+  summary.height = size.height;
   summary.gl_description = context.Description();
-  summary.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   out.Commit();
   return summary;
+}
+
+std::string FormatSynthSummary(const SynthSummary& s) {
+  std::ostringstream out;
+  out << "wrote " << s.output.string() << ": " << s.photos << " photos and " << s.test_views << " test views at "
+      << s.width << "x" << s.height << " in " << s.seconds << " s (" << s.gl_description << ")\n";
+  return out.str();
 }
 
 }  // namespace ulr

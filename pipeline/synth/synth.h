@@ -63,5 +63,7 @@ struct SynthSummary {
 };
 
 SynthSummary RunSynth(const SynthOptions& options);
+// What the command prints on stdout: where it wrote and what it did.
+std::string FormatSynthSummary(const SynthSummary& s);
 
 }  // namespace ulr

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <map>
 
+#include "io/core/error.h"
 #include "io/core/format.h"
 
 namespace ulr {

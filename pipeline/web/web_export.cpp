@@ -23,6 +23,7 @@
 #include "io/image/image.h"
 #include "pipeline/eval/image_metrics.h"
 #include "pipeline/eval/reference_views.h"
+#include "pipeline/eval/scoring.h"
 #include "pipeline/interrupt.h"
 #include "pipeline/progress.h"
 #include "pipeline/web/web_site_files.h"
@@ -119,28 +120,6 @@ LayerFilter JpegRoundTrip(int quality, ShippedViews* shipped) {
   };
 }
 
-// What a scored render is compared with.
-struct Reference {
-  NamedCamera camera;
-  Image image;  // sRGB
-  Image mask;   // empty: none
-};
-
-std::vector<Image> RenderAll(LumigraphRenderer& renderer, const std::vector<Reference>& references) {
-  std::vector<Image> out;
-  for (const Reference& r : references) {
-    out.push_back(EncodeSrgb(renderer.Render(r.camera.camera, r.camera.cam_from_local, BlendSettings{})));
-    ThrowIfInterrupted();
-  }
-  return out;
-}
-
-double MeanPsnr(const std::vector<Reference>& references, const std::vector<Image>& renders) {
-  double sum = 0.0;
-  for (size_t i = 0; i < references.size(); ++i) sum += ScoreImage(references[i].image, renders[i], references[i].mask).psnr_db;
-  return sum / static_cast<double>(references.size());
-}
-
 // Mean bytes of one view's JPEG (at each quality) and mask PNG at a texture size, from
 // a few views spread over the capture.
 struct ViewBytes {
@@ -228,13 +207,14 @@ void WebExportOptions::Check() const {
   if (texture_size != 0 && (texture_size < 16 || texture_size > 8192)) throw Error("--texture-size: 16..8192");
   if (view_stride < 0 || view_stride > 10000) throw Error("--view-stride: 1..10000");
   if (jpeg_quality != 0 && (jpeg_quality < 1 || jpeg_quality > 100)) throw Error("--jpeg-quality: 1..100");
+  if (port < 1 || port > 65535) throw Error("--port: 1..65535");
 }
 
 namespace {
 
 // What every setting is scored against, and the full bundle's own score.
 struct Scoring {
-  std::vector<Reference> references;
+  std::vector<LoadedReference> references;
   std::vector<Image> full_renders;  // the full bundle (every view, as `ulr render` loads it) at each reference
   std::string scored_against;
 };
@@ -243,17 +223,17 @@ struct Scoring {
 // views (scored where the proxy is drawn). The full bundle is every view as `ulr render`
 // loads it (within its default GPU memory: a 45 MP capture at full size would not fit),
 // at the largest texture size the export may choose, or the default if that is larger.
-Scoring ScoringReferences(const Bundle& bundle, const fs::path& dir, int largest_texture) {
+Scoring ScoringReferences(const Bundle& bundle, const fs::path& dir, int largest_texture,
+                          const std::shared_ptr<ViewLayerCache>& layers) {
   LumigraphLoadOptions full_load;
+  full_load.layer_cache = layers;
   full_load.texture_size = std::max(full_load.texture_size, largest_texture);
   LumigraphRenderer full(bundle, dir, full_load);
   Scoring s;
   if (!bundle.heldout_views.empty()) {
     s.scored_against = "held-out photos";
-    for (const ReferenceView& r : ReferenceViews(dir, "", bundle, nullptr)) {
-      s.references.push_back({r.camera, ReadImage(r.image), r.mask.empty() ? Image() : ReadImage(r.mask)});
-    }
-    s.full_renders = RenderAll(full, s.references);
+    s.references = LoadReferences(ReferenceViews(dir, "", bundle, nullptr));
+    s.full_renders = RenderReferences(full, s.references, BlendSettings{});
     return s;
   }
   s.scored_against = "the full bundle's renders";
@@ -313,7 +293,7 @@ struct Chosen {
 // kGiveUpDb below the best. Fills report.measured; throws when none fits once encoded.
 Chosen MeasureAndChoose(const Bundle& web_bundle, const fs::path& dir, const std::vector<WebSetting>& worth,
                         const Scoring& scoring, double fixed_bytes, const WebBudget& budget,
-                        WebExportReport& report) {
+                        const std::shared_ptr<ViewLayerCache>& layers, WebExportReport& report) {
   constexpr double kGiveUpDb = 2.0;
   Progress progress("export-web: measuring settings", worth.size());
   Chosen chosen;
@@ -327,8 +307,9 @@ Chosen MeasureAndChoose(const Bundle& web_bundle, const fs::path& dir, const std
     load.view_stride = candidate.view_stride;
     load.gpu_memory_mib = 1e9;  // the budget was checked; the renderer must not shrink the textures
     load.layer_filter = JpegRoundTrip(candidate.jpeg_quality, &shipped);
+    load.layer_cache = layers;  // each texture size's layers made once
     LumigraphRenderer renderer(web_bundle, dir, load);
-    std::vector<Image> renders = RenderAll(renderer, scoring.references);
+    std::vector<Image> renders = RenderReferences(renderer, scoring.references, BlendSettings{});
     WebSetting measured = candidate;
     measured.psnr_db = MeanPsnr(scoring.references, renders);
     measured.download_bytes = fixed_bytes + shipped.bytes() + kJsonBytesPerView * static_cast<double>(candidate.views);
@@ -396,7 +377,7 @@ void WriteWebFolder(const fs::path& staging, const WebExportOptions& options, co
     depth_far = std::max(depth_far, distance + (kDepthMapMargin + 1.0) * bundle.scene.radius);
   }
   nlohmann::ordered_json tests = nlohmann::ordered_json::array();
-  for (const Reference& r : scoring.references) {
+  for (const LoadedReference& r : scoring.references) {
     tests.push_back(PoseJson(r.camera.camera, CamFromLocal(r.camera.cam_from_local, origin), r.camera.name));
   }
   const BlendSettings blend;
@@ -443,8 +424,10 @@ WebExportReport RunWebExport(const WebExportOptions& options) {
   int largest = 16;
   for (const BundleView& v : bundle.views) largest = std::max({largest, v.camera.width, v.camera.height});
 
-  const Scoring scoring =
-      ScoringReferences(bundle, options.bundle, std::min(largest, std::max(options.max_texture_size, options.texture_size)));
+  // The layers every renderer below uploads, each view at each size made once.
+  const auto layers = std::make_shared<ViewLayerCache>();
+  const Scoring scoring = ScoringReferences(
+      bundle, options.bundle, std::min(largest, std::max(options.max_texture_size, options.texture_size)), layers);
   report.scored_against = scoring.scored_against;
   report.full_psnr_db = MeanPsnr(scoring.references, scoring.full_renders);
 
@@ -469,7 +452,7 @@ WebExportReport RunWebExport(const WebExportOptions& options) {
                        "): it needs about ", Fixed(smallest->download_bytes / 1e6, 2), " MB to download and ",
                        Fixed(smallest->gpu_bytes / (1024.0 * 1024.0), 2), " MiB of GPU memory"));
   }
-  const Chosen chosen = MeasureAndChoose(web_bundle, options.bundle, worth, scoring, fixed_bytes, budget, report);
+  const Chosen chosen = MeasureAndChoose(web_bundle, options.bundle, worth, scoring, fixed_bytes, budget, layers, report);
   report.chosen = chosen.setting;
   report.layer_width = chosen.layer_width;
   report.layer_height = chosen.layer_height;
@@ -516,7 +499,6 @@ std::string FormatWebExportReport(const WebExportReport& r) {
 }
 
 void ServeFolder(const fs::path& folder, int port) {
-  if (port < 1 || port > 65535) throw Error("--port: 1..65535");
   if (!fs::is_directory(folder)) ThrowIn(folder, "is not a folder to serve");
   const std::string port_text = std::to_string(port), dir = folder.string();
   std::fprintf(stderr, "serving %s at http://127.0.0.1:%d/ (this machine only; Ctrl-C stops)\n", dir.c_str(), port);

@@ -22,6 +22,8 @@ struct WebExportOptions {
   int texture_size = 0;           // > 0: this size only (else the budget picks)
   int view_stride = 0;            // > 0: this stride only
   int jpeg_quality = 0;           // > 0: this quality only
+  bool serve = false;             // then preview the folder on 127.0.0.1 (ServeFolder), until Ctrl-C
+  int port = 8000;                // the port to serve it on
   void Check() const;
 };
 
@@ -42,8 +44,9 @@ struct WebExportReport {
 WebExportReport RunWebExport(const WebExportOptions& options);
 std::string FormatWebExportReport(const WebExportReport& report);
 
-// Serves `folder` over HTTP on 127.0.0.1:`port` only (Python's http.server, which
-// Debian ships) until interrupted; prints the address. Throws ulr::Error if it cannot start.
+// Serves `folder` over HTTP on 127.0.0.1:`port` only (1..65535, as WebExportOptions::Check
+// allows) with Python's http.server, which Debian ships, until interrupted; prints the
+// address. Throws ulr::Error if it cannot start.
 void ServeFolder(const std::filesystem::path& folder, int port);
 
 }  // namespace ulr

@@ -3,6 +3,7 @@
 // options, their names on the command line and their checks.
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include "render/lumigraph/view_layers.h"
@@ -54,6 +55,10 @@ struct LumigraphLoadOptions {
   // Applied to each view's layer before upload; empty: none. `ulr export-web` passes
   // the JPEG round trip of what it ships, to measure what a browser will show.
   LayerFilter layer_filter;
+  // Layers made by earlier renderers over the same bundle, taken instead of reading and
+  // resizing the photos again, and where this renderer leaves the ones it made; null:
+  // none. Shared, so it outlives the renderers that use it.
+  std::shared_ptr<ViewLayerCache> layer_cache;
 
   void Check() const;  // as BlendSettings::Check
 };

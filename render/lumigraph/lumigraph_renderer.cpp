@@ -173,7 +173,8 @@ LumigraphRenderer::LumigraphRenderer(const Bundle& bundle, const std::filesystem
   gpu_->views = views;
   gpu_->Blend(true, false);  // the default's program: a shader error shows at load
 
-  gpu_->layers.emplace(views, directory, gpu_origin_, texture_size_, lw, lh, options.layer_filter);
+  gpu_->layers.emplace(views, directory, gpu_origin_, texture_size_, lw, lh, options.layer_filter,
+                       options.layer_cache.get());
   std::vector<Eigen::Vector3d> centers;
   std::vector<SelectionView> selection_views;
   for (const BundleView& v : views) {

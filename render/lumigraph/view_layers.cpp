@@ -79,7 +79,8 @@ Eigen::Vector2i LayerContentSize(const PinholeCamera& camera, int texture_size) 
 }
 
 ViewLayers::ViewLayers(const std::vector<BundleView>& views, const std::filesystem::path& directory,
-                       const Eigen::Vector3d& origin, int texture_size, int lw, int lh, const LayerFilter& filter)
+                       const Eigen::Vector3d& origin, int texture_size, int lw, int lh, const LayerFilter& filter,
+                       ViewLayerCache* cache)
     : colors_(gl::CreateTexture(GL_TEXTURE_2D_ARRAY)), table_(gl::CreateBuffer()) {
   const GLsizei count = static_cast<GLsizei>(views.size());
   // sRGB storage, so sampling decodes to linear and filtering happens in linear.
@@ -89,11 +90,15 @@ ViewLayers::ViewLayers(const std::vector<BundleView>& views, const std::filesyst
   std::vector<ViewTableRow> gpu_views(views.size());
   for (size_t i = 0; i < views.size(); ++i) {
     const BundleView& v = views[i];
-    const Image photo = ReadImage(directory / v.image);
-    Image mask;
-    if (!v.mask.empty()) mask = ReadImage(directory / v.mask);
     const Eigen::Vector2i content = LayerContentSize(v.camera, texture_size);
-    std::vector<uint8_t> bytes = ViewLayerBytes(photo, mask.empty() ? nullptr : &mask, content, lw, lh);
+    std::vector<uint8_t> bytes;
+    if (cache != nullptr) {
+      bytes = cache->Layer(directory, v, content, lw, lh);
+    } else {
+      const Image photo = ReadImage(directory / v.image);
+      const Image mask = v.mask.empty() ? Image() : ReadImage(directory / v.mask);
+      bytes = ViewLayerBytes(photo, mask.empty() ? nullptr : &mask, content, lw, lh);
+    }
     if (filter) filter(i, content, lw, bytes);
     glTextureSubImage3D(colors, 0, 0, 0, static_cast<GLint>(i), lw, lh, 1, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
     gpu_views[i] = MakeViewTableRow(v, origin, content, lw, lh);

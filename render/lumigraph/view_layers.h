@@ -14,6 +14,7 @@
 #include "io/bundle/bundle.h"
 #include "io/image/image.h"
 #include "render/gl/gl_objects.h"
+#include "render/lumigraph/view_layer_cache.h"
 
 namespace ulr {
 
@@ -47,11 +48,12 @@ using LayerFilter = std::function<void(size_t, Eigen::Vector2i, int, std::vector
 
 class ViewLayers {
  public:
-  // Reads each view's photo (and mask) from `directory`; poses go to the GPU relative to
+  // Reads each view's photo (and mask) from `directory`, or takes its layer from `cache`
+  // (optional) where an earlier renderer made it; poses go to the GPU relative to
   // `origin` (subtracted in double). Throws ulr::Error on an unreadable image.
   ViewLayers(const std::vector<BundleView>& views, const std::filesystem::path& directory,
              const Eigen::Vector3d& origin, int texture_size, int layer_width, int layer_height,
-             const LayerFilter& filter = {});
+             const LayerFilter& filter = {}, ViewLayerCache* cache = nullptr);
 
   GLuint colors() const { return colors_.id(); }  // GL_TEXTURE_2D_ARRAY
   GLuint table() const { return table_.id(); }    // the `Views` SSBO of lumigraph.frag

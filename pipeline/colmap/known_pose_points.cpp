@@ -1,4 +1,4 @@
-#include "pipeline/import/known_pose_points.h"
+#include "pipeline/colmap/known_pose_points.h"
 
 #include <algorithm>
 #include <cmath>
@@ -93,14 +93,14 @@ ColmapModel TriangulateWithKnownPoses(const ColmapInstallation& colmap, const st
   const fs::path images = bundle_dir / "images";
   const fs::path database = workspace / "database.db";
   fs::create_directories(workspace);
-  ExtractFeatures(colmap, views, images, database, workspace, options.threads);
+  ExtractFeatures(colmap, views, images, database, workspace, std::to_string(options.threads));
   const std::vector<std::pair<std::string, std::string>> pairs = OverlappingPairs(views, options.max_pair_angle_deg);
   if (pairs.empty()) throw Error("triangulation: no two cameras look the same way (no pair to match)");
   const fs::path log = workspace / "matches_importer.log";
   fs::remove(log);
   MatchListedPairs(colmap, pairs,
                    {"--database_path", database.string(), "--match_type", "pairs", "--SiftMatching.use_gpu", "0",
-                    "--SiftMatching.num_threads", options.threads},
+                    "--SiftMatching.num_threads", std::to_string(options.threads)},
                    workspace, log, "triangulation: matching overlapping pairs");
   const fs::path known = workspace / "known_poses";
   const fs::path triangulated = workspace / "triangulated";
@@ -112,7 +112,7 @@ ColmapModel TriangulateWithKnownPoses(const ColmapInstallation& colmap, const st
   progress.stage = "triangulation: points";
   RunColmap(colmap, "point_triangulator",
             {"--database_path", database.string(), "--image_path", images.string(), "--input_path", known.string(),
-             "--output_path", triangulated.string(), "--Mapper.num_threads", options.threads,
+             "--output_path", triangulated.string(), "--Mapper.num_threads", std::to_string(options.threads),
              "--Mapper.ba_refine_focal_length", "0", "--Mapper.ba_refine_principal_point", "0",
              "--Mapper.ba_refine_extra_params", "0"},
             workspace / "point_triangulator.log", &progress);

@@ -18,7 +18,7 @@ namespace ulr {
 
 struct KnownPoseOptions {
   double max_pair_angle_deg = 60.0;  // pairs whose optical axes differ by more cannot share much of the object
-  std::string threads = "1";         // COLMAP's threads
+  int threads = 1;                   // COLMAP's threads
 };
 
 // `views`: undistorted, below `bundle_dir` (their images as a bundle names them), posed
