@@ -11,6 +11,7 @@
 #include <cctype>
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -353,9 +354,81 @@ Image StoredFromDisplayed(const Image& displayed, int orientation) {
   return stored;
 }
 
+namespace {
+
+// One output pixel's taps along an axis: the inputs from `first` on (clamped to the edge,
+// as OpenImageIO reads past it) and their normalized weights.
+struct ResampleTaps {
+  std::vector<int> index;
+  std::vector<float> weight;
+};
+
+// Lanczos-3 over six output pixels, stretched by the shrink factor, centred on each
+// output pixel's centre in input coordinates: OpenImageIO's filter for shrinking.
+std::vector<ResampleTaps> Lanczos3Taps(int in, int out) {
+  constexpr double kPi = std::numbers::pi;
+  const double scale = static_cast<double>(in) / out, width = 6.0 * scale;
+  std::vector<ResampleTaps> taps(static_cast<size_t>(out));
+  for (int o = 0; o < out; ++o) {
+    const double center = (o + 0.5) * scale;
+    const int lo = static_cast<int>(std::floor(center - 0.5 * width));
+    const int hi = static_cast<int>(std::ceil(center + 0.5 * width));
+    ResampleTaps& t = taps[static_cast<size_t>(o)];
+    double sum = 0.0;
+    std::vector<double> weights;
+    for (int i = lo; i < hi; ++i) {
+      const double x = 6.0 * (i + 0.5 - center) / width;  // in output pixels, [-3, 3]
+      double w = 0.0;
+      if (std::abs(x) < 3.0) {
+        w = x == 0.0 ? 1.0 : 3.0 * std::sin(kPi * x) * std::sin(kPi * x / 3.0) / (kPi * kPi * x * x);
+      }
+      if (w == 0.0) continue;
+      t.index.push_back(std::clamp(i, 0, in - 1));
+      weights.push_back(w);
+      sum += w;
+    }
+    for (const double w : weights) t.weight.push_back(static_cast<float>(w / sum));
+  }
+  return taps;
+}
+
+// Separable: along x into a width x image.height image, then along y.
+Image ShrinkLanczos3(const Image& image, int width, int height) {
+  const int c = image.channels;
+  const std::vector<ResampleTaps> along_x = Lanczos3Taps(image.width, width), along_y = Lanczos3Taps(image.height, height);
+  Image rows(width, image.height, c);
+  for (int y = 0; y < image.height; ++y) {
+    const float* in = &image.data[static_cast<size_t>(y) * image.width * c];
+    float* out = &rows.data[static_cast<size_t>(y) * width * c];
+    for (int x = 0; x < width; ++x) {
+      const ResampleTaps& t = along_x[static_cast<size_t>(x)];
+      for (int k = 0; k < c; ++k) {
+        float acc = 0.0f;
+        for (size_t j = 0; j < t.index.size(); ++j) acc += t.weight[j] * in[static_cast<size_t>(t.index[j]) * c + k];
+        out[x * c + k] = acc;
+      }
+    }
+  }
+  Image out(width, height, c, 0.0f);
+  const size_t row = static_cast<size_t>(width) * c;
+  for (int y = 0; y < height; ++y) {
+    const ResampleTaps& t = along_y[static_cast<size_t>(y)];
+    float* o = &out.data[static_cast<size_t>(y) * row];
+    for (size_t j = 0; j < t.index.size(); ++j) {
+      const float* r = &rows.data[static_cast<size_t>(t.index[j]) * row];
+      const float w = t.weight[j];
+      for (size_t i = 0; i < row; ++i) o[i] += w * r[i];
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 Image ResizeImage(const Image& image, int width, int height) {
   if (width <= 0 || height <= 0) throw Error("ResizeImage: target size must be positive");
   if (width == image.width && height == image.height) return image;
+  if (width <= image.width && height <= image.height) return ShrinkLanczos3(image, width, height);
   const OIIO::ImageSpec spec(image.width, image.height, image.channels, OIIO::TypeDesc::FLOAT);
   const OIIO::ImageBuf source(spec, const_cast<float*>(image.data.data()));
   const OIIO::ImageBuf resized =

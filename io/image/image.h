@@ -95,8 +95,10 @@ void WriteImage(const std::filesystem::path& path, const Image& image,
 // resampled). Throws ulr::Error for a code outside 1-8.
 Image StoredFromDisplayed(const Image& displayed, int orientation);
 
-// Resamples to width x height with OpenImageIO's default filter for the scale
-// (a wide windowed filter when shrinking: no aliasing). Channels are kept.
+// Resamples to width x height with OpenImageIO's default filter for the scale: when
+// shrinking, Lanczos-3 over six output pixels (no aliasing), made separable here (the
+// same result to float rounding, several times faster: every texture layer goes through
+// it); when enlarging, OpenImageIO's resize itself. Channels are kept.
 Image ResizeImage(const Image& image, int width, int height);
 
 // The sRGB transfer functions (IEC 61966-2-1), per channel.

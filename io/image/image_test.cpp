@@ -8,12 +8,14 @@
 #include <OpenImageIO/imagebufalgo.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "io/core/error.h"
 #include "tests/file_size_limit.h"
@@ -287,6 +289,36 @@ TEST(Image, StoredFromDisplayedUndoesWhatAViewerDidForEveryOrientation) {
   }
   EXPECT_THROW(StoredFromDisplayed(stored, 0), Error);
   EXPECT_THROW(StoredFromDisplayed(stored, 9), Error);
+}
+
+// Shrinking is OpenImageIO's own resize made separable: the same Lanczos-3 over six output
+// pixels and the same edges, so every size and aspect matches it to float rounding, and a
+// flat image stays flat to the last bit a float keeps.
+TEST(Image, ShrinkingMatchesOpenImageIOsResize) {
+  for (const auto& [w, h, out_w, out_h, channels] :
+       std::vector<std::array<int, 5>>{{64, 48, 32, 24, 4}, {101, 77, 37, 29, 3}, {40, 30, 40, 7, 1}, {9, 5, 1, 1, 2}}) {
+    Image image(w, h, channels);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        for (int c = 0; c < channels; ++c) {
+          image.at(x, y, c) = static_cast<float>(0.5 + 0.4 * std::sin(0.37 * x * (c + 1)) * std::cos(0.23 * y) + ((x * 7 + y * 13) % 5) * 0.01);
+        }
+      }
+    }
+    const OIIO::ImageSpec spec(w, h, channels, OIIO::TypeDesc::FLOAT);
+    const OIIO::ImageBuf source(spec, image.data.data());
+    const OIIO::ImageBuf theirs =
+        OIIO::ImageBufAlgo::resize(source, "", 0.0f, OIIO::ROI(0, out_w, 0, out_h, 0, 1, 0, channels));
+    std::vector<float> expected(static_cast<size_t>(out_w) * out_h * channels);
+    theirs.get_pixels(OIIO::ROI(0, out_w, 0, out_h, 0, 1, 0, channels), OIIO::TypeDesc::FLOAT, expected.data());
+    const Image ours = ResizeImage(image, out_w, out_h);
+    ASSERT_EQ(ours.data.size(), expected.size());
+    double worst = 0.0;
+    for (size_t i = 0; i < expected.size(); ++i) worst = std::max(worst, std::abs(double(ours.data[i]) - expected[i]));
+    EXPECT_LT(worst, 2e-5) << w << "x" << h << " -> " << out_w << "x" << out_h;
+  }
+  const Image flat(50, 40, 3, 0.25f);
+  for (const float v : ResizeImage(flat, 17, 9).data) EXPECT_NEAR(v, 0.25f, 1e-6f);
 }
 
 }  // namespace

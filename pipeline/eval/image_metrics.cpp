@@ -41,7 +41,21 @@ cv::Mat SsimMap(const cv::Mat& a, const cv::Mat& b) {
 
 }  // namespace
 
-ImageScores ScoreImage(const Image& reference, const Image& test, const Image& mask) {
+namespace {
+
+// The sizes checked, then the squared error over the mask's pixels and their count.
+struct MaskedError {
+  double squared = 0.0;
+  size_t count = 0;
+  double Psnr() const {
+    const double mse = squared / (3.0 * static_cast<double>(count));
+    return mse <= 1e-10 ? 100.0 : -10.0 * std::log10(mse);
+  }
+};
+
+bool Scored(const Image& mask, int x, int y) { return mask.empty() || mask.at(x, y, 0) > 0.5f; }
+
+MaskedError SquaredErrorInMask(const Image& reference, const Image& test, const Image& mask) {
   if (reference.width != test.width || reference.height != test.height) {
     throw Error(StrCat("cannot compare a ", reference.width, "x", reference.height, " image with a ",
                        test.width, "x", test.height, " one"));
@@ -50,24 +64,34 @@ ImageScores ScoreImage(const Image& reference, const Image& test, const Image& m
     throw Error(StrCat("the mask is ", mask.width, "x", mask.height, " but the image is ", reference.width, "x",
                        reference.height));
   }
-  const auto scored = [&](int x, int y) { return mask.empty() || mask.at(x, y, 0) > 0.5f; };
-  double squared = 0.0;
-  size_t count = 0;
+  MaskedError e;
   for (int y = 0; y < reference.height; ++y) {
     for (int x = 0; x < reference.width; ++x) {
-      if (!scored(x, y)) continue;
+      if (!Scored(mask, x, y)) continue;
       for (int c = 0; c < 3; ++c) {
         const double d = reference.at(x, y, std::min(c, reference.channels - 1)) -
                          test.at(x, y, std::min(c, test.channels - 1));
-        squared += d * d;
+        e.squared += d * d;
       }
-      ++count;
+      ++e.count;
     }
   }
-  if (count == 0) throw Error("the mask selects no pixels to score");
-  const double mse = squared / (3.0 * static_cast<double>(count));
+  if (e.count == 0) throw Error("the mask selects no pixels to score");
+  return e;
+}
+
+}  // namespace
+
+double PsnrInMask(const Image& reference, const Image& test, const Image& mask) {
+  return SquaredErrorInMask(reference, test, mask).Psnr();
+}
+
+ImageScores ScoreImage(const Image& reference, const Image& test, const Image& mask) {
+  const MaskedError error = SquaredErrorInMask(reference, test, mask);
+  const size_t count = error.count;
+  const auto scored = [&](int x, int y) { return Scored(mask, x, y); };
   ImageScores scores;
-  scores.psnr_db = mse <= 1e-10 ? 100.0 : -10.0 * std::log10(mse);
+  scores.psnr_db = error.Psnr();
   scores.mask_fraction = static_cast<double>(count) / (static_cast<double>(reference.width) * reference.height);
   double ssim = 0.0;
   for (int c = 0; c < 3; ++c) {

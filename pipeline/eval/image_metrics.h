@@ -15,6 +15,8 @@ struct ImageScores {
 // `mask` may be empty (score everything); otherwise single channel, > 0.5 = scored.
 // Throws ulr::Error for different sizes or an empty mask.
 ImageScores ScoreImage(const Image& reference, const Image& test, const Image& mask);
+// ScoreImage's PSNR alone (the SSIM costs most of its time), for choices made by PSNR.
+double PsnrInMask(const Image& reference, const Image& test, const Image& mask);
 
 // Share of the mask's object pixels (> 0.5) that the render covers (alpha >= 0.5): how
 // much of the object the proxy mesh reaches at this view. 1 for a mask with no object.

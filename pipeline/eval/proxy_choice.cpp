@@ -117,7 +117,7 @@ ProxyChoice ChooseProxyBySourcePhotos(const Bundle& bundle, const fs::path& dire
     ProxyChoice::Score score{candidate.name};
     for (const LoadedReference& p : photos) {
       const Image rgba = renderer.Render(p.camera.camera, p.camera.cam_from_local, settings);
-      score.mean_psnr_db += ScoreRender(p, rgba).psnr_db / static_cast<double>(photos.size());
+      score.mean_psnr_db += PsnrOfRender(p, rgba) / static_cast<double>(photos.size());
       if (!p.mask.empty()) score.min_coverage = std::min(score.min_coverage, MaskCoverage(rgba, p.mask));
       progress.Advance();
     }

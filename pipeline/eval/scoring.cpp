@@ -45,6 +45,10 @@ ImageScores ScoreRender(const LoadedReference& reference, const Image& linear_rg
   return ScoreImage(reference.image, AsShown(reference, linear_rgba), reference.mask);
 }
 
+double PsnrOfRender(const LoadedReference& reference, const Image& linear_rgba) {
+  return PsnrInMask(reference.image, AsShown(reference, linear_rgba), reference.mask);
+}
+
 TimedRender RenderTimed(LumigraphRenderer& renderer, const PinholeCamera& camera, const Rigid3& cam_from_local,
                         const BlendSettings& blend) {
   using Clock = std::chrono::steady_clock;
@@ -73,7 +77,7 @@ std::vector<Image> RenderReferences(LumigraphRenderer& renderer, const std::vect
 
 double MeanPsnr(const std::vector<LoadedReference>& references, const std::vector<Image>& renders) {
   double sum = 0.0;
-  for (size_t i = 0; i < references.size(); ++i) sum += ScoreImage(references[i].image, renders[i], references[i].mask).psnr_db;
+  for (size_t i = 0; i < references.size(); ++i) sum += PsnrInMask(references[i].image, renders[i], references[i].mask);
   return sum / static_cast<double>(references.size());
 }
 

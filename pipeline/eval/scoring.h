@@ -27,6 +27,8 @@ std::vector<LoadedReference> LoadReferences(const std::vector<ReferenceView>& vi
 // encoded to sRGB, upscaled to the reference's size where it was drawn smaller (scored as
 // a viewer would see it), compared inside the mask.
 ImageScores ScoreRender(const LoadedReference& reference, const Image& linear_rgba);
+// Its PSNR alone, for choices made by PSNR (the SSIM costs most of ScoreRender's time).
+double PsnrOfRender(const LoadedReference& reference, const Image& linear_rgba);
 
 // One drawing of a camera, timed: wall clock from the draw to the pixels read back, the
 // GPU's own time, the readback's share.

@@ -458,7 +458,7 @@ WebExportReport RunWebExport(const WebExportOptions& options) {
   report.layer_height = chosen.layer_height;
   for (size_t i = 0; i < chosen.renders.size(); ++i) {
     report.chosen_vs_full_psnr_db +=
-        ScoreImage(scoring.full_renders[i], chosen.renders[i], scoring.references[i].mask).psnr_db /
+        PsnrInMask(scoring.full_renders[i], chosen.renders[i], scoring.references[i].mask) /
         static_cast<double>(chosen.renders.size());
   }
 
