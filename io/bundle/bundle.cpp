@@ -75,6 +75,7 @@ BundleView ParseView(const JsonReader& in, const json& j, const std::string& fie
   }
   view.camera = ReadCameraJson(in, j, field);
   view.cam_from_local = ReadPoseJson(in, j, field);
+  if (j.contains("gain")) view.gain = in.Vector3(j, "gain", field);
   return view;
 }
 
@@ -82,6 +83,7 @@ OrderedJson ViewToJson(const BundleView& view) {
   OrderedJson j = {{"name", view.name}, {"image", view.image.generic_string()}};
   if (!view.mask.empty()) j["mask"] = view.mask.generic_string();
   AppendCameraJson(view.camera, view.cam_from_local, j);
+  if (view.gain != Eigen::Vector3d::Ones()) j["gain"] = {view.gain.x(), view.gain.y(), view.gain.z()};
   return j;
 }
 
@@ -143,6 +145,12 @@ void CheckView(const BundleView& view, const fs::path& directory, const fs::path
   if (view.name.empty()) ThrowIn(json_file, field + ".name", "empty");
   const PinholeCamera& c = view.camera;
   CheckCameraAndPose(c, view.cam_from_local, json_file, field);
+  for (int k = 0; k < 3; ++k) {
+    if (!(view.gain[k] >= kMinViewGain && view.gain[k] <= kMaxViewGain)) {
+      ThrowIn(json_file, field + ".gain",
+              StrCat("each channel's gain must be in [1/1024, 1024] (got ", view.gain[k], ")"));
+    }
+  }
   CheckImageFile(directory, view.image, c.width, c.height, json_file, field + ".image");
   if (!view.mask.empty()) {
     CheckImageFile(directory, view.mask, c.width, c.height, json_file, field + ".mask");

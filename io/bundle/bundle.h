@@ -25,7 +25,15 @@ struct BundleView {
   std::filesystem::path mask;     // relative; empty when the view has no mask
   PinholeCamera camera;           // undistorted intrinsics and image size
   Rigid3 cam_from_local;          // pose in the bundle's re-centred local frame
+  // The photo's appearance: a linear-light gain per channel (R, G, B) that brings it to
+  // the colour the views agree on (exposure: R = G = B), applied where its layer is made.
+  // All 1 (the default, and what a bundle without the field means): as taken.
+  Eigen::Vector3d gain = Eigen::Vector3d::Ones();
 };
+
+// The range a view's gain may take: a photo 10 stops off is not one to correct.
+inline constexpr double kMinViewGain = 1.0 / 1024.0;
+inline constexpr double kMaxViewGain = 1024.0;
 
 // Which command made the bundle, from what, with which tools.
 struct Provenance {

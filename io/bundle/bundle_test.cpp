@@ -240,6 +240,36 @@ TEST(Bundle, RejectsHostileNumbersAndAFolderForAFile) {
   ExpectReadFails(tmp.path(), "bundle.json: is not a file");
 }
 
+// A view's appearance gain goes through the JSON exactly, a bundle without the field
+// reads as gain 1 (and is written without it), and a gain that is no gain is refused
+// naming the view: NaN (null in JSON), 0, negative, 1e30.
+TEST(Bundle, AViewsGainRoundTripsAndHostileGainsAreRefused) {
+  TempDir tmp;
+  Bundle bundle = WriteSmallBundle(tmp.path());
+  EXPECT_EQ(ReadText(tmp / "bundle.json").find("\"gain\""), std::string::npos) << "gain 1 is not written";
+  EXPECT_EQ(ReadBundle(tmp.path()).views[1].gain, Eigen::Vector3d::Ones());
+  bundle.views[1].gain = Eigen::Vector3d(0.8, 1.0 / 3.0, 1.07);
+  WriteBundle(bundle, tmp.path());
+  const Bundle read = ReadBundle(tmp.path());
+  EXPECT_EQ(read.views[1].gain, bundle.views[1].gain);
+  EXPECT_EQ(read.views[0].gain, Eigen::Vector3d::Ones());
+  const std::string good = ReadText(tmp / "bundle.json");
+  for (const char* bad : {"null", "0", "-0.5", "1e30"}) {
+    WriteText(tmp / "bundle.json", good);
+    EditJson(tmp.path(), R"("gain": \[[^\]]*\])", std::string("\"gain\": [1, ") + bad + ", 1]");
+    ExpectReadFails(tmp.path(), "views[1].gain");
+  }
+  WriteText(tmp / "bundle.json", good);
+  bundle.views[2].gain = Eigen::Vector3d(1.0, 0.0, 1.0);
+  try {
+    WriteBundle(bundle, tmp.path());
+    ADD_FAILURE() << "a gain of 0 was written";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("views[2].gain"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(ReadText(tmp / "bundle.json"), good) << "the bundle on disk is kept";
+}
+
 TEST(Bundle, RejectsDuplicateViewNames) {
   TempDir tmp;
   Bundle b = WriteSmallBundle(tmp.path());

@@ -64,6 +64,9 @@ void AddSynth(CLI::App& app, Commands& commands) {
       ->capture_default_str();
   cmd->add_option("--noise", o.noise, "Sensor noise sigma in linear units (0: none)")
       ->capture_default_str();
+  cmd->add_option("--white-balance-jitter", o.white_balance_jitter,
+                  "Per-photo white balance: each channel's gain exp(N(0, SIGMA)) (0: none)")
+      ->capture_default_str();
   cmd->add_option("--exposure-jitter", o.exposure_jitter,
                   "Per-photo exposure change, standard deviation in EV (0: none)")
       ->capture_default_str();

@@ -97,7 +97,8 @@ EvalReport RunEval(const EvalOptions& options) {
     const LumigraphRenderer::SelectionStats selection = renderer.LastSelectionStats();
     report.views.push_back({r.camera.name, ScoreRender(r, drawn.linear_rgba), drawn.ms, drawn.gpu_ms, drawn.readback_ms,
                             selection.cpu_ms, selection.mean_views, selection.fallback_share,
-                            r.mask.empty() ? -1.0 : MaskCoverage(drawn.linear_rgba, r.mask)});
+                            r.mask.empty() ? -1.0 : MaskCoverage(drawn.linear_rgba, r.mask),
+                            ScoreMatched(r.image, EncodeSrgb(drawn.linear_rgba), r.mask)});
     if (pictures) {
       const Image rendered = EncodeSrgb(drawn.linear_rgba);
       const Image heat = ErrorHeatMap(r.image, rendered);
@@ -107,6 +108,7 @@ EvalReport RunEval(const EvalOptions& options) {
   }
   for (const ViewScore& v : report.views) {
     report.mean_psnr_db += v.scores.psnr_db;
+    report.mean_psnr_matched_db += v.matched.psnr_db;
     report.mean_ssim += v.scores.ssim;
     report.ms_per_frame += v.ms;
     report.gpu_ms_per_frame += v.gpu_ms;
@@ -118,6 +120,7 @@ EvalReport RunEval(const EvalOptions& options) {
   }
   const double n = static_cast<double>(report.views.size());
   report.mean_psnr_db /= n;
+  report.mean_psnr_matched_db /= n;
   report.mean_ssim /= n;
   report.ms_per_frame /= n;
   report.gpu_ms_per_frame /= n;
@@ -140,6 +143,8 @@ std::string EvalReportJson(const EvalReport& report) {
   for (const ViewScore& v : report.views) {
     views.push_back({{"name", v.name},
                      {"psnr_db", v.scores.psnr_db},
+                     {"psnr_matched_db", v.matched.psnr_db},
+                     {"matched_gain", {v.matched.gain.x(), v.matched.gain.y(), v.matched.gain.z()}},
                      {"ssim", v.scores.ssim},
                      {"mask_fraction", v.scores.mask_fraction},
                      {"mask_coverage", v.coverage >= 0 ? nlohmann::ordered_json(v.coverage) : nlohmann::ordered_json()},
@@ -155,6 +160,7 @@ std::string EvalReportJson(const EvalReport& report) {
                               {"occlusion", report.occlusion},
                               {"texture_size", report.texture_size},
                               {"mean_psnr_db", report.mean_psnr_db},
+                              {"mean_psnr_matched_db", report.mean_psnr_matched_db},
                               {"mean_ssim", report.mean_ssim},
                               {"ms_per_frame", report.ms_per_frame},
                               {"gpu_ms_per_frame", report.gpu_ms_per_frame},
@@ -208,6 +214,8 @@ std::string FormatEvalReport(const EvalReport& report) {
         << "% of pixels fell back to every view";
   }
   out << ")\n";
+  out << "matched PSNR " << report.mean_psnr_matched_db
+      << " dB (each view's own exposure and white balance fitted on half its mask, scored on the other half)\n";
   // The proxy's reach: where it misses the object, no photo can be blended.
   if (report.min_coverage >= 0) out << "proxy covers at least " << 100 * report.min_coverage << "% of each view's mask\n";
   return out.str();

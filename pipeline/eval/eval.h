@@ -48,11 +48,13 @@ struct ViewScore {
   double views_per_tile = 0.0;  // views in a covered tile's list (0: no selection)
   double fallback_share = 0.0;  // drawn pixels that blended every view, not their tile's list
   double coverage = -1;  // share of the reference mask the proxy covers; -1: no mask
+  MatchedScore matched;  // PSNR with the reference photo's own exposure and white balance matched
 };
 
 struct EvalReport {
   std::vector<ViewScore> views;
   double mean_psnr_db = 0.0;
+  double mean_psnr_matched_db = 0.0;  // ViewScore::matched, the mean
   double mean_ssim = 0.0;
   double ms_per_frame = 0.0;
   double gpu_ms_per_frame = 0.0;

@@ -82,6 +82,49 @@ MaskedError SquaredErrorInMask(const Image& reference, const Image& test, const 
 
 }  // namespace
 
+MatchedScore ScoreMatched(const Image& reference, const Image& test, const Image& mask) {
+  SquaredErrorInMask(reference, test, mask);  // the sizes, and a mask with pixels
+  constexpr int kBlock = 16;
+  const auto fit_half = [](int x, int y) { return ((x / kBlock) + (y / kBlock)) % 2 == 0; };
+  const auto channel = [](const Image& image, int x, int y, int c) {
+    return static_cast<double>(SrgbToLinear(image.at(x, y, std::min(c, image.channels - 1))));
+  };
+  Eigen::Vector3d cross = Eigen::Vector3d::Zero(), power = Eigen::Vector3d::Zero();
+  size_t fitted = 0;
+  for (int y = 0; y < reference.height; ++y) {
+    for (int x = 0; x < reference.width; ++x) {
+      if (!Scored(mask, x, y) || !fit_half(x, y)) continue;
+      for (int c = 0; c < 3; ++c) {
+        const double t = channel(test, x, y, c);
+        cross[c] += channel(reference, x, y, c) * t;
+        power[c] += t * t;
+      }
+      ++fitted;
+    }
+  }
+  MatchedScore out;
+  // A channel the render leaves black says nothing of its gain: 1. Gains beyond 16x are
+  // not an exposure but a failed render; they are held there.
+  for (int c = 0; c < 3; ++c) out.gain[c] = power[c] > 1e-12 ? std::clamp(cross[c] / power[c], 1.0 / 16, 16.0) : 1.0;
+  double squared = 0.0;
+  size_t scored = 0;
+  for (int y = 0; y < reference.height; ++y) {
+    for (int x = 0; x < reference.width; ++x) {
+      if (!Scored(mask, x, y) || fit_half(x, y)) continue;
+      for (int c = 0; c < 3; ++c) {
+        const double matched = LinearToSrgb(static_cast<float>(std::min(1.0, out.gain[c] * channel(test, x, y, c))));
+        const double d = reference.at(x, y, std::min(c, reference.channels - 1)) - matched;
+        squared += d * d;
+      }
+      ++scored;
+    }
+  }
+  if (fitted == 0 || scored == 0) throw Error("the mask is too small to fit a gain on one half and score the other");
+  const double mse = squared / (3.0 * static_cast<double>(scored));
+  out.psnr_db = mse <= 1e-10 ? 100.0 : -10.0 * std::log10(mse);
+  return out;
+}
+
 double PsnrInMask(const Image& reference, const Image& test, const Image& mask) {
   return SquaredErrorInMask(reference, test, mask).Psnr();
 }

@@ -2,6 +2,8 @@
 // values in [0, 1] (as the images are stored and seen).
 #pragma once
 
+#include <Eigen/Core>
+
 #include "io/image/image.h"
 
 namespace ulr {
@@ -15,6 +17,17 @@ struct ImageScores {
 // `mask` may be empty (score everything); otherwise single channel, > 0.5 = scored.
 // Throws ulr::Error for different sizes or an empty mask.
 ImageScores ScoreImage(const Image& reference, const Image& test, const Image& mask);
+// The PSNR that does not charge the reference photo's own exposure and white balance to
+// the render: a gain per channel in linear light, fitted (least squares) on one half of
+// the mask's pixels and scored on the other, the halves the two colours of a checkerboard
+// of 16 px blocks, so that the fit never sees a pixel it is scored on. `gain` multiplies
+// the render. Throws as ScoreImage does, and when either half is empty.
+struct MatchedScore {
+  double psnr_db = 0.0;
+  Eigen::Vector3d gain = Eigen::Vector3d::Ones();
+};
+MatchedScore ScoreMatched(const Image& reference, const Image& test, const Image& mask);
+
 // ScoreImage's PSNR alone (the SSIM costs most of its time), for choices made by PSNR.
 double PsnrInMask(const Image& reference, const Image& test, const Image& mask);
 

@@ -121,6 +121,32 @@ TEST_F(LumigraphTest, AReplacedProxyDrawsAsIfLoadedWithIt) {
   EXPECT_THROW(replaced.ReplaceProxy(TriangleMesh{}), Error);
 }
 
+// Every view's appearance gain is applied where its layer is made, in linear light: the
+// blend of gained photos is the gained blend (the blend is linear in the colours), up to
+// the layers' 8 bits; and gain 1 draws what a bundle without gains draws, bit for bit.
+TEST_F(LumigraphTest, AViewsGainIsAppliedInLinearLight) {
+  const fs::path dir = Dense() / "bundle";
+  Bundle bundle = ReadBundle(dir);
+  const BundleView& at = bundle.heldout_views.empty() ? bundle.views[3] : bundle.heldout_views.front();
+  const Image plain = LumigraphRenderer(bundle, dir, {}).Render(at.camera, at.cam_from_local, {});
+  for (BundleView& v : bundle.views) v.gain = Eigen::Vector3d::Ones();
+  EXPECT_EQ(LumigraphRenderer(bundle, dir, {}).Render(at.camera, at.cam_from_local, {}).data, plain.data);
+  const Eigen::Vector3d gain(0.8, 1.0, 0.6);  // below 1: no source pixel clips in its layer
+  for (BundleView& v : bundle.views) v.gain = gain;
+  const Image gained = LumigraphRenderer(bundle, dir, {}).Render(at.camera, at.cam_from_local, {});
+  Eigen::Vector3d before = Eigen::Vector3d::Zero(), after = Eigen::Vector3d::Zero();
+  for (int y = 0; y < plain.height; ++y) {
+    for (int x = 0; x < plain.width; ++x) {
+      if (plain.at(x, y, 3) < 0.99f) continue;  // drawn
+      for (int c = 0; c < 3; ++c) {
+        before[c] += plain.at(x, y, c);
+        after[c] += gained.at(x, y, c);
+      }
+    }
+  }
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(after[c] / before[c], gain[c], 0.01 * gain[c]) << "channel " << c;
+}
+
 TEST_F(LumigraphTest, HeldOutViewsImprovedBeatsDiffuseAndOcclusionHelps) {
   EvalOptions options;
   options.bundle = Dense() / "bundle";

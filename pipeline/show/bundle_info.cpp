@@ -25,6 +25,9 @@ BundleInfo InspectBundle(const std::filesystem::path& directory) {
     ++sizes[StrCat(v.camera.width, "x", v.camera.height)];
     info.min_focal = std::min({info.min_focal, v.camera.fx, v.camera.fy});
     info.max_focal = std::max({info.max_focal, v.camera.fx, v.camera.fy});
+    info.min_gain = info.min_gain.cwiseMin(v.gain);
+    info.max_gain = info.max_gain.cwiseMax(v.gain);
+    info.gained_views += v.gain != Eigen::Vector3d::Ones();
   }
   info.image_sizes.assign(sizes.begin(), sizes.end());
   std::stable_sort(info.image_sizes.begin(), info.image_sizes.end(),
@@ -73,6 +76,13 @@ std::string FormatBundleInfo(const BundleInfo& info) {
   out << "bounds        " << Vec(info.bounds_min) << " .. " << Vec(info.bounds_max)
       << " (local frame)\n";
   out << "origin        " << Vec(info.origin) << " (world = local + origin)\n";
+  if (info.gained_views == 0) {
+    out << "appearance    as taken (no view has a colour gain)\n";
+  } else {
+    out << "appearance    " << info.gained_views << " views with a colour gain, R " << info.min_gain.x() << " .. "
+        << info.max_gain.x() << ", G " << info.min_gain.y() << " .. " << info.max_gain.y() << ", B "
+        << info.min_gain.z() << " .. " << info.max_gain.z() << "\n";
+  }
   out << "scene         centre " << Vec(info.scene.center) << ", radius " << info.scene.radius
       << ", up " << Vec(info.scene.up) << "\n";
   out << "GPU memory    (views as RGBA8 + mips, depth maps R32F)\n";
@@ -108,7 +118,9 @@ std::string BundleInfoJson(const BundleInfo& info) {
             {"origin", vec(info.origin)},
             {"scene", {{"center", vec(info.scene.center)}, {"radius", info.scene.radius},
                        {"up", vec(info.scene.up)}}},
-            {"gpu_memory", memory}};
+            {"gpu_memory", memory},
+            {"appearance", {{"gained_views", info.gained_views}, {"min_gain", vec(info.min_gain)},
+                            {"max_gain", vec(info.max_gain)}}}};
   return j.dump(2);
 }
 

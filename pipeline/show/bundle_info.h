@@ -26,6 +26,10 @@ struct BundleInfo {
   SceneFrame scene;
   std::string provenance_command;
   std::vector<GpuMemoryEstimate> gpu_memory;  // at 512, 1024, 2048
+  // The blend views' appearance gains (BundleView::gain), each channel's least and
+  // greatest; gained_views: views whose gain is not 1.
+  Eigen::Vector3d min_gain = Eigen::Vector3d::Ones(), max_gain = Eigen::Vector3d::Ones();
+  int gained_views = 0;
 };
 
 // Reads (and so validates) the bundle and summarizes it. Throws ulr::Error if invalid.

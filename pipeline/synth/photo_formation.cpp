@@ -122,7 +122,7 @@ Image DevelopPhoto(const Image& radiance, const SensorResponse& sensor) {
   for (int y = 0; y < radiance.height; ++y) {
     for (int x = 0; x < radiance.width; ++x) {
       for (int c = 0; c < 3; ++c) {
-        double v = sensor.exposure * radiance.at(x, y, c);
+        double v = sensor.exposure * sensor.white_balance[c] * radiance.at(x, y, c);
         if (noisy) v += sensor.noise_sigma * gaussian(rng);
         photo.at(x, y, c) = LinearToSrgb(static_cast<float>(std::clamp(v, 0.0, 1.0)));
       }

@@ -38,6 +38,7 @@ Image ResampleToPhoto(const Image& render, const LensResampler& resampler);
 
 struct SensorResponse {
   double exposure = 1.0;     // linear gain applied to radiance
+  Eigen::Vector3d white_balance = Eigen::Vector3d::Ones();  // and per channel (R, G, B)
   double noise_sigma = 0.0;  // Gaussian noise, linear units (1 = white), after exposure
   uint64_t noise_seed = 0;
 };

@@ -167,6 +167,14 @@ json OptionsJson(const SynthOptions& o) {
           {"fiducials", fiducials},   {"fiducial_radius", o.fiducial_radius}};
 }
 
+// OptionsJson with the options added since, only where they are used: the same options
+// still give byte-identical files to those of earlier versions.
+json OptionsJsonOf(const SynthOptions& o) {
+  json j = OptionsJson(o);
+  if (o.white_balance_jitter > 0.0) j["white_balance_jitter"] = o.white_balance_jitter;
+  return j;
+}
+
 void LinkOrCopy(const fs::path& from, const fs::path& to) {
   std::error_code ec;
   fs::create_hard_link(from, to, ec);
@@ -256,6 +264,9 @@ void SynthOptions::Check() const {
   if (!(noise >= 0.0 && noise <= 0.5)) throw Error("--noise: sigma must be in [0, 0.5]");
   if (!(exposure_jitter >= 0.0 && exposure_jitter <= 3.0)) {
     throw Error("--exposure-jitter: must be in [0, 3] EV");
+  }
+  if (!(white_balance_jitter >= 0.0 && white_balance_jitter <= 1.0)) {
+    throw Error("--white-balance-jitter: must be in [0, 1]");
   }
   if (!(std::abs(distortion_strength) <= 4.0)) {
     throw Error("--distortion-strength: must be in [-4, 4]");
@@ -391,12 +402,12 @@ std::optional<MaskError> WritePhotoMask(const SynthOptions& options, size_t i, i
 // through an ideal pinhole lens, same exposure and noise level, noise drawn anew), else
 // the photo itself, lossless, with the true mask.
 void WriteBundleView(Studio& studio, const CaptureStation& s, size_t i, const SynthOptions& options,
-                     const DevelopedShot& shot, double exposure, const fs::path& root, const std::string& name) {
+                     const DevelopedShot& shot, SensorResponse sensor, const fs::path& root, const std::string& name) {
   const fs::path image = root / "bundle/images" / (name + ".png"), mask = root / "bundle/masks" / (name + ".png");
   const std::string ext = "." + options.image_format;
   if (studio.distorted) {
-    const DevelopedShot ideal =
-        studio.developer.Develop(studio.pinhole_lens, s, {exposure, options.noise, MixSeed(options.seed, 4, i)});
+    sensor.noise_seed = MixSeed(options.seed, 4, i);
+    const DevelopedShot ideal = studio.developer.Develop(studio.pinhole_lens, s, sensor);
     WriteImage(image, ideal.photo);
     WriteImage(mask, ideal.mask);
     return;
@@ -418,16 +429,25 @@ void TakePhotos(Studio& studio, const std::vector<CaptureStation>& stations, con
   const std::string ext = "." + options.image_format;
   std::mt19937_64 exposure_rng(MixSeed(options.seed, 2, 0));
   std::normal_distribution<double> exposure_ev(0.0, 1.0);
+  // Its own stream and distribution (normal_distribution keeps a spare draw): the
+  // exposures stay as they were.
+  std::mt19937_64 white_balance_rng(MixSeed(options.seed, 5, 0));
+  std::normal_distribution<double> white_balance_log(0.0, 1.0);
   Progress progress("synth: photos", stations.size());
   for (size_t i = 0; i < stations.size(); ++i) {
     const CaptureStation& s = stations[i];
     const std::string name = NumberedName("photo_", i);
     const double exposure = std::exp2(options.exposure_jitter * exposure_ev(exposure_rng));
-    const DevelopedShot shot = studio.developer.Develop(studio.photo_lens, s, {exposure, options.noise, MixSeed(options.seed, 3, i)});
+    Vector3d white_balance = Vector3d::Ones();
+    if (options.white_balance_jitter > 0.0) {
+      for (int c = 0; c < 3; ++c) white_balance[c] = std::exp(options.white_balance_jitter * white_balance_log(white_balance_rng));
+    }
+    const SensorResponse sensor{exposure, white_balance, options.noise, MixSeed(options.seed, 3, i)};
+    const DevelopedShot shot = studio.developer.Develop(studio.photo_lens, s, sensor);
     WriteImage(root / "photos" / (name + ext), shot.photo);
     const std::optional<MaskError> mask_error =
         WritePhotoMask(options, i, width, shot.mask, root / "photo_masks" / (name + ".png"));
-    WriteBundleView(studio, s, i, options, shot, exposure, root, name);
+    WriteBundleView(studio, s, i, options, shot, sensor, root, name);
     const Rigid3 cam_from_object = studio.developer.CamFromObject(s);
     capture.bundle.views.push_back({name, fs::path("images") / (name + ".png"), fs::path("masks") / (name + ".png"),
                                     studio.pinhole, cam_from_object});
@@ -442,6 +462,7 @@ void TakePhotos(Studio& studio, const std::vector<CaptureStation>& stations, con
     }
     p["ring"] = s.ring;
     p["exposure"] = exposure;
+    if (options.white_balance_jitter > 0.0) p["white_balance"] = VectorJson(white_balance);
     p["turntable_deg"] = options.mode == "turntable" ? s.azimuth_deg : 0.0;
     capture.photos_json.push_back(p);
     progress.Advance();
@@ -487,7 +508,7 @@ json SceneJson(const SynthOptions& options, const CapturePreset& preset, const C
           {"version", 1},
           {"ulr_version", ULR_VERSION},
           {"opengl", opengl},
-          {"options", OptionsJson(options)},
+          {"options", OptionsJsonOf(options)},
           {"object",
            {{"name", options.object},
             {"material", MaterialName(studio.look.material)},
@@ -565,7 +586,7 @@ SynthSummary RunSynth(const SynthOptions& options) {
   WritePly(root / "mesh_gt.ply", studio.object);
   // The photos are rendered: the GL driver is the "camera" that made them.
   capture.bundle.provenance =
-      CommandProvenance("ulr synth", {}, OptionsJson(options).dump(), {{"opengl", context.Description()}});
+      CommandProvenance("ulr synth", {}, OptionsJsonOf(options).dump(), {{"opengl", context.Description()}});
   WriteBundle(capture.bundle, root / "bundle");
   WriteFileAtomically(root / "scene.json", SceneJson(options, preset, size, studio, capture, context.Description()).dump(2) + "\n");
 

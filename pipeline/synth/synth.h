@@ -37,6 +37,10 @@ struct SynthOptions {
   double distortion_strength = 1.0;  // scales the lens's built-in coefficients
   double noise = 0.002;              // sensor noise sigma, linear units (0 = none)
   double exposure_jitter = 0.0;      // per-photo exposure change, standard deviation in EV
+  // Per-photo white balance: each channel's gain exp(N(0, sigma)), drawn for every photo
+  // (a camera's auto white balance, a lamp that warms up); 0: none. The true gains
+  // (exposure times white balance) go into scene.json beside each photo.
+  double white_balance_jitter = 0.0;
   std::string background = "black";  // black, white or cluttered
   std::string image_format = "png";  // png (lossless) or jpg (quality 95)
   // The masks photo_masks/ ships, as a dataset would: exact (the renderer's coverage),

@@ -80,6 +80,46 @@ TEST_F(SynthTest, SameSeedGivesIdenticalFiles) {
   EXPECT_NE(ReadText(tmp / "a/photos/photo_000.png"), ReadText(tmp / "c/photos/photo_000.png"));
 }
 
+// White-balance jitter: each photo's true gains in scene.json, the photo that many times
+// brighter per channel in linear light than the same shot without it (no noise: the
+// only difference), its exposure drawn as before (its own random stream).
+TEST_F(SynthTest, WhiteBalanceJitterIsRecordedAndIsWhatThePhotosShow) {
+  TempDir tmp;
+  SynthOptions plain = TinyOptions(tmp / "plain");
+  plain.noise = 0.0;
+  plain.exposure_jitter = 0.2;
+  SynthOptions jittered = plain;
+  jittered.output = tmp / "jittered";
+  jittered.white_balance_jitter = 0.05;
+  RunSynth(plain);
+  RunSynth(jittered);
+  const nlohmann::json a = nlohmann::json::parse(ReadText(tmp / "plain/scene.json"));
+  const nlohmann::json b = nlohmann::json::parse(ReadText(tmp / "jittered/scene.json"));
+  EXPECT_FALSE(a["photos"][0].contains("white_balance"));
+  const nlohmann::json& photo = b["photos"][4];
+  ASSERT_TRUE(photo.contains("white_balance"));
+  EXPECT_EQ(photo["exposure"], a["photos"][4]["exposure"]);
+  const Image before = ReadImage(tmp / "plain" / a["photos"][4]["file"].get<std::string>());
+  const Image after = ReadImage(tmp / "jittered" / photo["file"].get<std::string>());
+  int distinct = 0;
+  for (int c = 0; c < 3; ++c) {
+    const double truth = photo["white_balance"][c].get<double>();
+    distinct += std::abs(truth - 1.0) > 1e-3;
+    double sum_before = 0.0, sum_after = 0.0;
+    for (int y = 0; y < before.height; ++y) {
+      for (int x = 0; x < before.width; ++x) {
+        const double v = SrgbToLinear(before.at(x, y, c));
+        if (v < 0.05 || v > 0.7) continue;  // 8 bits hold little of the dark; the bright may clip
+        sum_before += v;
+        sum_after += SrgbToLinear(after.at(x, y, c));
+      }
+    }
+    ASSERT_GT(sum_before, 0.0);
+    EXPECT_NEAR(sum_after / sum_before, truth, 0.01 * truth) << "channel " << c;
+  }
+  EXPECT_GT(distinct, 0) << "the gains were drawn";
+}
+
 TEST_F(SynthTest, WritesEveryProductAndAValidBundle) {
   TempDir tmp;
   SynthOptions o = TinyOptions(tmp / "scene");

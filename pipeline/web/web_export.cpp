@@ -148,7 +148,7 @@ std::map<int, ViewBytes> SampleViewBytes(const Bundle& bundle, const fs::path& d
     for (const int size : sizes) {
       const Eigen::Vector2i content = LayerContentSize(v.camera, size);
       const std::vector<uint8_t> layer =
-          ViewLayerBytes(photo, mask.empty() ? nullptr : &mask, content, content.x(), content.y());
+          ViewLayerBytes(photo, mask.empty() ? nullptr : &mask, content, content.x(), content.y(), v.gain);
       const Image8 rgb = ContentChannels(layer, content, content.x(), 0, 3);
       const Image8 alpha = ContentChannels(layer, content, content.x(), 3, 1);
       ViewBytes& b = out[size];

@@ -11,11 +11,12 @@ std::vector<uint8_t> ViewLayerCache::Layer(const std::filesystem::path& director
                                            Eigen::Vector2i content, int layer_width, int layer_height) {
   const Key key{(directory / view.image).lexically_normal().string(),
                 view.mask.empty() ? std::string() : (directory / view.mask).lexically_normal().string(), content.x(),
-                content.y(), layer_width, layer_height};
+                content.y(), layer_width, layer_height, view.gain.x(), view.gain.y(), view.gain.z()};
   if (const auto found = layers_.find(key); found != layers_.end()) return found->second;
   const Image photo = ReadImage(directory / view.image);
   const Image mask = view.mask.empty() ? Image() : ReadImage(directory / view.mask);
-  std::vector<uint8_t> bytes = ViewLayerBytes(photo, mask.empty() ? nullptr : &mask, content, layer_width, layer_height);
+  std::vector<uint8_t> bytes =
+      ViewLayerBytes(photo, mask.empty() ? nullptr : &mask, content, layer_width, layer_height, view.gain);
   ++made_;
   if (static_cast<double>(bytes.size()) > budget_bytes_) return bytes;
   while (!order_.empty() && static_cast<double>(kept_bytes_ + bytes.size()) > budget_bytes_) {

@@ -31,7 +31,8 @@ class ViewLayerCache {
   size_t kept_bytes() const { return kept_bytes_; }
 
  private:
-  using Key = std::tuple<std::string, std::string, int, int, int, int>;  // image, mask, content, layer size
+  // image, mask, content, layer size, gain
+  using Key = std::tuple<std::string, std::string, int, int, int, int, double, double, double>;
   double budget_bytes_;
   std::map<Key, std::vector<uint8_t>> layers_;
   std::vector<Key> order_;  // oldest first

@@ -23,12 +23,13 @@ Eigen::Vector2i LayerContentSizeOf(const PinholeCamera& c, int texture_size) {
 // colour premultiplied by it: resizing and mipmaps then average only what the mask
 // keeps, and the background's colour under alpha 0 never bleeds into a silhouette.
 std::vector<uint8_t> ViewLayerBytes(const Image& photo, const Image* mask, Eigen::Vector2i content,
-                                    int layer_width, int layer_height) {
+                                    int layer_width, int layer_height, const Eigen::Vector3d& gain) {
   Image linear(photo.width, photo.height, 4, 1.0f);
+  const Eigen::Vector3f g = gain.cast<float>();
   for (int y = 0; y < photo.height; ++y) {
     for (int x = 0; x < photo.width; ++x) {
       for (int c = 0; c < 3; ++c) {
-        linear.at(x, y, c) = SrgbToLinear(photo.at(x, y, std::min(c, photo.channels - 1)));
+        linear.at(x, y, c) = g[c] * SrgbToLinear(photo.at(x, y, std::min(c, photo.channels - 1)));
       }
       if (mask != nullptr && !(mask->at(x, y, 0) > 0.5f)) {
         for (int c = 0; c < 4; ++c) linear.at(x, y, c) = 0.0f;
@@ -97,7 +98,7 @@ ViewLayers::ViewLayers(const std::vector<BundleView>& views, const std::filesyst
     } else {
       const Image photo = ReadImage(directory / v.image);
       const Image mask = v.mask.empty() ? Image() : ReadImage(directory / v.mask);
-      bytes = ViewLayerBytes(photo, mask.empty() ? nullptr : &mask, content, lw, lh);
+      bytes = ViewLayerBytes(photo, mask.empty() ? nullptr : &mask, content, lw, lh, v.gain);
     }
     if (filter) filter(i, content, lw, bytes);
     glTextureSubImage3D(colors, 0, 0, 0, static_cast<GLint>(i), lw, lh, 1, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());

@@ -24,9 +24,11 @@ Eigen::Vector2i LayerContentSize(const PinholeCamera& camera, int texture_size);
 
 // One view's layer as the GPU holds it: RGBA8, sRGB-encoded, layer_width x layer_height
 // with the view resized (in linear light) to `content` at the top-left, colour
-// premultiplied by the mask (alpha; null: no mask) and zero elsewhere.
+// premultiplied by the mask (alpha; null: no mask) and zero elsewhere. `gain`: the view's
+// appearance (BundleView::gain), applied in linear light before anything else.
 std::vector<uint8_t> ViewLayerBytes(const Image& photo, const Image* mask, Eigen::Vector2i content,
-                                    int layer_width, int layer_height);
+                                    int layer_width, int layer_height,
+                                    const Eigen::Vector3d& gain = Eigen::Vector3d::Ones());
 
 // One row of the cameras table (`View` in lumigraph_blend.glsl, std430 and as the web
 // viewer's data texture holds it: 8 vec4 per view).
