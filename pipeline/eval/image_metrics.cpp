@@ -55,7 +55,8 @@ struct MaskedError {
 
 bool Scored(const Image& mask, int x, int y) { return mask.empty() || mask.at(x, y, 0) > 0.5f; }
 
-MaskedError SquaredErrorInMask(const Image& reference, const Image& test, const Image& mask) {
+// Throws unless the images have one size and the mask (if any) theirs.
+void CheckComparable(const Image& reference, const Image& test, const Image& mask) {
   if (reference.width != test.width || reference.height != test.height) {
     throw Error(StrCat("cannot compare a ", reference.width, "x", reference.height, " image with a ",
                        test.width, "x", test.height, " one"));
@@ -64,6 +65,10 @@ MaskedError SquaredErrorInMask(const Image& reference, const Image& test, const 
     throw Error(StrCat("the mask is ", mask.width, "x", mask.height, " but the image is ", reference.width, "x",
                        reference.height));
   }
+}
+
+MaskedError SquaredErrorInMask(const Image& reference, const Image& test, const Image& mask) {
+  CheckComparable(reference, test, mask);
   MaskedError e;
   for (int y = 0; y < reference.height; ++y) {
     for (int x = 0; x < reference.width; ++x) {
@@ -83,7 +88,7 @@ MaskedError SquaredErrorInMask(const Image& reference, const Image& test, const 
 }  // namespace
 
 MatchedScore ScoreMatched(const Image& reference, const Image& test, const Image& mask) {
-  SquaredErrorInMask(reference, test, mask);  // the sizes, and a mask with pixels
+  CheckComparable(reference, test, mask);
   constexpr int kBlock = 16;
   const auto fit_half = [](int x, int y) { return ((x / kBlock) + (y / kBlock)) % 2 == 0; };
   const auto channel = [](const Image& image, int x, int y, int c) {

@@ -156,7 +156,7 @@ json OptionsJson(const SynthOptions& o) {
   // not --force), so the same options give byte-identical files.
   json fiducials = json::array();
   for (const Vector3d& f : o.fiducials) fiducials.push_back(VectorJson(f));
-  return {{"preset", o.preset},       {"object", o.object},
+  json j = {{"preset", o.preset},       {"object", o.object},
           {"mode", o.mode},           {"seed", o.seed},
           {"width", o.width},         {"height", o.height},
           {"supersampling", o.supersampling}, {"test_views", o.test_views},
@@ -165,12 +165,8 @@ json OptionsJson(const SynthOptions& o) {
           {"background", o.background}, {"image_format", o.image_format},
           {"photo_masks", o.photo_masks},
           {"fiducials", fiducials},   {"fiducial_radius", o.fiducial_radius}};
-}
-
-// OptionsJson with the options added since, only where they are used: the same options
-// still give byte-identical files to those of earlier versions.
-json OptionsJsonOf(const SynthOptions& o) {
-  json j = OptionsJson(o);
+  // Options added since, only where used: the same options still give the same bytes as
+  // the versions before them.
   if (o.white_balance_jitter > 0.0) j["white_balance_jitter"] = o.white_balance_jitter;
   return j;
 }
@@ -508,7 +504,7 @@ json SceneJson(const SynthOptions& options, const CapturePreset& preset, const C
           {"version", 1},
           {"ulr_version", ULR_VERSION},
           {"opengl", opengl},
-          {"options", OptionsJsonOf(options)},
+          {"options", OptionsJson(options)},
           {"object",
            {{"name", options.object},
             {"material", MaterialName(studio.look.material)},
@@ -586,7 +582,7 @@ SynthSummary RunSynth(const SynthOptions& options) {
   WritePly(root / "mesh_gt.ply", studio.object);
   // The photos are rendered: the GL driver is the "camera" that made them.
   capture.bundle.provenance =
-      CommandProvenance("ulr synth", {}, OptionsJsonOf(options).dump(), {{"opengl", context.Description()}});
+      CommandProvenance("ulr synth", {}, OptionsJson(options).dump(), {{"opengl", context.Description()}});
   WriteBundle(capture.bundle, root / "bundle");
   WriteFileAtomically(root / "scene.json", SceneJson(options, preset, size, studio, capture, context.Description()).dump(2) + "\n");
 

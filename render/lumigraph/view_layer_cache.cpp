@@ -22,7 +22,7 @@ std::vector<uint8_t> ViewLayerCache::Layer(const std::filesystem::path& director
   while (!order_.empty() && static_cast<double>(kept_bytes_ + bytes.size()) > budget_bytes_) {
     kept_bytes_ -= layers_.at(order_.front()).size();
     layers_.erase(order_.front());
-    order_.erase(order_.begin());
+    order_.pop_front();
   }
   kept_bytes_ += bytes.size();
   order_.push_back(key);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -35,7 +36,7 @@ class ViewLayerCache {
   using Key = std::tuple<std::string, std::string, int, int, int, int, double, double, double>;
   double budget_bytes_;
   std::map<Key, std::vector<uint8_t>> layers_;
-  std::vector<Key> order_;  // oldest first
+  std::deque<Key> order_;  // oldest first
   size_t kept_bytes_ = 0;
   size_t made_ = 0;
 };
