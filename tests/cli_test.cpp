@@ -232,6 +232,9 @@ TEST(Cli, BenchWritesItsTableJsonAndPlot) {
   for (const auto& r : report["results"]) {
     EXPECT_GT(r["ms_per_frame"].get<double>(), 0.0);
     EXPECT_GT(r["psnr_db"].get<double>(), 10.0);
+    // synth's test views are at the photos' exposure: matching it can cost no more than
+    // scoring half the pixels does
+    EXPECT_GT(r["psnr_matched_db"].get<double>(), r["psnr_db"].get<double>() - 1.0);
     EXPECT_GT(r["gpu_mib"].get<double>(), 0.0);
     front += r["pareto"].get<bool>() ? 1 : 0;
   }

@@ -92,7 +92,7 @@ void Measure(LumigraphRenderer& renderer, const std::vector<LoadedReference>& re
              const BenchSetting& setting, int repeats, BenchResult& result) {
   double best_ms = 1e300, best_gpu = 0.0;
   for (int repeat = 0; repeat < repeats; ++repeat) {
-    double ms = 0.0, gpu = 0.0, psnr = 0.0, ssim = 0.0, views_per_tile = 0.0;
+    double ms = 0.0, gpu = 0.0, psnr = 0.0, matched = 0.0, ssim = 0.0, views_per_tile = 0.0;
     for (const LoadedReference& r : references) {
       const TimedRender drawn =
           RenderTimed(renderer, Scaled(r.camera.camera, setting.output_scale), r.camera.cam_from_local, setting.blend);
@@ -102,11 +102,13 @@ void Measure(LumigraphRenderer& renderer, const std::vector<LoadedReference>& re
       if (repeat > 0) continue;
       const ImageScores scores = ScoreRender(r, drawn.linear_rgba);  // a smaller output shown upscaled
       psnr += scores.psnr_db;
+      matched += ScoreMatchedRender(r, drawn.linear_rgba).psnr_db;
       ssim += scores.ssim;
     }
     const double n = static_cast<double>(references.size());
     if (repeat == 0) {
       result.psnr_db = psnr / n;
+      result.psnr_matched_db = matched / n;
       result.ssim = ssim / n;
       result.views_per_tile = views_per_tile / n;
     }
@@ -245,13 +247,13 @@ std::string FormatBenchReport(const BenchReport& report) {
   std::ostringstream out;
   out.setf(std::ios::fixed);
   out << "output " << report.output_width << "x" << report.output_height << "; " << report.gl_description << "\n";
-  out << "  front  ms/frame   GPU ms   PSNR dB   SSIM    GPU MiB  views/tile  setting\n";
+  out << "  front  ms/frame   GPU ms   PSNR dB  matched   SSIM    GPU MiB  views/tile  setting\n";
   for (const BenchResult& r : report.results) {
     out << "  " << (r.pareto ? "  *  " : "     ");
     out.precision(1);
     out << std::setw(9) << r.ms_per_frame << std::setw(9) << r.gpu_ms_per_frame;
     out.precision(2);
-    out << std::setw(10) << r.psnr_db;
+    out << std::setw(10) << r.psnr_db << std::setw(9) << r.psnr_matched_db;
     out.precision(4);
     out << std::setw(8) << r.ssim;
     out.precision(1);
@@ -281,6 +283,7 @@ std::string BenchReportJson(const BenchReport& report) {
                        {"ms_per_frame", r.ms_per_frame},
                        {"gpu_ms_per_frame", r.gpu_ms_per_frame},
                        {"psnr_db", r.psnr_db},
+                       {"psnr_matched_db", r.psnr_matched_db},
                        {"ssim", r.ssim},
                        {"gpu_mib", r.gpu_mib},
                        {"views_per_tile", r.views_per_tile},

@@ -48,6 +48,7 @@ struct BenchResult {
   double ms_per_frame = 0.0;       // wall clock, draw and readback; the fastest repeat's mean
   double gpu_ms_per_frame = 0.0;   // GL_TIME_ELAPSED, same repeat
   double psnr_db = 0.0;            // mean over the reference views, inside their masks
+  double psnr_matched_db = 0.0;    // ... with each reference's own exposure matched (image_metrics.h, ScoreMatched)
   double ssim = 0.0;
   double gpu_mib = 0.0;            // views and depth maps on the GPU
   double views_per_tile = 0.0;     // view selection's list length (0: no selection)

@@ -98,7 +98,7 @@ EvalReport RunEval(const EvalOptions& options) {
     report.views.push_back({r.camera.name, ScoreRender(r, drawn.linear_rgba), drawn.ms, drawn.gpu_ms, drawn.readback_ms,
                             selection.cpu_ms, selection.mean_views, selection.fallback_share,
                             r.mask.empty() ? -1.0 : MaskCoverage(drawn.linear_rgba, r.mask),
-                            ScoreMatched(r.image, EncodeSrgb(drawn.linear_rgba), r.mask)});
+                            ScoreMatchedRender(r, drawn.linear_rgba)});
     if (pictures) {
       const Image rendered = EncodeSrgb(drawn.linear_rgba);
       const Image heat = ErrorHeatMap(r.image, rendered);

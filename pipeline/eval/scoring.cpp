@@ -45,6 +45,10 @@ ImageScores ScoreRender(const LoadedReference& reference, const Image& linear_rg
   return ScoreImage(reference.image, AsShown(reference, linear_rgba), reference.mask);
 }
 
+MatchedScore ScoreMatchedRender(const LoadedReference& reference, const Image& linear_rgba) {
+  return ScoreMatched(reference.image, AsShown(reference, linear_rgba), reference.mask);
+}
+
 double PsnrOfRender(const LoadedReference& reference, const Image& linear_rgba) {
   return PsnrInMask(reference.image, AsShown(reference, linear_rgba), reference.mask);
 }

@@ -27,6 +27,9 @@ std::vector<LoadedReference> LoadReferences(const std::vector<ReferenceView>& vi
 // encoded to sRGB, upscaled to the reference's size where it was drawn smaller (scored as
 // a viewer would see it), compared inside the mask.
 ImageScores ScoreRender(const LoadedReference& reference, const Image& linear_rgba);
+// The PSNR with the reference's own exposure and white balance matched (ScoreMatched), the
+// render shown as ScoreRender shows it.
+MatchedScore ScoreMatchedRender(const LoadedReference& reference, const Image& linear_rgba);
 // Its PSNR alone, for choices made by PSNR (the SSIM costs most of ScoreRender's time).
 double PsnrOfRender(const LoadedReference& reference, const Image& linear_rgba);
 
