@@ -19,21 +19,18 @@ namespace ulr {
 namespace fs = std::filesystem;
 namespace {
 
-// A left-out view as a reference at the size it is rendered (camera and images scaled).
+// A left-out view as a reference at the size it is rendered (camera and images scaled),
+// read and checked as every reference is.
 LoadedReference ReadLeftOut(const BundleView& view, const fs::path& directory, int render_size) {
+  LoadedReference out = std::move(LoadReferences({{{view.name, view.camera, view.cam_from_local},
+                                                    directory / view.image,
+                                                    view.mask.empty() ? fs::path() : directory / view.mask}})
+                                       .front());
   const int longest = std::max(view.camera.width, view.camera.height);
-  const double scale = longest > render_size ? static_cast<double>(render_size) / longest : 1.0;
-  LoadedReference out{{view.name, ScaledCamera(view.camera, scale), view.cam_from_local}, ReadImage(directory / view.image),
-                      Image()};
-  const auto at_render_size = [&](const Image& image, const fs::path& file) {
-    if (image.width != view.camera.width || image.height != view.camera.height) {
-      ThrowIn(file, StrCat("is ", image.width, "x", image.height, " but its camera is ", view.camera.width, "x",
-                           view.camera.height));
-    }
-    return scale == 1.0 ? image : ResizeImage(image, out.camera.camera.width, out.camera.camera.height);
-  };
-  out.image = at_render_size(out.image, directory / view.image);
-  if (!view.mask.empty()) out.mask = at_render_size(ReadImage(directory / view.mask), directory / view.mask);
+  if (longest <= render_size) return out;
+  out.camera.camera = ScaledCamera(view.camera, static_cast<double>(render_size) / longest);
+  out.image = ResizeImage(out.image, out.camera.camera.width, out.camera.camera.height);
+  if (!out.mask.empty()) out.mask = ResizeImage(out.mask, out.camera.camera.width, out.camera.camera.height);
   return out;
 }
 

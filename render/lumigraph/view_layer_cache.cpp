@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include "io/image/image.h"
 #include "render/lumigraph/view_layers.h"
 
 namespace ulr {
@@ -13,10 +12,7 @@ std::vector<uint8_t> ViewLayerCache::Layer(const std::filesystem::path& director
                 view.mask.empty() ? std::string() : (directory / view.mask).lexically_normal().string(), content.x(),
                 content.y(), layer_width, layer_height, view.gain.x(), view.gain.y(), view.gain.z()};
   if (const auto found = layers_.find(key); found != layers_.end()) return found->second;
-  const Image photo = ReadImage(directory / view.image);
-  const Image mask = view.mask.empty() ? Image() : ReadImage(directory / view.mask);
-  std::vector<uint8_t> bytes =
-      ViewLayerBytes(photo, mask.empty() ? nullptr : &mask, content, layer_width, layer_height, view.gain);
+  std::vector<uint8_t> bytes = ReadViewLayer(directory, view, content, layer_width, layer_height);
   ++made_;
   if (static_cast<double>(bytes.size()) > budget_bytes_) return bytes;
   while (!order_.empty() && static_cast<double>(kept_bytes_ + bytes.size()) > budget_bytes_) {

@@ -48,6 +48,13 @@ std::vector<uint8_t> ViewLayerBytes(const Image& photo, const Image* mask, Eigen
   return bytes;
 }
 
+std::vector<uint8_t> ReadViewLayer(const std::filesystem::path& directory, const BundleView& view,
+                                   Eigen::Vector2i content, int layer_width, int layer_height) {
+  const Image photo = ReadImage(directory / view.image);
+  const Image mask = view.mask.empty() ? Image() : ReadImage(directory / view.mask);
+  return ViewLayerBytes(photo, mask.empty() ? nullptr : &mask, content, layer_width, layer_height, view.gain);
+}
+
 ViewTableRow MakeViewTableRow(const BundleView& v, const Eigen::Vector3d& origin, Eigen::Vector2i content, int lw,
                               int lh) {
   ViewTableRow g{};
@@ -92,14 +99,8 @@ ViewLayers::ViewLayers(const std::vector<BundleView>& views, const std::filesyst
   for (size_t i = 0; i < views.size(); ++i) {
     const BundleView& v = views[i];
     const Eigen::Vector2i content = LayerContentSize(v.camera, texture_size);
-    std::vector<uint8_t> bytes;
-    if (cache != nullptr) {
-      bytes = cache->Layer(directory, v, content, lw, lh);
-    } else {
-      const Image photo = ReadImage(directory / v.image);
-      const Image mask = v.mask.empty() ? Image() : ReadImage(directory / v.mask);
-      bytes = ViewLayerBytes(photo, mask.empty() ? nullptr : &mask, content, lw, lh, v.gain);
-    }
+    std::vector<uint8_t> bytes =
+        cache != nullptr ? cache->Layer(directory, v, content, lw, lh) : ReadViewLayer(directory, v, content, lw, lh);
     if (filter) filter(i, content, lw, bytes);
     glTextureSubImage3D(colors, 0, 0, 0, static_cast<GLint>(i), lw, lh, 1, GL_RGBA, GL_UNSIGNED_BYTE, bytes.data());
     gpu_views[i] = MakeViewTableRow(v, origin, content, lw, lh);

@@ -30,6 +30,11 @@ std::vector<uint8_t> ViewLayerBytes(const Image& photo, const Image* mask, Eigen
                                     int layer_width, int layer_height,
                                     const Eigen::Vector3d& gain = Eigen::Vector3d::Ones());
 
+// ViewLayerBytes of a bundle view: its photo and mask read from under `directory`, its
+// gain applied. Throws ulr::Error on an unreadable image.
+std::vector<uint8_t> ReadViewLayer(const std::filesystem::path& directory, const BundleView& view,
+                                   Eigen::Vector2i content, int layer_width, int layer_height);
+
 // One row of the cameras table (`View` in lumigraph_blend.glsl, std430 and as the web
 // viewer's data texture holds it: 8 vec4 per view).
 struct ViewTableRow {
