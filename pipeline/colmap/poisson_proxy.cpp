@@ -59,11 +59,20 @@ PoissonProxy MeshWithPoisson(const ColmapInstallation& colmap, const TriangleMes
                              bool reuse) {
   const fs::path points = workspace / "proxy_points.ply";
   WritePly(points, cloud, PlyFormat::kBinaryFloatPoints);
-  // Earlier meshes stand only for the same points: a mask fixed in place (same folder,
-  // so the same stage stamp) changes the points, and the surface is meshed again.
+  // Earlier meshes stand only for the same points from the same poisson_mesher: a mask
+  // fixed in place (same folder, so the same stage stamp) changes the points, and the
+  // surface is meshed again. Otherwise they stand whichever stage asks (--surface auto's
+  // and --surface poisson's runs share them): poisson_mesher on two threads does not
+  // give the same faces twice.
   const fs::path fingerprint_file = workspace / "proxy_points.fnv1a";
-  const std::string fingerprint = std::to_string(Fnv1a64(ReadWholeFile(points))) + "\n";
+  const std::string fingerprint =
+      StrCat(Fnv1a64(ReadWholeFile(points)), " ", colmap.version, colmap.cuda ? " CUDA" : "", "\n");
   if (reuse && (!fs::exists(fingerprint_file) || ReadWholeFile(fingerprint_file) != fingerprint)) reuse = false;
+  if (!reuse) {
+    // Meshes of other points must not stand for these if this run stops half way.
+    fs::remove(fingerprint_file);
+    for (const char* trim : {"5", "3", "0"}) fs::remove(workspace / StrCat("proxy_mesh_trim", trim, ".ply"));
+  }
   PoissonProxy out;
   // Trimming cuts away surface Poisson guessed far from the points; an inside test does
   // that better, and trimming also cuts where the points are thin, leaving holes that

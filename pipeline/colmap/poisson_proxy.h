@@ -56,7 +56,8 @@ struct PoissonProxy {
 // `inside` rejects are cut away, and then nothing is trimmed; an empty test keeps all
 // faces and trims 5, then 3, then 0 until the mesh covers 90% of `measured`. Then
 // islands are dropped and small holes closed (CleanTopology). Work files
-// in `workspace`; `reuse` lets earlier meshes stand.
+// in `workspace`; `reuse` lets earlier meshes of the same points (and poisson_mesher)
+// stand.
 PoissonProxy MeshWithPoisson(const ColmapInstallation& colmap, const TriangleMesh& cloud, const TriangleMesh& measured,
                              const InsideTest& inside, const std::filesystem::path& workspace,
                              const std::string& threads, bool reuse);

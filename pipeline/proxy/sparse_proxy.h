@@ -27,7 +27,7 @@ struct PointProxyInputs {
   double max_error_px = 2.0;            // sparse points reprojecting farther are not reliable
   int threads = 1;
   std::filesystem::path workspace;      // poisson_mesher's files
-  bool reuse = false;                   // meshes an earlier run left in `workspace` may serve (same points)
+  bool reuse = false;                   // meshes an earlier run left in `workspace` may serve (same points: checked)
   std::string command = "reconstruct";  // names the warnings and errors
   // The surface from the points; dense points (no tracks, so no rays) always take Poisson.
   ProxySurface surface = ProxySurface::kPoisson;

@@ -580,7 +580,7 @@ Proxy ProxyStage(const ReconstructRun& run, const Intrinsics& intrinsics, double
     in.max_error_px = 2.0 * pixel_scale;
     in.threads = run.threads;
     in.workspace = run.workspace;
-    in.reuse = out.stage.Done();
+    in.reuse = true;  // Poisson's meshes of the very same points, whichever surface's stage made them
     in.surface = options.surface;
     PointProxy point_proxy = MeshProxyFromPoints(run.colmap, in);
     proxy_reused = !point_proxy.ran;
