@@ -23,10 +23,11 @@ set(allowed_pipeline/cli "pipeline/[a-z]+|pipeline|${render_any}|${io_any}")  # 
 set(allowed_pipeline/synth "pipeline|${render_any}|${io_any}")
 set(allowed_pipeline/colmap "pipeline|${io_any}")
 set(allowed_pipeline/proxy "pipeline/colmap|pipeline|${io_any}")
-set(allowed_pipeline/import "pipeline/(proxy|colmap|eval)|pipeline|${io_any}")
+set(allowed_pipeline/import "pipeline/(proxy|colmap|eval|appearance)|pipeline|${io_any}")
 # import and reconstruct render their own photos to choose between proxies (eval/proxy_choice.h)
-set(allowed_pipeline/reconstruct "pipeline/(import|proxy|colmap|eval)|pipeline|${io_any}")
+set(allowed_pipeline/reconstruct "pipeline/(import|proxy|colmap|eval|appearance)|pipeline|${io_any}")
 set(allowed_pipeline/show "pipeline|${render_any}|${io_any}")
+set(allowed_pipeline/appearance "pipeline/eval|pipeline|${render_any}|${io_any}")
 set(allowed_pipeline/eval "pipeline/show|pipeline|${render_any}|${io_any}")
 set(allowed_pipeline/web "pipeline/(eval|show)|pipeline|${render_any}|${io_any}")
 

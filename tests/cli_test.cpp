@@ -72,10 +72,12 @@ TEST(Cli, HelpExplainsEveryCommandAndOption) {
       {"render", {"--cameras", "--mode", "--alpha", "--no-occlusion", "--texture-size", "--format", "--force"}},
       {"eval", {"--reference", "--json", "--pictures", "--poses", "--align-to", "--mode"}},
       {"view", {"--mode", "--alpha"}},
-      {"import-colmap", {"--masks", "--holdout-every", "--force"}},
+      {"import-colmap", {"--masks", "--holdout-every", "--appearance", "--force"}},
       {"reconstruct", {"--masks", "--mesh", "--workspace", "--camera-model", "--matcher", "--working-size",
-                       "--max-size", "--surface", "--force"}},
-      {"import-psz", {"--photos", "--mesh", "--chunk", "--allow-missing-photos", "--surface", "--force"}},
+                       "--max-size", "--surface", "--appearance", "--force"}},
+      {"import-psz", {"--photos", "--mesh", "--chunk", "--allow-missing-photos", "--surface", "--appearance",
+                      "--force"}},
+      {"appearance", {"--appearance", "--appearance-tolerance", "--dry-run"}},
   };
   for (const auto& [command, options] : commands) {
     EXPECT_NE(help.output.find("  " + command + " "), std::string::npos) << command << " missing from --help";
@@ -260,6 +262,28 @@ TEST(Cli, BenchWritesItsTableJsonAndPlot) {
                                   "--output-scales 1 --view-strides 1 --budgets 0 --budget-mb 0.0001");
   EXPECT_EQ(tight.exit_code, 1);
   EXPECT_NE(tight.output.find("no setting fits"), std::string::npos) << tight.output;
+}
+
+// Nine photos are too few to fit gains: auto says why and leaves the bundle as it was, a
+// model asked for by name is an error naming the reason, and nothing is written either way;
+// a missing bundle and an unknown model are errors too.
+TEST(Cli, AppearanceOnTooFewPhotosChangesNothingAndSaysWhy) {
+  TempDir tmp;
+  const std::string scene = (tmp / "scene").string();
+  ASSERT_EQ(Ulr("-q synth " + scene + " --preset tiny --test-views 2 --exposure-jitter 0.3").exit_code, 0);
+  const std::string before = ReadText(scene + "/bundle/bundle.json");
+  const CommandResult automatic = Ulr("-q appearance " + scene + "/bundle");
+  ASSERT_EQ(automatic.exit_code, 0) << automatic.output;
+  EXPECT_NE(automatic.output.find("none (auto: "), std::string::npos) << automatic.output;
+  EXPECT_NE(automatic.output.find("left unchanged"), std::string::npos) << automatic.output;
+  const CommandResult named = Ulr("-q appearance " + scene + "/bundle --appearance exposure");
+  EXPECT_EQ(named.exit_code, 1) << named.output;
+  EXPECT_NE(named.output.find("pairs of photos"), std::string::npos) << named.output;
+  EXPECT_EQ(ReadText(scene + "/bundle/bundle.json"), before);
+  const CommandResult missing = Ulr("-q appearance " + (tmp / "nothing").string());
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.output.find((tmp / "nothing").string()), std::string::npos) << missing.output;
+  EXPECT_NE(Ulr("-q appearance " + scene + "/bundle --appearance vignetting").exit_code, 0);
 }
 
 TEST(Cli, RenderAndEvalHeadless) {

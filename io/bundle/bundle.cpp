@@ -212,7 +212,10 @@ Bundle ReadBundle(const fs::path& directory) {
   return bundle;
 }
 
-void WriteBundle(const Bundle& bundle, const fs::path& directory) {
+namespace {
+
+// bundle.json's text, once the bundle is checked as ReadBundle would check it.
+std::string CheckedBundleJson(const Bundle& bundle, const fs::path& directory) {
   const fs::path file = directory / kBundleFileName;
   CheckRelativePath(bundle.mesh_file.generic_string(), file, "mesh");
   if (!bundle.origin.allFinite()) ThrowIn(file, "origin", "not finite");
@@ -240,10 +243,22 @@ void WriteBundle(const Bundle& bundle, const fs::path& directory) {
     provenance["options"] = OrderedJson::parse(bundle.provenance.options_json);
   }
   root["provenance"] = provenance;
+  return root.dump(2) + "\n";
+}
 
+}  // namespace
+
+void WriteBundle(const Bundle& bundle, const fs::path& directory) {
+  const std::string json = CheckedBundleJson(bundle, directory);
   fs::create_directories((directory / bundle.mesh_file).parent_path());
   WritePly(directory / bundle.mesh_file, bundle.mesh);
-  WriteFileAtomically(file, root.dump(2) + "\n");
+  WriteFileAtomically(directory / kBundleFileName, json);
+}
+
+void WriteBundleJson(const Bundle& bundle, const fs::path& directory) {
+  const std::string json = CheckedBundleJson(bundle, directory);
+  if (!fs::is_regular_file(directory / bundle.mesh_file)) ThrowIn(directory / bundle.mesh_file, "no such mesh file");
+  WriteFileAtomically(directory / kBundleFileName, json);
 }
 
 }  // namespace ulr

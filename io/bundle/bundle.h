@@ -66,6 +66,11 @@ Bundle ReadBundle(const std::filesystem::path& directory);
 // validated exactly as ReadBundle would, so nothing invalid is ever written.
 void WriteBundle(const Bundle& bundle, const std::filesystem::path& directory);
 
+// Rewrites bundle.json alone, atomically, validated as WriteBundle validates it: for a
+// change to the views' fields (their gains) in a bundle whose images and mesh file are
+// there already and stay untouched.
+void WriteBundleJson(const Bundle& bundle, const std::filesystem::path& directory);
+
 // Positive size and focal lengths, finite principal point, an orthonormal rotation
 // (det +1) and a finite translation; `field` names the camera in errors.
 void CheckCameraAndPose(const PinholeCamera& camera, const Rigid3& cam_from_local,

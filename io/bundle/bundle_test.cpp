@@ -270,6 +270,30 @@ TEST(Bundle, AViewsGainRoundTripsAndHostileGainsAreRefused) {
   EXPECT_EQ(ReadText(tmp / "bundle.json"), good) << "the bundle on disk is kept";
 }
 
+// A change of gains rewrites bundle.json alone: the mesh file keeps its bytes (and its
+// time), a hostile gain writes nothing, and a bundle whose mesh file is gone is refused.
+TEST(Bundle, WriteBundleJsonRewritesTheJsonAlone) {
+  TempDir tmp;
+  Bundle bundle = WriteSmallBundle(tmp.path());
+  const fs::path mesh = tmp / bundle.mesh_file.string();
+  const std::string mesh_bytes = ReadText(mesh);
+  const auto mesh_time = fs::last_write_time(mesh);
+  bundle.views[0].gain = Eigen::Vector3d(1.2, 1.1, 0.9);
+  bundle.mesh.vertices.front() += Eigen::Vector3d(0.01, 0.0, 0.0);  // not written by WriteBundleJson
+  WriteBundleJson(bundle, tmp.path());
+  EXPECT_EQ(ReadText(mesh), mesh_bytes);
+  EXPECT_EQ(fs::last_write_time(mesh), mesh_time);
+  EXPECT_EQ(ReadBundle(tmp.path()).views[0].gain, bundle.views[0].gain);
+  const std::string good = ReadText(tmp / "bundle.json");
+  bundle.views[1].gain = Eigen::Vector3d(1.0, std::nan(""), 1.0);
+  EXPECT_THROW(WriteBundleJson(bundle, tmp.path()), Error);
+  EXPECT_EQ(ReadText(tmp / "bundle.json"), good);
+  bundle.views[1].gain = Eigen::Vector3d::Ones();
+  fs::remove(mesh);
+  EXPECT_THROW(WriteBundleJson(bundle, tmp.path()), Error);
+  EXPECT_EQ(ReadText(tmp / "bundle.json"), good);
+}
+
 TEST(Bundle, RejectsDuplicateViewNames) {
   TempDir tmp;
   Bundle b = WriteSmallBundle(tmp.path());

@@ -1,6 +1,8 @@
-// The commands that make a bundle: synth, reconstruct, import-psz, import-colmap.
+// The commands that make a bundle: synth, reconstruct, import-psz, import-colmap; and
+// appearance, which fits an existing one's photo gains.
 #include <ostream>
 
+#include "pipeline/appearance/appearance.h"
 #include "pipeline/cli/command.h"
 #include "pipeline/cli/named_option.h"
 #include "pipeline/import/import_colmap.h"
@@ -22,6 +24,19 @@ void AddSurfaceOption(CLI::App* cmd, ProxySurface& surface) {
                  "Delaunay tetrahedra cut by their rays, within the hull; for thin shells and polished surfaces "
                  "with few points) or visibility-poisson (Poisson, with that cut's surface where neither points "
                  "nor hull say anything)");
+}
+
+// The photos' gains (appearance/appearance.h), for every command that makes or fits a bundle.
+void AddAppearanceOptions(CLI::App* cmd, AppearanceOptions& appearance) {
+  AddNamedOption(cmd, "--appearance", appearance.choice, ParseAppearanceChoice, AppearanceChoiceName(appearance.choice),
+                 "A gain per photo so that the photos agree in colour where they see the same surface: none (the "
+                 "photos as taken), exposure (one gain per photo), white-balance (one per photo and channel) or "
+                 "auto (fits both, renders every 6th photo from the others under none, exposure and white balance, "
+                 "and keeps the simplest within --appearance-tolerance of the best appearance-matched PSNR)")
+      ->type_name("MODEL");
+  cmd->add_option("--appearance-tolerance", appearance.tolerance_db,
+                  "auto: dB of the best a simpler appearance model may lose")
+      ->capture_default_str();
 }
 
 void AddSynth(CLI::App& app, Commands& commands) {
@@ -87,6 +102,7 @@ void AddReconstruct(CLI::App& app, Commands& commands) {
       "resumable in a workspace.",
       [](const ReconstructOptions& o, std::ostream& out) { out << FormatReconstructSummary(RunReconstruct(o)); });
   ReconstructOptions& o = *options;
+  AddAppearanceOptions(cmd, o.appearance);
   cmd->add_option("photos", o.photos, "Folder of photos")->required();
   cmd->add_option("output", o.output, "Bundle directory to create (must not exist, unless --force)")->required();
   cmd->add_option("--workspace", o.workspace, "COLMAP's files and logs (default: OUTPUT.workspace)");
@@ -145,6 +161,7 @@ void AddImportPsz(CLI::App& app, Commands& commands) {
       "which was used and why not the others.",
       [](const ImportPszOptions& o, std::ostream& out) { out << FormatImportPszSummary(RunImportPsz(o)); });
   ImportPszOptions& o = *options;
+  AddAppearanceOptions(cmd, o.appearance);
   cmd->add_option("project", o.project, "The .psz, .psx or cameras .xml")->required();
   cmd->add_option("output", o.output, "Bundle directory to create (must not exist, unless --force)")->required();
   cmd->add_option("--chunk", o.chunk, "Chunk id (-1, the default: the active chunk)");
@@ -177,6 +194,7 @@ void AddImportColmap(CLI::App& app, Commands& commands) {
       "mesh: photos undistorted to pinhole with exact maps, everything re-centred.",
       [](const ImportColmapOptions& o, std::ostream& out) { out << FormatImportSummary(RunImportColmap(o)); });
   ImportColmapOptions& o = *options;
+  AddAppearanceOptions(cmd, o.appearance);
   cmd->add_option("sparse", o.sparse, "COLMAP model directory (cameras, images: .bin or .txt)")->required();
   cmd->add_option("output", o.output, "Bundle directory to create (must not exist, unless --force)")
       ->required();
@@ -191,6 +209,19 @@ void AddImportColmap(CLI::App& app, Commands& commands) {
   cmd->add_flag("--force", o.force, "Replace an existing bundle");
 }
 
+void AddAppearance(CLI::App& app, Commands& commands) {
+  const auto [cmd, options] = AddCommand<AppearanceCommandOptions>(
+      app, commands, "appearance",
+      "Fit a gain per photo (exposure, or white balance per channel) so that the photos agree in colour "
+      "where they see the same surface, and rewrite the bundle's bundle.json with them (the photos are "
+      "never touched; the renderer and the web page apply the gains in linear light).",
+      [](const AppearanceCommandOptions& o, std::ostream& out) { out << FormatAppearanceSummary(RunAppearance(o)); });
+  AppearanceCommandOptions& o = *options;
+  cmd->add_option("bundle", o.bundle, "Bundle directory (its bundle.json is rewritten)")->required();
+  AddAppearanceOptions(cmd, o.appearance);
+  cmd->add_flag("--dry-run", o.dry_run, "Fit and report; write nothing");
+}
+
 }  // namespace
 
 void AddCaptureCommands(CLI::App& app, Commands& commands) {
@@ -198,6 +229,7 @@ void AddCaptureCommands(CLI::App& app, Commands& commands) {
   AddReconstruct(app, commands);
   AddImportPsz(app, commands);
   AddImportColmap(app, commands);
+  AddAppearance(app, commands);
 }
 
 }  // namespace ulr::cli

@@ -31,7 +31,8 @@ std::pair<CLI::App*, Options*> AddCommand(CLI::App& app, Commands& commands, con
   return {command, options.get()};
 }
 
-// From photos or projects to a bundle: synth, reconstruct, import-psz, import-colmap.
+// From photos or projects to a bundle: synth, reconstruct, import-psz, import-colmap;
+// appearance (a bundle's photo gains).
 void AddCaptureCommands(CLI::App& app, Commands& commands);
 // From a bundle to pictures, scores and pages: info, preview, render, eval, bench, view,
 // export-web.

@@ -17,8 +17,6 @@
 
 namespace ulr {
 namespace fs = std::filesystem;
-namespace {
-
 // A left-out view as a reference at the size it is rendered (camera and images scaled),
 // read and checked as every reference is.
 LoadedReference ReadLeftOut(const BundleView& view, const fs::path& directory, int render_size) {
@@ -33,6 +31,8 @@ LoadedReference ReadLeftOut(const BundleView& view, const fs::path& directory, i
   if (!out.mask.empty()) out.mask = ResizeImage(out.mask, out.camera.camera.width, out.camera.camera.height);
   return out;
 }
+
+namespace {
 
 std::string Percent(double share) { return StrCat(Fixed(100.0 * share, 1), "%"); }
 

@@ -10,6 +10,7 @@
 
 #include "io/bundle/bundle.h"
 #include "io/geometry/mesh.h"
+#include "pipeline/eval/scoring.h"
 
 namespace ulr {
 
@@ -48,6 +49,9 @@ struct ProxyChoice {
 // The blend views left out: every n-th, at most max_views of them, spread evenly; none
 // when the bundle has fewer than 2 x every views (too few to leave any out).
 std::vector<size_t> LeftOutViews(size_t blend_views, const ProxyChoiceOptions& options);
+
+// A blend view read as a reference, scaled to `render_size` on its longer side (never up).
+LoadedReference ReadLeftOut(const BundleView& view, const std::filesystem::path& directory, int render_size);
 
 // Renders through a headless GL context of its own. Throws ulr::Error when no view can be
 // left out, a view's image or mask is unreadable, or no GL context can be made.

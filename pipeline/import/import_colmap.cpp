@@ -31,6 +31,7 @@ void ImportColmapOptions::Check() const {
     throw Error("--holdout-every: 0 (none) or at least 2 (one in N photos held out)");
   }
   if (max_size < 0) throw Error("--max-size: must be >= 0");
+  appearance.Check();
 }
 
 ImportSummary RunImportColmap(const ImportColmapOptions& options) {
@@ -50,9 +51,10 @@ ImportSummary RunImportColmap(const ImportColmapOptions& options) {
                      {"masks", options.masks.string()}}.dump());
   AtomicDirectory out(options.output, {options.force, {kBundleFileName}});
   const Bundle bundle = WriteBundleFromColmap(inputs, out.staging(), provenance);
+  const std::string appearance = AdjustBundleAppearance(out.staging(), options.appearance).result.Describe();
   ImportSummary summary{out.destination(), static_cast<int>(bundle.views.size()),
                         static_cast<int>(bundle.heldout_views.size()),
-                        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
+                        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), appearance};
   out.Commit();
   return summary;
 }
@@ -61,6 +63,7 @@ std::string FormatImportSummary(const ImportSummary& s) {
   std::ostringstream out;
   out << "wrote " << s.output.string() << ": " << s.views << " views, " << s.heldout << " held out, in "
       << s.seconds << " s\n";
+  if (!s.appearance.empty()) out << "  appearance: " << s.appearance << "\n";
   return out.str();
 }
 

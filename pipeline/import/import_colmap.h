@@ -3,6 +3,9 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
+
+#include "pipeline/appearance/appearance.h"
 
 namespace ulr {
 
@@ -15,6 +18,7 @@ struct ImportColmapOptions {
   int holdout_every = 0;          // every Nth photo is held out for `ulr eval` (0: none)
   int max_size = 0;               // longest side of undistorted images (0: the photos')
   bool force = false;             // replace an existing bundle
+  AppearanceOptions appearance;   // the photos' gains, fitted once the bundle is made
   void Check() const;
 };
 
@@ -23,6 +27,7 @@ struct ImportSummary {
   int views = 0;
   int heldout = 0;
   double seconds = 0.0;
+  std::string appearance;  // what the appearance stage chose and why
 };
 
 ImportSummary RunImportColmap(const ImportColmapOptions& options);

@@ -41,6 +41,7 @@ void ImportPszOptions::Check() const {
   if (holdout_every < 0 || holdout_every == 1) throw Error("--holdout-every: 0 or at least 2");
   if (max_size < 0) throw Error("--max-size: must be >= 0");
   if (chunk < -1) throw Error(StrCat("--chunk: a chunk id (0 or more), or -1 for the active chunk; not ", chunk));
+  appearance.Check();
 }
 
 const char* MaskEstimationName(MaskEstimation when) {
@@ -551,6 +552,7 @@ ImportPszSummary RunImportPsz(const ImportPszOptions& options) {
   if (proxy.cut) {
     summary.surface_choice = KeepTheProxyThePhotosPrefer(out.staging(), "poisson", std::move(*proxy.cut), summary.proxy_route);
   }
+  summary.appearance = AdjustBundleAppearance(out.staging(), options.appearance).result.Describe();
   out.Commit();
   summary.output = out.destination();
   summary.imported = static_cast<int>(bundle.views.size() + bundle.heldout_views.size());
@@ -568,6 +570,7 @@ std::string FormatImportPszSummary(const ImportPszSummary& s) {
   for (const std::string& p : s.proxy_passed_over) out << "  not used: " << p << "\n";
   if (!s.surface_choice.empty()) out << "  surface: " << s.surface_choice << "\n";
   if (!s.masks.empty()) out << "  masks: " << s.masks << "\n";
+  if (!s.appearance.empty()) out << "  appearance: " << s.appearance << "\n";
   for (const std::string& n : s.notes) out << "  note: " << n << "\n";
   return out.str();
 }

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "io/agisoft/agisoft_archive.h"
+#include "pipeline/appearance/appearance.h"
 #include "pipeline/proxy/proxy_surface.h"
 
 namespace ulr {
@@ -62,6 +63,7 @@ struct ImportPszOptions {
   // A proxy from points: auto, poisson, visibility or visibility-poisson, as for
   // reconstruct (proxy/sparse_proxy.h, eval/proxy_choice.h)
   ProxySurface surface = ProxySurface::kAuto;
+  AppearanceOptions appearance;     // the photos' gains, fitted once the bundle is made
   void Check() const;
 };
 
@@ -79,6 +81,7 @@ struct ImportPszSummary {
   std::vector<std::string> proxy_passed_over;  // the project's other sources, and why not used
   std::string masks;                        // "masks.zip: 66 of 66 cameras", or empty
   std::vector<std::string> notes;           // what the project names but lacks, which model was chosen
+  std::string appearance;                   // what the appearance stage chose and why
   double seconds = 0.0;
 };
 

@@ -565,6 +565,7 @@ fs::path PointCloudProject(const fs::path& dir, const ColmapModel& model, const 
 // CTest's other tests 18 s, not 35 s at 2 threads, with the 2 cores busy.
 ImportPszOptions OneThreadImport(const fs::path& project, const fs::path& output) {
   ImportPszOptions o;
+  o.appearance.choice = AppearanceChoice::kNone;  // bounds measured without gains (appearance_fit_test.cpp fits them)
   o.project = project;
   o.output = output;
   o.threads = 1;

@@ -35,6 +35,7 @@ void ReconstructOptions::Check() const {
   if (working_size < 0) throw Error("--working-size: must be >= 0 (0: 2000 px)");
   if (working_size > 0 && working_size < 200) throw Error("--working-size: at least 200 px");
   if (max_size < 0) throw Error("--max-size: must be >= 0 (0: keep)");
+  appearance.Check();
 }
 
 ReconstructSummary RunReconstruct(const ReconstructOptions& options) {
@@ -74,6 +75,7 @@ std::string FormatReconstructSummary(const ReconstructSummary& s) {
   if (!s.masks.empty()) out << "  masks: " << s.masks << "\n";
   if (!s.surface_choice.empty()) out << "  surface: " << s.surface_choice << "\n";
   out << "  refinement: " << s.refinement << "\n";
+  if (!s.appearance.empty()) out << "  appearance: " << s.appearance << "\n";
   for (const StageTime& t : s.stages) {
     out << "  " << t.stage << ": " << t.seconds << " s" << (t.reused ? " (reused)" : "") << "\n";
   }

@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/appearance/appearance.h"
 #include "pipeline/proxy/proxy_surface.h"
 #include "pipeline/reconstruct/workspace_stage.h"
 
@@ -85,6 +86,7 @@ struct ReconstructOptions {
   int holdout_every = 0;            // every Nth photo held out for `ulr eval` (0: none)
   int threads = 0;                  // COLMAP threads; 0: all cores
   bool force = false;               // replace an existing bundle
+  AppearanceOptions appearance;     // the photos' gains, fitted once the bundle is made
   void Check() const;
 };
 
@@ -102,6 +104,7 @@ struct ReconstructSummary {
   std::string features;                   // features per photo and the working size
   std::string masks;                      // which mask naming was found; empty without masks
   std::string refinement;                 // what the photo-consistent refinement did, or "not run"
+  std::string appearance;                 // what the appearance stage chose and why
   std::vector<StageTime> stages;
 };
 

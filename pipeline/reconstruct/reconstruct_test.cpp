@@ -50,6 +50,7 @@ SynthOptions LensCapture() {
 // the exact masks, so that the proxy is of the object, not the room.
 ReconstructOptions LensCaptureReconstruction(const fs::path& scene, const fs::path& tmp) {
   ReconstructOptions options;
+  options.appearance.choice = AppearanceChoice::kNone;  // bounds measured without gains (appearance_fit_test.cpp fits them)
   options.photos = scene / "photos";
   options.output = tmp / "bundle";
   options.workspace = tmp / "workspace";
@@ -247,6 +248,7 @@ TEST(Reconstruct, EachMatchingRouteAndAWorkingSizeOnEightPhotos) {
   for (const Route& route : {Route{"vocab-tree", 0, "vocabulary tree trained on 8 photos"},
                              Route{"plan", 256, "plan: "}}) {
     ReconstructOptions options;
+    options.appearance.choice = AppearanceChoice::kNone;  // bounds measured without gains (appearance_fit_test.cpp fits them)
     options.photos = tmp / "photos";
     options.masks = tmp / "masks";
     options.output = tmp / ("bundle-" + route.matcher);
@@ -348,6 +350,7 @@ TEST(Reconstruct, CollarVisibilitySurfaceAgainstPoisson) {
   synth.photo_masks = "realistic";
   const fs::path scene = testkit::SharedScene("reconstruct-collar", synth);
   ReconstructOptions options;
+  options.appearance.choice = AppearanceChoice::kNone;  // bounds measured without gains (appearance_fit_test.cpp fits them)
   options.photos = scene / "photos";
   options.masks = scene / "photo_masks";
   options.output = tmp / "poisson";
@@ -424,6 +427,7 @@ TEST(Reconstruct, MiddleburyTempleRingAgainstItsMeasuredCameras) {
     turned_expected += name >= "templeR0032";
   }
   ReconstructOptions options;
+  options.appearance.choice = AppearanceChoice::kNone;  // bounds measured without gains (appearance_fit_test.cpp fits them)
   options.photos = photos;
   options.output = tmp / "bundle";
   // The poses are what this tests: no masks estimated (30 s of GrabCut on these 24

@@ -631,6 +631,8 @@ void BundleStage(const ReconstructRun& run, const Intrinsics& intrinsics, Proxy&
     RecordOption(staged.provenance, "refinement", summary.refinement);
     WriteBundle(staged, out.staging());
   }
+  // Last: the gains are fitted on the bundle's final proxy.
+  summary.appearance = AdjustBundleAppearance(out.staging(), options.appearance).result.Describe();
   out.Commit();
   bundle_stage.Finish(false);
   summary.output = out.destination();

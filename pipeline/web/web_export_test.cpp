@@ -70,19 +70,29 @@ bool CapturePage(const fs::path& web, const fs::path& captures, const std::strin
 TEST(WebExport, ChromiumShowsWhatUlrRenderShows) {
   ASSERT_TRUE(HaveChromium()) << "Debian's chromium is needed (config/packages.txt: run scripts/setup)";
   Progress::SetQuiet(true);
-  const fs::path scene = Scene();
   const TempDir tmp;
+  // The scene's bundle with gains far from 1 (a quarter either way, per channel): the
+  // page must show them exactly as the native renderer applies them.
+  const fs::path source = tmp / "bundle";
+  fs::copy(Scene() / "bundle", source, fs::copy_options::recursive);
+  {
+    Bundle gained = ReadBundle(source);
+    for (size_t v = 0; v < gained.views.size(); ++v) {
+      gained.views[v].gain = v % 2 ? Eigen::Vector3d(0.8, 1.1, 1.25) : Eigen::Vector3d(1.25, 1.0, 0.8);
+    }
+    WriteBundleJson(gained, source);
+  }
   const fs::path web = tmp / "web";
   // The views' own size, every view, high quality: the picture should be the native one.
   const testkit::CommandResult exported =
-      Ulr("-q export-web " + (scene / "bundle").string() + " " + web.string() +
+      Ulr("-q export-web " + source.string() + " " + web.string() +
           " --texture-size 160 --view-stride 1 --jpeg-quality 95");
   ASSERT_EQ(exported.exit_code, 0) << exported.output;
   const nlohmann::json manifest = nlohmann::json::parse(ReadText(web / "lumigraph.json"));
   const size_t cameras = manifest["test_cameras"].size();
   ASSERT_GE(cameras, 2u);
   // The proxy is a glb other tools can read: the bundle's mesh, re-centred.
-  const Bundle bundle = ReadBundle(scene / "bundle");
+  const Bundle bundle = ReadBundle(source);
   const GlbMesh glb = ParseGlb(ReadText(web / "proxy.glb"), web / "proxy.glb");
   EXPECT_EQ(glb.mesh.faces.size(), bundle.mesh.faces.size());
   EXPECT_EQ(glb.mesh.vertices.size(), bundle.mesh.vertices.size());
@@ -115,8 +125,8 @@ TEST(WebExport, ChromiumShowsWhatUlrRenderShows) {
   HeadlessContext context;
   LumigraphLoadOptions load;
   load.texture_size = 160;
-  LumigraphRenderer native(bundle, scene / "bundle", load);
-  const std::vector<ReferenceView> references = ReferenceViews(scene / "bundle", "", bundle, nullptr);
+  LumigraphRenderer native(bundle, source, load);
+  const std::vector<ReferenceView> references = ReferenceViews(source, "", bundle, nullptr);
   ASSERT_EQ(references.size(), cameras);
   for (const BlendMode mode : {BlendMode::kImproved, BlendMode::kBuehler, BlendMode::kDiffuse}) {
     BlendSettings settings;

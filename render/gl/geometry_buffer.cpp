@@ -34,6 +34,24 @@ void GeometryBuffer::Bind() const {
   glViewport(0, 0, width_, height_);
 }
 
+void GeometryBuffer::DrawNearestSurface(GLuint program, GLint clip_uniform, const Eigen::Matrix4f& clip_from_local,
+                                        const GpuMesh& mesh) const {
+  Bind();
+  const float nothing[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+  glClearBufferfv(GL_COLOR, 0, nothing);
+  glClearBufferfv(GL_COLOR, 1, nothing);
+  glClearDepth(1.0);
+  glClear(GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_CULL_FACE);
+  glDisable(GL_BLEND);
+  glUseProgram(program);
+  glUniformMatrix4fv(clip_uniform, 1, GL_FALSE, clip_from_local.data());
+  mesh.Draw();
+  glUseProgram(0);
+}
+
 void GeometryBuffer::ReadDepth(std::vector<float>& depth) const {
   depth.resize(static_cast<size_t>(width_) * height_);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, framebuffer_.id());

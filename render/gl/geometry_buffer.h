@@ -8,7 +8,10 @@
 
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "render/gl/gl_objects.h"
+#include "render/gl/gpu_mesh.h"
 
 namespace ulr {
 
@@ -18,6 +21,11 @@ class GeometryBuffer {
 
   // Binds for drawing (both colour attachments) and sets the viewport.
   void Bind() const;
+  // Clears the buffer (nothing covered, depth 1) and draws `mesh` into it with `program`
+  // (lumigraph.vert and lumigraph_prepass.frag; `clip_uniform`: its u_clip_from_local),
+  // depth-tested, both faces, unblended: the nearest surface per pixel. Leaves it bound.
+  void DrawNearestSurface(GLuint program, GLint clip_uniform, const Eigen::Matrix4f& clip_from_local,
+                          const GpuMesh& mesh) const;
   // Window depth in [0, 1] (1: nothing drawn), framebuffer rows; waits for the drawing.
   void ReadDepth(std::vector<float>& depth) const;
   // Copies the depth into another framebuffer of the same size (so lines drawn there

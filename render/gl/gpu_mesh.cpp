@@ -6,6 +6,13 @@
 
 namespace ulr {
 
+TriangleMesh RecentredMesh(const TriangleMesh& mesh, const Eigen::Vector3d& origin) {
+  TriangleMesh out = mesh;
+  for (Eigen::Vector3d& v : out.vertices) v -= origin;
+  if (out.normals.size() != out.vertices.size()) out.normals = VertexNormals(mesh);
+  return out;
+}
+
 GpuMesh::GpuMesh(const TriangleMesh& mesh) {
   const std::vector<Eigen::Vector3d> normals =
       mesh.normals.size() == mesh.vertices.size() ? mesh.normals : VertexNormals(mesh);

@@ -6,6 +6,10 @@
 
 namespace ulr {
 
+// `mesh` with `origin` subtracted (in double) from its vertices, normals filled in: what
+// a GpuMesh is made from.
+TriangleMesh RecentredMesh(const TriangleMesh& mesh, const Eigen::Vector3d& origin);
+
 class GpuMesh {
  public:
   // Vertices must already be re-centred (the bundle's local frame): they become float.

@@ -25,13 +25,6 @@
 namespace ulr {
 namespace {
 
-TriangleMesh RecentredMesh(const TriangleMesh& mesh, const Eigen::Vector3d& origin) {
-  TriangleMesh out = mesh;
-  for (Eigen::Vector3d& v : out.vertices) v -= origin;
-  if (out.normals.size() != out.vertices.size()) out.normals = VertexNormals(mesh);
-  return out;
-}
-
 GLint Uniform(GLuint program, const char* name) { return glGetUniformLocation(program, name); }
 
 
@@ -272,19 +265,7 @@ void LumigraphRenderer::Draw(const PinholeCamera& camera, const Rigid3& cam_from
   // then runs once per covered pixel, in a full-screen pass: not once per layer of the
   // proxy drawn before the nearest, nor once per small triangle touching a block of pixels.
   gpu_->prepass_timer->Begin();
-  gpu_->geometry->Bind();
-  const float nothing[4] = {0.0f, 0.0f, 0.0f, 0.0f};
-  glClearBufferfv(GL_COLOR, 0, nothing);
-  glClearBufferfv(GL_COLOR, 1, nothing);
-  glClearDepth(1.0);
-  glClear(GL_DEPTH_BUFFER_BIT);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glDisable(GL_CULL_FACE);
-  glDisable(GL_BLEND);
-  glUseProgram(gpu_->prepass.id());
-  glUniformMatrix4fv(gpu_->prepass_clip, 1, GL_FALSE, clip.data());
-  gpu_->mesh.Draw();
+  gpu_->geometry->DrawNearestSurface(gpu_->prepass.id(), gpu_->prepass_clip, clip, gpu_->mesh);
   gpu_->target->Bind();
   glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
   glClear(GL_COLOR_BUFFER_BIT);
