@@ -7,6 +7,7 @@
 #include "io/core/format.h"
 #include "pipeline/eval/scoring.h"
 #include "pipeline/progress.h"
+#include "pipeline/provenance.h"
 #include "render/context/headless_context.h"
 #include "render/lumigraph/lumigraph_renderer.h"
 
@@ -160,6 +161,7 @@ AppearanceStage AdjustBundleAppearance(const fs::path& directory, const Appearan
   Bundle bundle = ReadBundle(directory);
   stage.result = FitBundleAppearance(bundle, directory, options);
   if (ApplyAppearance(stage.result, bundle) && write) {
+    RecordOption(bundle.provenance, "appearance", stage.result.Describe());
     WriteBundleJson(bundle, directory);
     stage.rewritten = true;
   }

@@ -193,6 +193,8 @@ TEST(Appearance, AutoChoosesNoneWhereThePhotosAgreeAndAGainWhereTheyDoNot) {
       EXPECT_NE(summary.result.fit.model, AppearanceModel::kNone);
       EXPECT_TRUE(summary.rewritten);
       const Bundle rewritten = ReadBundle(bundle);
+      EXPECT_NE(rewritten.provenance.options_json.find("\"appearance\""), std::string::npos)
+          << "the fit is recorded in the provenance";
       for (size_t v = 0; v < rewritten.views.size(); ++v) {
         EXPECT_TRUE(rewritten.views[v].gain.isApprox(summary.result.fit.gains[v], 1e-12));
       }

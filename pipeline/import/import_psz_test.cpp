@@ -163,6 +163,7 @@ TEST_F(ImportPszTest, FlatPszInBothDialectsEqualsTheGroundTruth) {
     const std::string prefix = fs::relative(Scene() / "photos", out / "project").generic_string() + "/";
     WriteZip(out / "project/scan.psz", {{"doc.xml", FlatDocument(ChunkXml(*model_, dialect, prefix, true))}});
     ImportPszOptions o;
+    o.appearance.choice = AppearanceChoice::kNone;  // the cameras and proxy are the subject here
     o.project = out / "project/scan.psz";
     o.output = out / "bundle";
     o.mesh = Scene() / "mesh_gt.ply";
@@ -202,6 +203,7 @@ TEST_F(ImportPszTest, NestedLayoutsEqualTheGroundTruth) {
   WriteZip(files / "3/chunk.zip", {{"doc.xml", chunk}});
   WriteZip(files / "3/0/frame.zip", {{"doc.xml", frame(files / "3/0")}});
   ImportPszOptions o;
+  o.appearance.choice = AppearanceChoice::kNone;  // the cameras and proxy are the subject here
   o.project = out / "psx/scan.psx";
   o.output = out / "bundle_psx";
   o.mesh = Scene() / "mesh_gt.ply";
@@ -227,6 +229,7 @@ TEST_F(ImportPszTest, ComponentsWithDifferentTransformsMeetInWorldCoordinates) {
   const std::string prefix = fs::relative(Scene() / "photos", out.path()).generic_string() + "/";
   WriteZip(out / "scan.psz", {{"doc.xml", FlatDocument(ChunkXml(*model_, Dialect::kLegacy, prefix, true, "frame", true))}});
   ImportPszOptions o;
+  o.appearance.choice = AppearanceChoice::kNone;  // the cameras and proxy are the subject here
   o.project = out / "scan.psz";
   o.output = out / "bundle";
   o.mesh = Scene() / "mesh_gt.ply";  // the ground truth's world
@@ -245,6 +248,7 @@ TEST_F(ImportPszTest, ResizedPhotosScaleTheCalibration) {
   }
   WriteZip(out / "scan.psz", {{"doc.xml", FlatDocument(ChunkXml(*model_, Dialect::kCurrent, "", true))}});
   ImportPszOptions o;
+  o.appearance.choice = AppearanceChoice::kNone;  // the cameras and proxy are the subject here
   o.project = out / "scan.psz";
   o.output = out / "bundle";
   o.photos = out / "half";
@@ -276,6 +280,7 @@ TEST_F(ImportPszTest, CamerasXmlWithPhotosFolder) {
   std::ofstream(out / "cameras.xml") << "<?xml version=\"1.0\"?><document version=\"1.5.0\">"
                                      << ChunkXml(*model_, Dialect::kCurrent, "", false) << "</document>";
   ImportPszOptions o;
+  o.appearance.choice = AppearanceChoice::kNone;  // the cameras and proxy are the subject here
   o.project = out / "cameras.xml";
   o.output = out / "bundle";
   o.photos = Scene() / "photos";
@@ -296,6 +301,7 @@ std::string ErrorOf(const ImportPszOptions& o) {
 TEST_F(ImportPszTest, BadInputIsAClearErrorAndWritesNothing) {
   TempDir out;
   ImportPszOptions o;
+  o.appearance.choice = AppearanceChoice::kNone;  // the cameras and proxy are the subject here
   o.output = out / "bundle";
   o.mesh = Scene() / "mesh_gt.ply";
   const auto expect = [&](const fs::path& project, const std::string& words) {
@@ -565,7 +571,7 @@ fs::path PointCloudProject(const fs::path& dir, const ColmapModel& model, const 
 // CTest's other tests 18 s, not 35 s at 2 threads, with the 2 cores busy.
 ImportPszOptions OneThreadImport(const fs::path& project, const fs::path& output) {
   ImportPszOptions o;
-  o.appearance.choice = AppearanceChoice::kNone;  // bounds measured without gains (appearance_fit_test.cpp fits them)
+  o.appearance.choice = AppearanceChoice::kNone;  // the cameras and proxy are the subject here
   o.project = project;
   o.output = output;
   o.threads = 1;
@@ -591,6 +597,7 @@ TEST_F(ImportPszTest, TheProjectsOwnModelIsTheProxyTheActiveOneAndSimplified) {
       {{"model/model.zip", ModelZip(ball, out / "ball.ply")}, {"model.1/model.zip", ModelZip(truth, out / "truth.ply")}},
       "<models next_id=\"2\" active_id=\"1\"><model id=\"0\"/><model id=\"1\"/></models>");
   ImportPszOptions o;
+  o.appearance.choice = AppearanceChoice::kNone;  // the cameras and proxy are the subject here
   o.project = psx;
   o.output = out / "bundle";
   const ImportPszSummary s = RunImportPsz(o);
@@ -741,6 +748,7 @@ TEST(ImportPszTriangulation, WithoutModelOrTiePointsTheProxyIsTriangulatedFromTh
   TempDir out;
   const fs::path none = WriteNestedProject(out / "n", model, scene, "", {});
   ImportPszOptions o;
+  o.appearance.choice = AppearanceChoice::kNone;  // the cameras and proxy are the subject here
   o.project = none;
   o.output = out / "bundle";
   o.threads = 2;
@@ -774,6 +782,7 @@ TEST_F(ImportPszTest, BrokenProductsAreClearErrorsNamingArchiveAndMember) {
       std::ofstream(dir / "scan.files/3/0" / raw_file, std::ios::binary) << raw_bytes;
     }
     ImportPszOptions o;
+    o.appearance.choice = AppearanceChoice::kNone;  // the cameras and proxy are the subject here
     o.project = psx;
     o.output = out / "bundle";
     const std::string e = ErrorOf(o);
@@ -835,6 +844,7 @@ TEST_F(ImportPszTest, PhotosTurnedForDisplayAreTurnedBackAsAgisoftSawThem) {
   }
   WriteZip(out / "scan.psz", {{"doc.xml", FlatDocument(oriented)}});
   ImportPszOptions o;
+  o.appearance.choice = AppearanceChoice::kNone;  // the cameras and proxy are the subject here
   o.project = out / "scan.psz";
   o.output = out / "bundle";
   o.photos = out / "turned";
