@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <mutex>
 #include <numbers>
@@ -379,14 +380,22 @@ std::vector<ViewPairRatio> MeasureViewPairs(const Bundle& bundle, const fs::path
   std::vector<Eigen::Vector3d> direction;  // from the scene's centre to each camera
   {
     Progress progress("appearance: photos read", bundle.views.size());
-    std::mutex progress_mutex;
+    std::mutex mutex;
+    std::exception_ptr failure;  // an unreadable photo, an interrupt: thrown here, not in a worker
     cv::parallel_for_(cv::Range(0, static_cast<int>(views.size())), [&](const cv::Range& range) {
       for (int v = range.start; v < range.end; ++v) {
-        views[v] = ReadViewPhoto(bundle.views[v], directory, renderer.origin(), options, decode);
-        const std::lock_guard lock(progress_mutex);
-        progress.Advance();
+        try {
+          views[v] = ReadViewPhoto(bundle.views[v], directory, renderer.origin(), options, decode);
+          const std::lock_guard lock(mutex);
+          progress.Advance();
+        } catch (...) {
+          const std::lock_guard lock(mutex);
+          if (!failure) failure = std::current_exception();
+          return;
+        }
       }
     });
+    if (failure) std::rethrow_exception(failure);
   }
   SurfaceMap map;
   for (size_t v = 0; v < views.size(); ++v) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <random>
 
 #include <nlohmann/json.hpp>
@@ -151,6 +152,26 @@ TEST(AppearanceFit, ATenthOfThePairsBeingHighlightsMovesTheGainsLessThanTwoPerce
   std::vector<Eigen::Vector3d> truth;
   for (const Eigen::Vector3d& g : log_gain) truth.push_back((mean - g).array().exp().matrix());
   EXPECT_LT(WorstRelativeError(fit.gains, truth), 0.02) << fit.Describe();
+}
+
+// A photo that no longer decodes (read on a worker thread) is an error naming it, not a
+// crash.
+TEST(AppearanceFit, AnUnreadablePhotoIsAnErrorNamingIt) {
+  Progress::SetQuiet(true);
+  const fs::path scene = StoneScene("stone-none", 0.0, 0.0);
+  testkit::TempDir temp;
+  const fs::path bundle_dir = temp / "bundle";
+  fs::copy(scene / "bundle", bundle_dir, fs::copy_options::recursive);
+  const Bundle bundle = ReadBundle(bundle_dir);
+  const fs::path broken = bundle_dir / bundle.views[7].image;
+  std::ofstream(broken, std::ios::binary | std::ios::trunc) << "not a PNG any more";
+  HeadlessContext context;
+  try {
+    MeasureViewPairs(bundle, bundle_dir, AppearanceFitOptions{});
+    ADD_FAILURE() << "read a broken photo";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(bundle.views[7].image.filename().string()), std::string::npos) << e.what();
+  }
 }
 
 TEST(AppearanceFit, TooFewPairsAreAnErrorAndBadOptionsAreRefused) {
