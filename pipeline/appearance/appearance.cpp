@@ -65,18 +65,9 @@ std::vector<double> ScoreFitsOnLeftOutViews(const Bundle& bundle, const fs::path
   std::vector<double> scores;
   Progress progress("appearance: scoring models", fits.size() * references.size());
   for (const AppearanceFit& fit : fits) {
-    Bundle blend = bundle;
-    blend.views.clear();
-    blend.heldout_views.clear();
-    for (size_t i = 0, next = 0; i < bundle.views.size(); ++i) {
-      if (next < left_out.size() && left_out[next] == i) {
-        ++next;
-        continue;
-      }
-      blend.views.push_back(bundle.views[i]);
-      blend.views.back().gain = fit.gains[i];
-    }
-    LumigraphRenderer renderer(blend, directory, load);
+    Bundle gained = bundle;
+    for (size_t i = 0; i < gained.views.size(); ++i) gained.views[i].gain = fit.gains[i];
+    LumigraphRenderer renderer(WithoutLeftOutViews(gained, left_out), directory, load);
     double sum = 0.0;
     for (const LoadedReference& r : references) {
       sum += ScoreMatchedRender(r, renderer.Render(r.camera.camera, r.camera.cam_from_local, settings)).psnr_db;

@@ -234,12 +234,6 @@ double ModeOf(const std::vector<double>& values) {
   return mode;
 }
 
-// Views a and b over the surface both see: per pixel of a found in b, the log ratio of
-// their colours. Surface whose look does not change between the views (a matte patina,
-// stone) gives one sharp peak there, at the ratio of the views' gains; gloss spreads
-// out round it, since its reflections change with the view. The pair's ratio is that of
-// the colours summed over the peak's pixels: a sum over many points keeps its value
-// however differently the two views blur the texture, where one pixel's ratio does not.
 // A usable pixel of one view, as every comparison with it needs it.
 struct SurfacePixel {
   Eigen::Vector3d point;    // the proxy's, surface maps' frame
@@ -247,6 +241,8 @@ struct SurfacePixel {
   Eigen::Vector3f colour;   // linear
 };
 
+// View a's usable pixels bright enough to compare and facing its camera, found once for
+// all its pairs.
 std::vector<SurfacePixel> UsableSurfacePixels(const SurfaceMap& map, const ViewSamples& view,
                                               const AppearanceFitOptions& options) {
   std::vector<SurfacePixel> out;
@@ -264,6 +260,12 @@ std::vector<SurfacePixel> UsableSurfacePixels(const SurfaceMap& map, const ViewS
   return out;
 }
 
+// Views a and b over the surface both see: per pixel of a found in b, the log ratio of
+// their colours. Surface whose look does not change between the views (a matte patina,
+// stone) gives one sharp peak there, at the ratio of the views' gains; gloss spreads
+// out round it, since its reflections change with the view. The pair's ratio is that of
+// the colours summed over the peak's pixels: a sum over many points keeps its value
+// however differently the two views blur the texture, where one pixel's ratio does not.
 std::optional<ViewPairRatio> ComparePair(const std::vector<SurfacePixel>& pixels_a, const ViewSamples& b,
                                          const AppearanceFitOptions& options) {
   std::vector<Eigen::Vector3f> colour_a, colour_b;

@@ -61,6 +61,20 @@ std::string ProxyChoice::Describe() const {
   return text + StrCat(", ", Fixed(seconds, 1), " s");
 }
 
+Bundle WithoutLeftOutViews(const Bundle& bundle, const std::vector<size_t>& left_out) {
+  Bundle blend = bundle;
+  blend.views.clear();
+  blend.heldout_views.clear();
+  for (size_t i = 0, next = 0; i < bundle.views.size(); ++i) {
+    if (next < left_out.size() && left_out[next] == i) {
+      ++next;
+    } else {
+      blend.views.push_back(bundle.views[i]);
+    }
+  }
+  return blend;
+}
+
 std::vector<size_t> LeftOutViews(size_t blend_views, const ProxyChoiceOptions& options) {
   options.Check();
   const size_t every = static_cast<size_t>(options.every);
@@ -84,18 +98,9 @@ ProxyChoice ChooseProxyBySourcePhotos(const Bundle& bundle, const fs::path& dire
                        "th out"));
   }
   // The blend set without the left-out views; the bundle's own held-out views stay out.
-  Bundle blend = bundle;
-  blend.views.clear();
-  blend.heldout_views.clear();
+  Bundle blend = WithoutLeftOutViews(bundle, left_out);
   std::vector<LoadedReference> photos;
-  for (size_t i = 0, next = 0; i < bundle.views.size(); ++i) {
-    if (next < left_out.size() && left_out[next] == i) {
-      photos.push_back(ReadLeftOut(bundle.views[i], directory, options.render_size));
-      ++next;
-    } else {
-      blend.views.push_back(bundle.views[i]);
-    }
-  }
+  for (const size_t i : left_out) photos.push_back(ReadLeftOut(bundle.views[i], directory, options.render_size));
   HeadlessContext context;
   LumigraphLoadOptions load;
   load.texture_size = options.texture_size;

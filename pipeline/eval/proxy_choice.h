@@ -50,6 +50,10 @@ struct ProxyChoice {
 // when the bundle has fewer than 2 x every views (too few to leave any out).
 std::vector<size_t> LeftOutViews(size_t blend_views, const ProxyChoiceOptions& options);
 
+// The bundle with the views `left_out` (ascending blend-view indices) out of its blend
+// set, and no held-out views: what renders the left-out views from the others.
+Bundle WithoutLeftOutViews(const Bundle& bundle, const std::vector<size_t>& left_out);
+
 // A blend view read as a reference, scaled to `render_size` on its longer side (never up).
 LoadedReference ReadLeftOut(const BundleView& view, const std::filesystem::path& directory, int render_size);
 
