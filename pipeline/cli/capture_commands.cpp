@@ -82,6 +82,10 @@ void AddSynth(CLI::App& app, Commands& commands) {
   cmd->add_option("--white-balance-jitter", o.white_balance_jitter,
                   "Per-photo white balance: each channel's gain exp(N(0, SIGMA)) (0: none)")
       ->capture_default_str();
+  cmd->add_option("--vignetting", o.vignetting,
+                  "The lens's fall-off, the same in every photo: radiance times 1 + K (r / R)^2, r from the "
+                  "image's centre, R half its diagonal (-0.3: corners at 70%; 0: none)")
+      ->capture_default_str();
   cmd->add_option("--exposure-jitter", o.exposure_jitter,
                   "Per-photo exposure change, standard deviation in EV (0: none)")
       ->capture_default_str();

@@ -114,6 +114,12 @@ Image ResampleToPhoto(const Image& render, const LensResampler& r) {
   return photo;
 }
 
+double VignettingFactor(double vignetting, int x, int y, int width, int height) {
+  const double dx = x + 0.5 - 0.5 * width, dy = y + 0.5 - 0.5 * height;
+  const double half_diagonal_squared = 0.25 * (static_cast<double>(width) * width + static_cast<double>(height) * height);
+  return 1.0 + vignetting * (dx * dx + dy * dy) / half_diagonal_squared;
+}
+
 Image DevelopPhoto(const Image& radiance, const SensorResponse& sensor) {
   Image photo(radiance.width, radiance.height, 3);
   std::mt19937_64 rng(sensor.noise_seed);
@@ -121,8 +127,10 @@ Image DevelopPhoto(const Image& radiance, const SensorResponse& sensor) {
   const bool noisy = sensor.noise_sigma > 0.0;
   for (int y = 0; y < radiance.height; ++y) {
     for (int x = 0; x < radiance.width; ++x) {
+      const double fall_off =
+          sensor.vignetting == 0.0 ? 1.0 : VignettingFactor(sensor.vignetting, x, y, radiance.width, radiance.height);
       for (int c = 0; c < 3; ++c) {
-        double v = sensor.exposure * sensor.white_balance[c] * radiance.at(x, y, c);
+        double v = fall_off * sensor.exposure * sensor.white_balance[c] * radiance.at(x, y, c);
         if (noisy) v += sensor.noise_sigma * gaussian(rng);
         photo.at(x, y, c) = LinearToSrgb(static_cast<float>(std::clamp(v, 0.0, 1.0)));
       }

@@ -41,10 +41,16 @@ struct SensorResponse {
   Eigen::Vector3d white_balance = Eigen::Vector3d::Ones();  // and per channel (R, G, B)
   double noise_sigma = 0.0;  // Gaussian noise, linear units (1 = white), after exposure
   uint64_t noise_seed = 0;
+  // The lens's fall-off: radiance times 1 + vignetting (r / R)^2, r the distance from the
+  // image's centre and R half its diagonal (-0.3: corners at 70%); 0: none.
+  double vignetting = 0.0;
 };
 
+// The vignetting factor at pixel (x, y) (its centre at +0.5) of a width x height photo.
+double VignettingFactor(double vignetting, int x, int y, int width, int height);
+
 // Linear RGBA radiance -> sRGB-encoded RGB in [0, 1], as an 8-bit camera records it:
-// gain, additive Gaussian noise, clip to [0, 1], encode. Deterministic in noise_seed.
+// gain and vignetting, additive Gaussian noise, clip to [0, 1], encode. Deterministic in noise_seed.
 Image DevelopPhoto(const Image& radiance_rgba, const SensorResponse& sensor);
 
 // Binary object mask from the render's coverage (alpha) channel: 1 where at least

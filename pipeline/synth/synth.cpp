@@ -168,6 +168,7 @@ json OptionsJson(const SynthOptions& o) {
   // Options added since, only where used: the same options still give the same bytes as
   // the versions before them.
   if (o.white_balance_jitter > 0.0) j["white_balance_jitter"] = o.white_balance_jitter;
+  if (o.vignetting != 0.0) j["vignetting"] = o.vignetting;
   return j;
 }
 
@@ -264,6 +265,7 @@ void SynthOptions::Check() const {
   if (!(white_balance_jitter >= 0.0 && white_balance_jitter <= 1.0)) {
     throw Error("--white-balance-jitter: must be in [0, 1]");
   }
+  if (!(vignetting >= -0.9 && vignetting <= 1.0)) throw Error("--vignetting: must be in [-0.9, 1]");
   if (!(std::abs(distortion_strength) <= 4.0)) {
     throw Error("--distortion-strength: must be in [-4, 4]");
   }
@@ -438,7 +440,7 @@ void TakePhotos(Studio& studio, const std::vector<CaptureStation>& stations, con
     if (options.white_balance_jitter > 0.0) {
       for (int c = 0; c < 3; ++c) white_balance[c] = std::exp(options.white_balance_jitter * white_balance_log(white_balance_rng));
     }
-    const SensorResponse sensor{exposure, white_balance, options.noise, MixSeed(options.seed, 3, i)};
+    const SensorResponse sensor{exposure, white_balance, options.noise, MixSeed(options.seed, 3, i), options.vignetting};
     const DevelopedShot shot = studio.developer.Develop(studio.photo_lens, s, sensor);
     WriteImage(root / "photos" / (name + ext), shot.photo);
     const std::optional<MaskError> mask_error =
@@ -500,7 +502,7 @@ json SceneJson(const SynthOptions& options, const CapturePreset& preset, const C
     lights_json.push_back({{"position", VectorJson(l.position)}, {"intensity", VectorJson(l.intensity)}});
   }
   const ObjectFrame& frame = studio.frame;
-  return {{"format", "ulr-synthetic-scene"},
+  json scene = {{"format", "ulr-synthetic-scene"},
           {"version", 1},
           {"ulr_version", ULR_VERSION},
           {"opengl", opengl},
@@ -543,6 +545,13 @@ json SceneJson(const SynthOptions& options, const CapturePreset& preset, const C
           {"conventions",
            "object frame = world frame, z up; cameras x right, y down, z forward; x_cam = R x + t; "
            "pixel centres at +0.5 (COLMAP)"}};
+  // Only where used: scenes without it keep their bytes.
+  if (options.vignetting != 0.0) {
+    scene["capture"]["vignetting"] = {
+        {"k", options.vignetting},
+        {"model", "photo radiance times 1 + k (r / R)^2: r from the image centre, R half its diagonal"}};
+  }
+  return scene;
 }
 
 void CreateSceneFolders(const SynthOptions& options, const fs::path& root) {

@@ -41,6 +41,10 @@ struct SynthOptions {
   // (a camera's auto white balance, a lamp that warms up); 0: none. The true gains
   // (exposure times white balance) go into scene.json beside each photo.
   double white_balance_jitter = 0.0;
+  // The lens's fall-off towards the corners, the same in every photo: radiance times
+  // 1 + VIGNETTING (r / R)^2 (r from the image's centre, R half its diagonal); 0: none.
+  // scene.json's capture says so; the test views are ideal (none).
+  double vignetting = 0.0;
   std::string background = "black";  // black, white or cluttered
   std::string image_format = "png";  // png (lossless) or jpg (quality 95)
   // The masks photo_masks/ ships, as a dataset would: exact (the renderer's coverage),

@@ -19,6 +19,7 @@
 #include "io/ply/ply.h"
 #include "pipeline/progress.h"
 #include "pipeline/synth/capture_pattern.h"
+#include "pipeline/synth/photo_formation.h"
 #include "pipeline/synth/synthetic_objects.h"
 #include "tests/temp_dir.h"
 #include "tests/text_files.h"
@@ -118,6 +119,33 @@ TEST_F(SynthTest, WhiteBalanceJitterIsRecordedAndIsWhatThePhotosShow) {
     EXPECT_NEAR(sum_after / sum_before, truth, 0.01 * truth) << "channel " << c;
   }
   EXPECT_GT(distinct, 0) << "the gains were drawn";
+}
+
+// The lens's fall-off: a uniform radiance is developed to 1 + k (r / R)^2 of itself, r from
+// the image centre and R half the diagonal (the corners at 1 + k, the centre at 1), and
+// synth records it where it is used.
+TEST_F(SynthTest, VignettingDarkensTowardsTheCornersAsRecorded) {
+  Image radiance(40, 30, 4, 0.5f);
+  SensorResponse sensor;
+  sensor.vignetting = -0.3;
+  const Image photo = DevelopPhoto(radiance, sensor);
+  for (const auto& [x, y] : {std::pair{0, 0}, std::pair{39, 29}, std::pair{20, 15}, std::pair{5, 22}}) {
+    const double dx = x + 0.5 - 20.0, dy = y + 0.5 - 15.0;
+    const double expected = 0.5 * (1.0 - 0.3 * (dx * dx + dy * dy) / (20.0 * 20.0 + 15.0 * 15.0));
+    EXPECT_NEAR(SrgbToLinear(photo.at(x, y, 1)), expected, 0.005) << x << ", " << y;  // 8-bit steps
+  }
+  EXPECT_NEAR(VignettingFactor(-0.3, 0, 0, 2, 2), 0.925, 1e-12);  // half way to the corner: r^2 = R^2 / 4
+
+  TempDir tmp;
+  SynthOptions options = TinyOptions(tmp / "vignetted");
+  options.vignetting = -0.3;
+  RunSynth(options);
+  const nlohmann::json scene = nlohmann::json::parse(ReadText(tmp / "vignetted/scene.json"));
+  EXPECT_EQ(scene["capture"]["vignetting"]["k"], -0.3);
+  EXPECT_EQ(scene["options"]["vignetting"], -0.3);
+  SynthOptions bad = TinyOptions(tmp / "bad");
+  bad.vignetting = -1.5;
+  EXPECT_THROW(bad.Check(), Error);
 }
 
 TEST_F(SynthTest, WritesEveryProductAndAValidBundle) {
