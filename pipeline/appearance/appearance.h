@@ -26,7 +26,7 @@ AppearanceChoice ParseAppearanceChoice(const std::string& name);   // throws ulr
 
 struct AppearanceOptions {
   AppearanceChoice choice = AppearanceChoice::kAuto;
-  AppearanceFitOptions fit;  // its model is the choice's (auto: each in turn)
+  AppearanceFitOptions fit;  // how photos are compared (the model is the choice's; auto: each in turn)
   // auto: keep the simplest model whose left-out matched PSNR is within this of the best.
   double tolerance_db = 0.05;
   // Which blend views auto leaves out, and at what sizes they and the others are drawn:

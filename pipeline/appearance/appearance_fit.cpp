@@ -8,7 +8,6 @@
 #include <mutex>
 #include <numbers>
 #include <optional>
-#include <unordered_map>
 
 #include <ceres/ceres.h>
 #include <opencv2/core/utility.hpp>
@@ -31,13 +30,6 @@ const char* AppearanceModelName(AppearanceModel model) {
     case AppearanceModel::kNone: break;
   }
   return "none";
-}
-
-AppearanceModel ParseAppearanceModel(const std::string& name) {
-  for (const AppearanceModel m : {AppearanceModel::kNone, AppearanceModel::kExposure, AppearanceModel::kWhiteBalance}) {
-    if (name == AppearanceModelName(m)) return m;
-  }
-  throw Error(StrCat("appearance: unknown model '", name, "' (none, exposure or white-balance)"));
 }
 
 void AppearanceFitOptions::Check() const {
@@ -321,16 +313,23 @@ struct WeakPrior {
 };
 
 // The pairs' residuals under `log_gain` (the gains photos were taken with, in log).
-std::vector<double> Residuals(const std::vector<ViewPairRatio>& pairs, const std::vector<Eigen::Vector3d>& log_gain,
-                              const std::vector<bool>& use) {
+std::vector<double> Residuals(const std::vector<ViewPairRatio>& pairs, const std::vector<Eigen::Vector3d>& log_gain) {
   std::vector<double> out;
-  for (size_t k = 0; k < pairs.size(); ++k) {
-    if (!use.empty() && !use[k]) continue;
-    const ViewPairRatio& p = pairs[k];
+  for (const ViewPairRatio& p : pairs) {
     const Eigen::Vector3d r = p.log_ratio - log_gain[p.a] + log_gain[p.b];
     for (int c = 0; c < 3; ++c) out.push_back(r[c]);
   }
   return out;
+}
+
+// The RMS (log) of the pairs' disagreement once each photo is multiplied by its gain.
+double RmsDisagreement(const std::vector<ViewPairRatio>& pairs, const std::vector<Eigen::Vector3d>& gains) {
+  std::vector<Eigen::Vector3d> log_gain;
+  for (const Eigen::Vector3d& g : gains) log_gain.push_back(-g.array().log().matrix());
+  const std::vector<double> r = Residuals(pairs, log_gain);
+  double squared = 0.0;
+  for (const double x : r) squared += x * x;
+  return r.empty() ? 0.0 : std::sqrt(squared / static_cast<double>(r.size()));
 }
 
 double MedianAbs(std::vector<double> values) {
@@ -341,12 +340,9 @@ double MedianAbs(std::vector<double> values) {
 constexpr double kCauchyTuning = 2.3849;
 
 template <int kGains>
-void SolveLogGains(const std::vector<ViewPairRatio>& pairs, const std::vector<bool>& use, double loss_scale,
-                   std::vector<Eigen::Vector3d>& log_gain) {
+void SolveLogGains(const std::vector<ViewPairRatio>& pairs, double loss_scale, std::vector<Eigen::Vector3d>& log_gain) {
   ceres::Problem problem;
-  for (size_t k = 0; k < pairs.size(); ++k) {
-    if (!use.empty() && !use[k]) continue;
-    const ViewPairRatio& p = pairs[k];
+  for (const ViewPairRatio& p : pairs) {
     auto* cost = new ceres::AutoDiffCostFunction<PairAgreement<kGains>, 3, kGains, kGains>(
         new PairAgreement<kGains>{p.log_ratio});
     problem.AddResidualBlock(cost, loss_scale > 0.0 ? new ceres::CauchyLoss(loss_scale) : nullptr,
@@ -429,29 +425,15 @@ std::vector<ViewPairRatio> MeasureViewPairs(const Bundle& bundle, const fs::path
   return out;
 }
 
-double RmsDisagreement(const std::vector<ViewPairRatio>& measured, const std::vector<Eigen::Vector3d>& gains,
-                       const std::vector<bool>& use) {
-  std::vector<Eigen::Vector3d> log_gain;
-  for (const Eigen::Vector3d& g : gains) log_gain.push_back(-g.array().log().matrix());
-  const std::vector<double> r = Residuals(measured, log_gain, use);
-  double squared = 0.0;
-  for (const double x : r) squared += x * x;
-  return r.empty() ? 0.0 : std::sqrt(squared / static_cast<double>(r.size()));
-}
-
-AppearanceFit FitAppearance(const std::vector<ViewPairRatio>& measured, size_t view_count, AppearanceModel model,
-                            const std::vector<bool>& use) {
+AppearanceFit FitAppearance(const std::vector<ViewPairRatio>& measured, size_t view_count, AppearanceModel model) {
   AppearanceFit fit;
   fit.model = model;
   fit.gains.assign(view_count, Eigen::Vector3d::Ones());
   std::vector<bool> fitted(view_count, false);
-  for (size_t k = 0; k < measured.size(); ++k) {
-    if (!use.empty() && !use[k]) continue;
-    ++fit.pairs;
-    fitted[measured[k].a] = fitted[measured[k].b] = true;
-  }
+  fit.pairs = measured.size();
+  for (const ViewPairRatio& p : measured) fitted[p.a] = fitted[p.b] = true;
   for (const bool f : fitted) fit.views += f ? 1 : 0;
-  fit.rms_before = RmsDisagreement(measured, fit.gains, use);
+  fit.rms_before = RmsDisagreement(measured, fit.gains);
   fit.rms_after = fit.rms_before;
   if (model == AppearanceModel::kNone) return fit;
   if (fit.pairs < kMinAppearancePairs) {
@@ -461,16 +443,16 @@ AppearanceFit FitAppearance(const std::vector<ViewPairRatio>& measured, size_t v
   std::vector<Eigen::Vector3d> log_gain(view_count, Eigen::Vector3d::Zero());
   const auto solve = [&](double scale) {
     if (model == AppearanceModel::kExposure) {
-      SolveLogGains<1>(measured, use, scale, log_gain);
+      SolveLogGains<1>(measured, scale, log_gain);
     } else {
-      SolveLogGains<3>(measured, use, scale, log_gain);
+      SolveLogGains<3>(measured, scale, log_gain);
     }
   };
   // Least squares first, for the residuals' scale (the median absolute residual as a
   // standard deviation); then robustly from there, the Cauchy loss at the scale that
   // keeps 95% of least squares' efficiency for normal residuals.
   solve(0.0);
-  fit.loss_scale = std::max(kCauchyTuning * 1.4826 * MedianAbs(Residuals(measured, log_gain, use)), 1e-4);
+  fit.loss_scale = std::max(kCauchyTuning * 1.4826 * MedianAbs(Residuals(measured, log_gain)), 1e-4);
   solve(fit.loss_scale);
 
   // The gauge: the fitted views' mean log-gain 0 per channel; the gain that brings each
@@ -489,7 +471,7 @@ AppearanceFit FitAppearance(const std::vector<ViewPairRatio>& measured, size_t v
     // an exposure's three gains are then equal to the bit.
     for (int c = 0; c < 3; ++c) fit.gains[v][c] = std::exp(mean[c] - log_gain[v][c]);
   }
-  fit.rms_after = RmsDisagreement(measured, fit.gains, use);
+  fit.rms_after = RmsDisagreement(measured, fit.gains);
   return fit;
 }
 

@@ -33,10 +33,8 @@ enum class AppearanceModel {
   kWhiteBalance,  // a gain per photo and channel
 };
 const char* AppearanceModelName(AppearanceModel model);          // "none", "exposure", "white-balance"
-AppearanceModel ParseAppearanceModel(const std::string& name);  // throws ulr::Error naming the choices
 
 struct AppearanceFitOptions {
-  AppearanceModel model = AppearanceModel::kWhiteBalance;
   int max_image_size = 512;     // photos are compared at most this large (shrunk by area: sums keep)
   int edge_px = 2;              // pixels this close to the mask's edge or a depth step are not used
   double max_encoded = 0.99;    // a pixel with a channel this bright (sRGB-encoded) may be clipped
@@ -77,13 +75,8 @@ struct AppearanceFit {
 // Pairs of views a fit needs at least.
 inline constexpr size_t kMinAppearancePairs = 20;
 
-// Fits `model` over the pairs `use` selects (all when empty). Throws ulr::Error when fewer
-// than kMinAppearancePairs are compared.
-AppearanceFit FitAppearance(const std::vector<ViewPairRatio>& pairs, size_t view_count, AppearanceModel model,
-                            const std::vector<bool>& use = {});
-
-// RMS log disagreement of the selected pairs under `gains` (all pairs when `use` is empty).
-double RmsDisagreement(const std::vector<ViewPairRatio>& pairs, const std::vector<Eigen::Vector3d>& gains,
-                       const std::vector<bool>& use = {});
+// Fits `model` to the pairs. Throws ulr::Error when fewer than kMinAppearancePairs are
+// compared.
+AppearanceFit FitAppearance(const std::vector<ViewPairRatio>& pairs, size_t view_count, AppearanceModel model);
 
 }  // namespace ulr

@@ -11,6 +11,7 @@
 
 #include "io/bundle/bundle.h"
 #include "pipeline/appearance/appearance.h"
+#include "pipeline/eval/reference_views.h"
 #include "pipeline/eval/scoring.h"
 #include "pipeline/progress.h"
 #include "pipeline/synth/synth.h"
@@ -67,11 +68,7 @@ double WorstRelativeError(const std::vector<Eigen::Vector3d>& fitted, const std:
 // The appearance-matched PSNR of the bundle's held-out views, rendered with its views'
 // gains as they are in `bundle`.
 double HeldOutMatchedPsnr(const Bundle& bundle, const fs::path& directory) {
-  std::vector<ReferenceView> views;
-  for (const BundleView& v : bundle.heldout_views) {
-    views.push_back({{v.name, v.camera, v.cam_from_local}, directory / v.image, directory / v.mask});
-  }
-  const std::vector<LoadedReference> references = LoadReferences(views);
+  const std::vector<LoadedReference> references = LoadReferences(ReferenceViews(directory, "", bundle, nullptr));
   LumigraphRenderer renderer(bundle, directory, LumigraphLoadOptions{});
   double sum = 0.0;
   for (const LoadedReference& r : references) {
